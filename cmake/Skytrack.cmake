@@ -1,0 +1,44 @@
+# Project-wide build helpers: warnings, sanitizers, and the one way to declare a test.
+include_guard(GLOBAL)
+
+set(SKYTRACK_WARNINGS -Wall -Wextra -Wshadow -Wold-style-cast -Wnon-virtual-dtor -Woverloaded-virtual
+    -Wcast-align -Wnull-dereference -Wformat=2 -Wimplicit-fallthrough)
+
+if(SKYTRACK_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# skytrack_warnings(TARGET): the strict warning set, errors in CI (SKYTRACK_WERROR).
+option(SKYTRACK_WERROR "Treat warnings as errors" OFF)
+function(skytrack_warnings target)
+  target_compile_options(${target} PRIVATE ${SKYTRACK_WARNINGS})
+  if(SKYTRACK_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# skytrack_test(NAME name SOURCES ... [LIBS ...] LABELS unit|loopback|conformance|fuzz|e2e|eval [TIMEOUT s])
+# One GoogleTest executable; every test in it becomes a CTest test carrying the labels, so
+# `ctest -L unit` runs one tier. Tests find the team's data through SKYTRACK_SHARED_DIR and
+# the built programs through SKYTRACK_BIN_DIR (both environment variables, set here).
+function(skytrack_test)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT T_LABELS)
+    message(FATAL_ERROR "skytrack_test(${T_NAME}): give LABELS")
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  skytrack_warnings(${T_NAME})
+  set(env "SKYTRACK_SHARED_DIR=${SKYTRACK_SHARED_DIR}" "SKYTRACK_BIN_DIR=${PROJECT_BINARY_DIR}/bin"
+      "SKYTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${T_NAME}
+    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT} ENVIRONMENT "${env}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# Executables land in build/bin so tests and the demo find them in one place.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")

@@ -1,0 +1,49 @@
+#include "skytrack/test/paths.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <random>
+#include <system_error>
+
+namespace skytrack::test {
+namespace {
+std::filesystem::path from_env(const char* name, const char* fallback) {
+  const char* v = std::getenv(name);
+  return std::filesystem::path{(v != nullptr && *v != '\0') ? v : fallback};
+}
+}  // namespace
+
+std::filesystem::path shared_dir() { return from_env("SKYTRACK_SHARED_DIR", SKYTRACK_DEFAULT_SHARED_DIR); }
+std::filesystem::path bin_dir() { return from_env("SKYTRACK_BIN_DIR", SKYTRACK_DEFAULT_BIN_DIR); }
+std::filesystem::path source_dir() { return from_env("SKYTRACK_SOURCE_DIR", SKYTRACK_DEFAULT_SOURCE_DIR); }
+std::filesystem::path program(const std::string& name) { return bin_dir() / name; }
+
+std::optional<std::filesystem::path> shared_data(const std::string& relative) {
+  auto p = shared_dir() / "data" / relative;
+  std::error_code ec;
+  if (!std::filesystem::exists(p, ec)) return std::nullopt;
+  return p;
+}
+
+TempDir::TempDir(const std::string& prefix) {
+  std::random_device rd;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    auto candidate = std::filesystem::temp_directory_path() /
+                     (prefix + "-" + std::to_string(::getpid()) + "-" + std::to_string(rd() % 1000000));
+    std::error_code ec;
+    if (std::filesystem::create_directory(candidate, ec)) {
+      path_ = candidate;
+      return;
+    }
+  }
+  throw std::runtime_error("TempDir: cannot create a directory under " +
+                           std::filesystem::temp_directory_path().string());
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+}  // namespace skytrack::test
