@@ -9,7 +9,7 @@ if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
 
 packages=(
   # toolchain
-  build-essential cmake ninja-build pkg-config git clang-14 libclang-rt-14-dev lld-14
+  build-essential cmake ninja-build pkg-config git python3 clang-14 libclang-rt-14-dev lld-14
   # libraries
   libopencv-dev libopencv-contrib-dev libeigen3-dev libssl-dev libyaml-cpp-dev libcli11-dev libspdlog-dev
   libfmt-dev libexpected-dev nlohmann-json3-dev libasio-dev libsdl2-dev libncurses-dev libchafa-dev libglib2.0-dev
