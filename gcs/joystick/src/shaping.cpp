@@ -1,0 +1,96 @@
+#include "skytrack/gcs/joystick/shaping.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace skytrack::gcs {
+
+std::string_view to_string(ButtonAction action) {
+  switch (action) {
+    case ButtonAction::track: return "track";
+    case ButtonAction::stop: return "stop";
+    case ButtonAction::centre: return "centre";
+    case ButtonAction::select: return "select";
+  }
+  return "?";
+}
+
+std::optional<ButtonAction> button_action_from_string(std::string_view name) {
+  for (auto a : {ButtonAction::track, ButtonAction::stop, ButtonAction::centre, ButtonAction::select}) {
+    if (to_string(a) == name) return a;
+  }
+  return std::nullopt;
+}
+
+namespace {
+expected<void, std::string> validate_axis(const AxisShaping& a, std::string_view name) {
+  if (a.index < 0 || a.index > 31) {
+    return unexpected(fmt::format("joystick.{}.axis: {} not in [0, 31]", name, a.index));
+  }
+  if (!(a.deadband >= 0.0 && a.deadband <= 0.9)) {
+    return unexpected(fmt::format("joystick.{}.deadband: {} not in [0, 0.9]", name, a.deadband));
+  }
+  if (!(a.expo >= 0.0 && a.expo <= 1.0)) {
+    return unexpected(fmt::format("joystick.{}.expo: {} not in [0, 1]", name, a.expo));
+  }
+  return {};
+}
+}  // namespace
+
+expected<void, std::string> JoystickConfig::validate() const {
+  if (auto r = validate_axis(yaw, "yaw"); !r) return r;
+  if (auto r = validate_axis(pitch, "pitch"); !r) return r;
+  if (yaw.index == pitch.index) {
+    return unexpected(fmt::format("joystick.pitch.axis: {} is also the yaw axis", pitch.index));
+  }
+  if (!(stream_rate_hz >= 1.0 && stream_rate_hz <= 100.0)) {
+    return unexpected(fmt::format("joystick.stream_rate_hz: {} not in [1, 100]", stream_rate_hz));
+  }
+  for (const auto& [button, action] : buttons) {
+    if (button < 0 || button > 63) {
+      return unexpected(fmt::format("joystick.buttons: button {} not in [0, 63]", button));
+    }
+  }
+  return {};
+}
+
+double normalise_raw_axis(std::int16_t raw) {
+  return std::clamp(static_cast<double>(raw) / 32767.0, -1.0, 1.0);
+}
+
+double shape_axis(double x, const AxisShaping& s) {
+  x = std::clamp(x, -1.0, 1.0);
+  const double magnitude = std::abs(x);
+  if (magnitude < s.deadband || magnitude == 0.0) return 0.0;
+  const double rescaled = std::copysign((magnitude - s.deadband) / (1.0 - s.deadband), x);
+  double y = s.expo * rescaled * rescaled * rescaled + (1.0 - s.expo) * rescaled;
+  if (s.inverted) y = -y;
+  return std::clamp(y, -1.0, 1.0);
+}
+
+StickInterpreter::Output StickInterpreter::interpret(const JoystickSample& sample) {
+  Output out;
+  if (!sample.connected) {
+    previous_buttons_.clear();
+    return out;
+  }
+  auto axis = [&](const AxisShaping& s) {
+    const auto i = static_cast<std::size_t>(s.index);
+    return i < sample.axes.size() ? shape_axis(normalise_raw_axis(sample.axes[i]), s) : 0.0;
+  };
+  out.rates.pitch = axis(config_.pitch);
+  out.rates.yaw = axis(config_.yaw);
+  previous_buttons_.resize(sample.buttons.size(), false);
+  for (std::size_t b = 0; b < sample.buttons.size(); ++b) {
+    if (sample.buttons[b] && !previous_buttons_[b]) {
+      if (auto it = config_.buttons.find(static_cast<int>(b)); it != config_.buttons.end()) {
+        out.actions.push_back(it->second);
+      }
+    }
+    previous_buttons_[b] = sample.buttons[b];
+  }
+  return out;
+}
+
+}  // namespace skytrack::gcs
