@@ -1,0 +1,185 @@
+#pragma once
+// skytrack::tracking::Tracker — the paper's tracker (ZNCC eq. 1, 36 rotated templates eq. 2–3, Kalman
+// search window eq. 7–12), with OpenCV's shape: init(frame, box), update(frame) → result or "not found
+// this frame". Params::paper() is the paper exactly; Params::defaults() adds what real footage needs,
+// every addition a switch in Params (see tracker-anchors.md for why the paper's method alone fails).
+//
+// Frames: CV_8UC1 (grey) or CV_8UC3 (BGR), the same size and type for every update() after init().
+// Positions are frame pixels, x right, y down, origin at the top-left corner of the image (cv::Rect's
+// convention): a box {x, y, w, h} has its centre at (x + w/2, y + h/2).
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <skytrack/shared/expected.hpp>
+
+namespace skytrack::tracking {
+
+// Track state machine (DESIGN.md):
+//
+//  ACQUIRING ──found──▶ TRACKING ──missed──▶ COASTING ──missed N / window > frame──▶ LOST ──▶ (whole-frame search)
+//      ▲                    ▲                    │                                     │
+//      └── new template ────┴──────found─────────┴──────────────found──────────────────┘
+//
+// ACQUIRING: after init(); init() searches a window around the given box, init_from_template() the
+// whole frame. COASTING: no detection this frame, the Kalman prediction goes on and its window grows.
+// LOST: the window is no longer worth searching; every update() searches the whole frame.
+enum class TrackState { Acquiring, Tracking, Coasting, Lost };
+[[nodiscard]] std::string_view to_string(TrackState state);
+
+enum class TrackError {
+  EmptyTemplate,            // the box/patch has no pixels
+  ZeroVarianceTemplate,     // a flat patch: ZNCC (eq. 1) is undefined
+  TemplateTooSmall,         // smaller than Params::min_template_px on a side
+  TemplateLargerThanFrame,  // the patch does not fit in the frame
+  EmptyFrame,
+  FrameTypeMismatch,        // not CV_8UC1/CV_8UC3, or not the type given to init()
+  FrameSizeMismatch,        // not the size given to init()
+  NotInitialised,           // update() before a successful init()
+  BoxOutsideFrame,          // init() box not inside the frame
+  InvalidParams,            // Params::validate() failed (the constructor keeps them; init() refuses)
+  NonFiniteInput,           // a NaN/inf time stamp or hint
+  TimeNotIncreasing,        // t_s not after the previous frame's
+};
+[[nodiscard]] std::string_view to_string(TrackError error);
+
+// How the rotated copies of the template (eq. 2–3, s = 1) are made.
+enum class RotationCopies {
+  ZeroCorners,  // the paper: warpAffine of the w×h patch about its centre; pixels that come from outside
+                // the patch are 0 (BORDER_CONSTANT). Tolerates only about ±3–5° between copies.
+  Context,      // each copy is the centre w×h of a rotated larger patch cut from the frame around the target
+                // (side = the patch diagonal), so every copy is filled with real pixels.
+};
+
+// Where a detection comes from in one score map.
+enum class DetectionRule {
+  CentroidAboveThreshold,  // the paper: centroid of all positions (all rotations) with ZNCC ≥ match_threshold
+  BestPeak,                // the best peak, accepted by the relative rule below (Params::relative_*)
+};
+
+struct Params {
+  // --- Detection: ZNCC (eq. 1, cv::matchTemplate TM_CCOEFF_NORMED) ---
+  DetectionRule detection = DetectionRule::CentroidAboveThreshold;
+  double match_threshold = 0.9;       // absolute ZNCC for a match (paper 0.9); with relative_decision the floor
+  bool relative_decision = false;     // accept a peak relative to the recent accepted scores, not one number
+  double relative_ratio = 0.7;        // accept when score ≥ relative_ratio × median of the recent scores
+  int score_history = 20;             // how many recent accepted scores the median uses
+  double min_peak_sharpness = 0.0;    // peak minus the map's mean, in map standard deviations (0 = off)
+  bool subpixel_peak = false;         // parabola fit through the peak and its 4 neighbours
+  int min_template_px = 4;            // smallest template side accepted by init()
+
+  // --- Model resolution: the template is resampled to about this many pixels (0 = frame pixels) ---
+  double model_area_px = 0.0;         // e.g. 1024 ⇒ a 355x255 target is matched as 38x27; cost ∝ this
+
+  // --- Rotation bank (eq. 2–3, s = 1) ---
+  int rotation_copies = 36;                                 // copies at 360°/N (paper: 36, 10°)
+  RotationCopies rotation_copy_mode = RotationCopies::ZeroCorners;
+  bool warp_window = false;          // while tracking, rotate/scale the search window instead of the template
+                                      // (any angle, no corners) — only the upright model template is matched
+  double track_rotation_span_deg = 180.0;  // while tracking, search angles within ± this of the last (180 = all)
+  double track_rotation_step_deg = 10.0;   // angle step inside that span (warp_window) / the bank's step
+
+  // --- Scale (the paper assumes none; its conclusion proposes scale from altitude) ---
+  int scale_count = 1;                // scales searched around the current one per frame (1 = off, odd)
+  double scale_step = 1.03;           // ratio between neighbouring scales
+  double scale_penalty = 0.0;         // subtracted from the score per scale step away from the current
+  double scale_min = 0.2, scale_max = 5.0;  // clamp of the cumulative scale
+  bool use_scale_hint = true;         // set_scale_hint() replaces the current scale
+
+  // --- Template update (paper: fixed template) ---
+  double template_update_rate = 0.0;  // blend weight of the new appearance per accepted frame (0 = off)
+  double template_update_min_ratio = 0.85;  // update only when score ≥ this × recent median
+  double anchor_min_zncc = 0.0;       // refuse an update whose template scores below this against the original
+  bool match_anchor = false;          // also match the original template; the better of the two wins
+
+  // --- Kalman filter: state (x, y, vx, vy) px, A eq. 7, Q eq. 8–10, H eq. 11, R eq. 12 ---
+  double kalman_sigma = 0.4;          // σ1..σ4 of eq. 8–10 (paper 0.4)
+  double kalman_time_unit_s = 1.0 / 30.0;  // dt in A and Q is (t_k − t_k−1) / this: the paper's σ is per
+                                           // frame at its nominal rate; a dropped frame gives dt = 2
+  double measurement_var_px2 = 1.0;   // R = this · I (paper: I, eq. 12)
+  double initial_position_var_px2 = 1.0;   // P0 position block
+  double initial_velocity_var = 4.0;       // P0 velocity block, (px per time unit)²
+  double gate_chi2 = 0.0;             // reject a measurement whose Mahalanobis d² exceeds this (0 = off)
+  double gate_bypass_ratio = 1.0;     // ...unless its score ≥ this × recent median (≥ 1 = never bypass)
+
+  // --- Search window: centred on the prediction, half-size = window_sigmas·sqrt(P) + template half-size ---
+  double window_sigmas = 3.0;
+  double window_min_margin_px = 0.0;  // lower bound on window_sigmas·sqrt(P) in frame pixels
+  double window_min_margin_rel = 0.0; // ...and in units of the target's larger side
+  double window_max_margin_rel = 1e9; // upper bound in units of the target's larger side
+
+  // --- State machine ---
+  int lost_after_misses = 1000000;    // COASTING → LOST after this many misses (paper: when window > frame)
+
+  // --- Whole-frame re-detection (start of init_from_template, and LOST) ---
+  int pyramid_levels = 0;             // 0 = brute force at full resolution (paper); n = halve n times first
+  int pyramid_min_template_px = 8;    // don't go coarser than a template side of this many px
+  int redetect_candidates = 3;        // coarse peaks refined at full resolution
+  double redetect_ratio = 0.8;        // a re-detection needs score ≥ this × recent median (relative mode)
+
+  // --- Ego-motion: add_image_shift() moves the prediction (and a template hint) ---
+  bool use_image_shift = true;
+
+  static Params paper();     // the paper, exactly
+  static Params defaults();  // what works on real footage (tracker-anchors.md)
+  [[nodiscard]] std::optional<std::string> validate() const;  // names the bad field, or nullopt
+};
+
+struct KalmanSnapshot {
+  Eigen::Vector4d x = Eigen::Vector4d::Zero();  // (x, y, vx, vy): px, px per kalman_time_unit_s
+  Eigen::Matrix4d P = Eigen::Matrix4d::Identity();
+};
+
+struct TrackResult {
+  bool found = false;           // false = "not found this frame" (not a failure: the object may be hidden)
+  cv::Point2d position;         // sub-pixel, frame pixels (Kalman estimate; the prediction when not found)
+  cv::Rect2d box;               // the target box in frame pixels
+  double score = 0.0;           // ZNCC of the detection (best peak), 0 when none
+  double rotation_deg = 0.0;    // of the target relative to the template, counter-clockwise
+  double scale = 1.0;           // of the target relative to the template
+  TrackState state = TrackState::Acquiring;
+  cv::Rect search_window;       // the window searched this frame (whole frame when re-detecting)
+  KalmanSnapshot kalman;        // after this frame's correction (or prediction only)
+  Eigen::Vector2d innovation = Eigen::Vector2d::Zero();  // z − Hx⁻ when measured (px)
+  double mahalanobis2 = 0.0;    // d² of that innovation
+  bool gated_out = false;       // a detection existed but the Kalman gate rejected it
+  double process_ms = 0.0;      // time spent in update()
+};
+
+namespace detail {
+class TrackerImpl;
+}
+
+class Tracker {
+ public:
+  explicit Tracker(Params params = Params::defaults());
+  ~Tracker();
+  Tracker(Tracker&&) noexcept;
+  Tracker& operator=(Tracker&&) noexcept;
+  Tracker(const Tracker&) = delete;
+  Tracker& operator=(const Tracker&) = delete;
+
+  // Operator selection: cut the template from `frame` at `box`; tracking starts there.
+  [[nodiscard]] skytrack::expected<void, TrackError> init(const cv::Mat& frame, const cv::Rect& box, double t_s);
+  // Stored template (autonomous mode): whole-frame search from the next update.
+  [[nodiscard]] skytrack::expected<void, TrackError> init_from_template(const cv::Mat& patch, double t_s);
+  // t_s: capture time in seconds (any epoch, increasing) → the real dt in A and Q.
+  [[nodiscard]] skytrack::expected<TrackResult, TrackError> update(const cv::Mat& frame, double t_s);
+
+  // Scale of the target relative to the template, e.g. from altitude (altitude_at_init / altitude_now).
+  void set_scale_hint(double scale);
+  // Image motion the gimbal itself causes since the last update (px, added to the next prediction).
+  void add_image_shift(cv::Point2d shift_px);
+
+  [[nodiscard]] const Params& params() const;
+  [[nodiscard]] TrackState state() const;
+
+ private:
+  std::unique_ptr<detail::TrackerImpl> impl_;
+};
+
+}  // namespace skytrack::tracking

@@ -1,0 +1,139 @@
+#include <skytrack/tracking/detail/matching.hpp>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <cmath>
+#include <numbers>
+
+namespace skytrack::tracking::detail {
+
+void zncc_map(const cv::Mat& image, const cv::Mat& templ, cv::Mat& result) {
+  cv::matchTemplate(image, templ, result, cv::TM_CCOEFF_NORMED);
+}
+
+double stddev(const cv::Mat& image) {
+  cv::Scalar mean;
+  cv::Scalar sd;
+  cv::meanStdDev(image, mean, sd);
+  return sd[0];
+}
+
+double zncc_same_size(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.empty() || a.type() != CV_8UC1 || b.type() != CV_8UC1) return 0.0;
+  double sa = 0.0, sb = 0.0, saa = 0.0, sbb = 0.0, sab = 0.0;  // one pass, no allocation
+  for (int y = 0; y < a.rows; ++y) {
+    const std::uint8_t* pa = a.ptr<std::uint8_t>(y);
+    const std::uint8_t* pb = b.ptr<std::uint8_t>(y);
+    for (int x = 0; x < a.cols; ++x) {
+      const double va = pa[x];
+      const double vb = pb[x];
+      sa += va;
+      sb += vb;
+      saa += va * va;
+      sbb += vb * vb;
+      sab += va * vb;
+    }
+  }
+  const double n = static_cast<double>(a.total());
+  const double cov = sab - sa * sb / n;
+  const double den = std::sqrt(std::max(0.0, saa - sa * sa / n) * std::max(0.0, sbb - sb * sb / n));
+  return den > 1e-9 ? cov / den : 0.0;
+}
+
+Peak find_peak(const cv::Mat& map, bool subpixel, bool with_sharpness) {
+  Peak peak;
+  if (map.empty()) return peak;
+  float best = -3.0f;
+  cv::Point at{-1, -1};
+  for (int y = 0; y < map.rows; ++y) {
+    const float* row = map.ptr<float>(y);
+    for (int x = 0; x < map.cols; ++x) {
+      if (row[x] > best && std::isfinite(row[x])) {
+        best = row[x];
+        at = {x, y};
+      }
+    }
+  }
+  if (at.x < 0) return peak;
+  peak.score = std::clamp(static_cast<double>(best), -1.0, 1.0);
+  peak.location = cv::Point2d(at);
+  auto value = [&](int x, int y) { return static_cast<double>(map.at<float>(y, x)); };
+  auto offset = [](double l, double c, double r) {
+    const double den = l - 2.0 * c + r;
+    if (!std::isfinite(den) || den >= -1e-9) return 0.0;
+    return std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
+  };
+  if (subpixel) {
+    if (at.x > 0 && at.x + 1 < map.cols)
+      peak.location.x += offset(value(at.x - 1, at.y), best, value(at.x + 1, at.y));
+    if (at.y > 0 && at.y + 1 < map.rows)
+      peak.location.y += offset(value(at.x, at.y - 1), best, value(at.x, at.y + 1));
+  }
+  if (with_sharpness) {
+    cv::Scalar mean;
+    cv::Scalar sd;
+    cv::meanStdDev(map, mean, sd);
+    peak.sharpness = sd[0] > 1e-9 ? (peak.score - mean[0]) / sd[0] : 0.0;
+  }
+  return peak;
+}
+
+namespace {
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+}
+
+cv::Matx23d model_to_frame(cv::Point2d c, double angle_deg, double k, cv::Size size) {
+  const double a = angle_deg * kDegToRad;
+  const double kc = k * std::cos(a);
+  const double ks = k * std::sin(a);
+  // p = c + k·H(α)(q − q_c) in continuous coordinates; index = continuous − 0.5 on both sides.
+  const double qx = 0.5 - 0.5 * size.width;   // (q_index + 0.5) − q_c, the part without q_index
+  const double qy = 0.5 - 0.5 * size.height;
+  return {kc, ks, c.x - 0.5 + kc * qx + ks * qy,  //
+          -ks, kc, c.y - 0.5 - ks * qx + kc * qy};
+}
+
+void sample(const cv::Mat& grey, cv::Point2d c, double angle_deg, double k, cv::Size size, cv::Mat& out) {
+  cv::warpAffine(grey, out, cv::Mat(model_to_frame(c, angle_deg, k, size)), size,
+                 cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+}
+
+cv::Point2d to_frame(cv::Point2d c, double angle_deg, double k, cv::Point2d d) {
+  const double a = angle_deg * kDegToRad;
+  return {c.x + k * (std::cos(a) * d.x + std::sin(a) * d.y), c.y + k * (-std::sin(a) * d.x + std::cos(a) * d.y)};
+}
+
+std::vector<cv::Mat> rotated_copies_zero_corners(const cv::Mat& templ, int n) {
+  std::vector<cv::Mat> copies;
+  copies.reserve(static_cast<std::size_t>(n));
+  const cv::Point2f centre(0.5f * static_cast<float>(templ.cols - 1), 0.5f * static_cast<float>(templ.rows - 1));
+  for (int i = 0; i < n; ++i) {
+    const double angle = 360.0 * i / n;
+    if (i == 0) {
+      copies.push_back(templ.clone());
+      continue;
+    }
+    cv::Mat copy;
+    cv::warpAffine(templ, copy, cv::getRotationMatrix2D(centre, angle, 1.0), templ.size(), cv::INTER_LINEAR,
+                   cv::BORDER_CONSTANT, cv::Scalar(0));
+    copies.push_back(copy);
+  }
+  return copies;
+}
+
+std::vector<cv::Mat> rotated_copies_context(const cv::Mat& grey, cv::Point2d c, double k, cv::Size model_size,
+                                            int n) {
+  std::vector<cv::Mat> copies;
+  copies.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    cv::Mat copy;
+    // The target turned by +α looks like the frame sampled with H(−α) around it.
+    sample(grey, c, -360.0 * i / n, k, model_size, copy);
+    copies.push_back(copy);
+  }
+  return copies;
+}
+
+}  // namespace skytrack::tracking::detail

@@ -1,0 +1,121 @@
+// Presets and validation of skytrack::tracking::Params, and the enums' names.
+#include <skytrack/tracking/tracker.hpp>
+
+#include <cmath>
+
+namespace skytrack::tracking {
+
+std::string_view to_string(TrackState state) {
+  switch (state) {
+    case TrackState::Acquiring: return "acquiring";
+    case TrackState::Tracking: return "tracking";
+    case TrackState::Coasting: return "coasting";
+    case TrackState::Lost: return "lost";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(TrackError error) {
+  switch (error) {
+    case TrackError::EmptyTemplate: return "empty template";
+    case TrackError::ZeroVarianceTemplate: return "zero-variance template (flat patch: ZNCC undefined)";
+    case TrackError::TemplateTooSmall: return "template smaller than Params::min_template_px";
+    case TrackError::TemplateLargerThanFrame: return "template larger than the frame";
+    case TrackError::EmptyFrame: return "empty frame";
+    case TrackError::FrameTypeMismatch: return "frame type not CV_8UC1/CV_8UC3 or not the type given to init()";
+    case TrackError::FrameSizeMismatch: return "frame size differs from the one given to init()";
+    case TrackError::NotInitialised: return "tracker not initialised";
+    case TrackError::BoxOutsideFrame: return "box not inside the frame";
+    case TrackError::InvalidParams: return "invalid tracker parameters";
+    case TrackError::NonFiniteInput: return "non-finite time stamp or hint";
+    case TrackError::TimeNotIncreasing: return "time stamp not after the previous frame's";
+  }
+  return "unknown";
+}
+
+Params Params::paper() { return Params{}; }
+
+Params Params::defaults() {
+  Params p;
+  p.detection = DetectionRule::BestPeak;
+  p.match_threshold = 0.35;
+  p.relative_decision = true;
+  p.relative_ratio = 0.7;
+  p.subpixel_peak = true;
+  p.model_area_px = 1024.0;
+  p.rotation_copy_mode = RotationCopies::Context;
+  p.warp_window = true;
+  p.track_rotation_span_deg = 5.0;
+  p.track_rotation_step_deg = 5.0;
+  p.scale_count = 3;
+  p.scale_step = 1.03;
+  p.scale_penalty = 0.005;
+  p.template_update_rate = 0.1;
+  p.template_update_min_ratio = 0.85;
+  p.anchor_min_zncc = 0.2;
+  p.match_anchor = true;
+  p.measurement_var_px2 = 1.0;
+  p.initial_velocity_var = 16.0;
+  p.gate_chi2 = 25.0;
+  p.gate_bypass_ratio = 0.95;
+  p.window_min_margin_rel = 0.3;
+  p.window_max_margin_rel = 1.0;
+  p.lost_after_misses = 10;
+  p.pyramid_levels = 3;
+  p.pyramid_min_template_px = 6;
+  return p;
+}
+
+std::optional<std::string> Params::validate() const {
+  auto bad = [](const char* field, const char* why) { return std::string(field) + ": " + why; };
+  auto finite = [](double v) { return std::isfinite(v); };
+  if (!finite(match_threshold) || match_threshold < -1.0 || match_threshold > 1.0)
+    return bad("match_threshold", "must be in [-1, 1]");
+  if (!finite(relative_ratio) || relative_ratio <= 0.0 || relative_ratio > 1.0)
+    return bad("relative_ratio", "must be in (0, 1]");
+  if (score_history < 1) return bad("score_history", "must be >= 1");
+  if (!finite(min_peak_sharpness) || min_peak_sharpness < 0.0) return bad("min_peak_sharpness", "must be >= 0");
+  if (min_template_px < 2) return bad("min_template_px", "must be >= 2");
+  if (!finite(model_area_px) || model_area_px < 0.0 || (model_area_px > 0.0 && model_area_px < 16.0))
+    return bad("model_area_px", "must be 0 (off) or >= 16");
+  if (rotation_copies < 1 || rotation_copies > 360) return bad("rotation_copies", "must be in [1, 360]");
+  if (!finite(track_rotation_span_deg) || track_rotation_span_deg < 0.0 || track_rotation_span_deg > 180.0)
+    return bad("track_rotation_span_deg", "must be in [0, 180]");
+  if (!finite(track_rotation_step_deg) || track_rotation_step_deg <= 0.0 || track_rotation_step_deg > 180.0)
+    return bad("track_rotation_step_deg", "must be in (0, 180]");
+  if (scale_count < 1 || scale_count % 2 == 0 || scale_count > 15) return bad("scale_count", "must be odd, 1..15");
+  if (!finite(scale_step) || scale_step <= 1.0 || scale_step > 2.0) return bad("scale_step", "must be in (1, 2]");
+  if (!finite(scale_penalty) || scale_penalty < 0.0) return bad("scale_penalty", "must be >= 0");
+  if (!finite(scale_min) || !finite(scale_max) || scale_min <= 0.0 || scale_max < scale_min)
+    return bad("scale_min/scale_max", "need 0 < scale_min <= scale_max");
+  if (!finite(template_update_rate) || template_update_rate < 0.0 || template_update_rate > 1.0)
+    return bad("template_update_rate", "must be in [0, 1]");
+  if (!finite(template_update_min_ratio) || template_update_min_ratio < 0.0)
+    return bad("template_update_min_ratio", "must be >= 0");
+  if (!finite(anchor_min_zncc) || anchor_min_zncc < -1.0 || anchor_min_zncc > 1.0)
+    return bad("anchor_min_zncc", "must be in [-1, 1]");
+  if (!finite(kalman_sigma) || kalman_sigma <= 0.0) return bad("kalman_sigma", "must be > 0");
+  if (!finite(kalman_time_unit_s) || kalman_time_unit_s <= 0.0) return bad("kalman_time_unit_s", "must be > 0");
+  if (!finite(measurement_var_px2) || measurement_var_px2 <= 0.0) return bad("measurement_var_px2", "must be > 0");
+  if (!finite(initial_position_var_px2) || initial_position_var_px2 <= 0.0)
+    return bad("initial_position_var_px2", "must be > 0");
+  if (!finite(initial_velocity_var) || initial_velocity_var < 0.0) return bad("initial_velocity_var", "must be >= 0");
+  if (!finite(gate_chi2) || gate_chi2 < 0.0) return bad("gate_chi2", "must be >= 0 (0 = off)");
+  if (!finite(gate_bypass_ratio) || gate_bypass_ratio < 0.0) return bad("gate_bypass_ratio", "must be >= 0");
+  if (!finite(window_sigmas) || window_sigmas <= 0.0) return bad("window_sigmas", "must be > 0");
+  if (!finite(window_min_margin_px) || window_min_margin_px < 0.0) return bad("window_min_margin_px", "must be >= 0");
+  if (!finite(window_min_margin_rel) || window_min_margin_rel < 0.0)
+    return bad("window_min_margin_rel", "must be >= 0");
+  if (!(window_max_margin_rel >= window_min_margin_rel) || window_max_margin_rel <= 0.0)
+    return bad("window_max_margin_rel", "must be > 0 and >= window_min_margin_rel");
+  if (lost_after_misses < 1) return bad("lost_after_misses", "must be >= 1");
+  if (pyramid_levels < 0 || pyramid_levels > 6) return bad("pyramid_levels", "must be in [0, 6]");
+  if (pyramid_min_template_px < 2) return bad("pyramid_min_template_px", "must be >= 2");
+  if (redetect_candidates < 1 || redetect_candidates > 32) return bad("redetect_candidates", "must be in [1, 32]");
+  if (!finite(redetect_ratio) || redetect_ratio <= 0.0 || redetect_ratio > 1.5)
+    return bad("redetect_ratio", "must be in (0, 1.5]");
+  if (pyramid_levels > 0 && !warp_window) return bad("pyramid_levels", "needs warp_window (coarse-to-fine refines by warping)");
+  return std::nullopt;
+}
+
+}  // namespace skytrack::tracking

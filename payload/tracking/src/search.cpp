@@ -1,0 +1,277 @@
+// The tracker's searches: the paper's rotated-template bank over a frame window, the warp-window search
+// (rotation and scale by sampling the frame, the template stays upright), and coarse-to-fine whole-frame
+// re-detection over the image pyramid.
+#include "tracker_impl.hpp"
+
+#include <skytrack/tracking/detail/matching.hpp>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace skytrack::tracking::detail {
+
+namespace {
+
+// Continuous coordinates one pyramid level down/up (pyrDown puts dst pixel i on src pixel 2i).
+cv::Point2d down_levels(cv::Point2d p, int levels) {
+  for (int i = 0; i < levels; ++i) p = {(p.x + 0.5) * 0.5, (p.y + 0.5) * 0.5};
+  return p;
+}
+cv::Point2d up_levels(cv::Point2d p, int levels) {
+  for (int i = 0; i < levels; ++i) p = {2.0 * p.x - 0.5, 2.0 * p.y - 0.5};
+  return p;
+}
+
+double wrap_deg(double a) {
+  a = std::fmod(a, 360.0);
+  if (a > 180.0) a -= 360.0;
+  if (a <= -180.0) a += 360.0;
+  return a;
+}
+
+}  // namespace
+
+cv::Mat TrackerImpl::view(cv::Mat& buffer, cv::Size size, int type) {
+  if (buffer.empty() || buffer.type() != type || buffer.cols < size.width || buffer.rows < size.height) {
+    buffer.create(std::max(size.height, buffer.empty() ? 0 : buffer.rows),
+                  std::max(size.width, buffer.empty() ? 0 : buffer.cols), type);
+  }
+  return buffer(cv::Rect(0, 0, size.width, size.height));
+}
+
+const cv::Mat& TrackerImpl::level(int L) {
+  if (pyr_.size() < static_cast<std::size_t>(L + 1)) pyr_.resize(static_cast<std::size_t>(L + 1));
+  pyr_[0] = grey_;
+  while (pyr_built_ < L + 1) {
+    if (pyr_built_ == 0) {
+      pyr_built_ = 1;
+      continue;
+    }
+    cv::pyrDown(pyr_[static_cast<std::size_t>(pyr_built_ - 1)], pyr_[static_cast<std::size_t>(pyr_built_)]);
+    ++pyr_built_;
+  }
+  return pyr_[static_cast<std::size_t>(L)];
+}
+
+int TrackerImpl::level_for(double k) const {
+  int L = 0;
+  int w = std::min(grey_.cols, grey_.rows);
+  while (k >= 2.0 && w >= 32) {
+    k *= 0.5;
+    w /= 2;
+    ++L;
+  }
+  return L;
+}
+
+void TrackerImpl::sample_at(cv::Point2d c, double angle_deg, double k, cv::Size size, cv::Mat& out) {
+  const int L = level_for(k);
+  sample(level(L), down_levels(c, L), angle_deg, k / static_cast<double>(1 << L), size, out);
+}
+
+Detection TrackerImpl::search_window_bank(const cv::Rect& window) {
+  Detection best;
+  if (window.width < model_size_.width || window.height < model_size_.height) return best;
+  const cv::Mat image = grey_(window);
+  const int n = static_cast<int>(bank_.size());
+  const double step = 360.0 / n;
+  const bool all = params.track_rotation_span_deg >= 180.0 || state == TrackState::Lost || whole_frame_next_;
+  const auto threshold = static_cast<float>(params.match_threshold);
+  double sum_x = 0.0;
+  double sum_y = 0.0;
+  double count = 0.0;
+  double best_score = -2.0;
+  cv::Point2d best_at;
+  double best_angle = 0.0;
+  const cv::Size rsize(image.cols - model_size_.width + 1, image.rows - model_size_.height + 1);
+  for (int i = 0; i < n; ++i) {
+    const double angle = step * i;
+    if (!all && std::abs(wrap_deg(angle - angle_deg_)) > params.track_rotation_span_deg + 1e-9) continue;
+    cv::Mat result = view(result_buf_, rsize, CV_32FC1);
+    zncc_map(image, bank_[static_cast<std::size_t>(i)], result);
+    if (params.detection == DetectionRule::CentroidAboveThreshold) {
+      for (int y = 0; y < result.rows; ++y) {
+        const float* row = result.ptr<float>(y);
+        for (int x = 0; x < result.cols; ++x) {
+          if (row[x] >= threshold && std::isfinite(row[x])) {
+            sum_x += x;
+            sum_y += y;
+            count += 1.0;
+          }
+        }
+      }
+    }
+    const Peak peak = find_peak(result, params.subpixel_peak, params.min_peak_sharpness > 0.0);
+    if (peak.score > best_score) {
+      best_score = peak.score;
+      best_at = peak.location;
+      best_angle = angle;
+      best.sharpness = peak.sharpness;
+    }
+  }
+  const cv::Point2d half(0.5 * model_size_.width, 0.5 * model_size_.height);
+  const cv::Point2d origin(window.x, window.y);
+  best.score = std::max(best_score, 0.0);
+  best.angle_deg = wrap_deg(best_angle);
+  best.scale = scale_;
+  if (params.detection == DetectionRule::CentroidAboveThreshold) {
+    best.found = count > 0.0;  // the paper: centroid of all matching positions, all rotations (sec. IV.A)
+    if (best.found) best.centre = origin + cv::Point2d(sum_x / count, sum_y / count) + half;
+  } else {
+    best.centre = origin + best_at + half;
+    best.found = accept(best, params.relative_ratio);
+  }
+  return best;
+}
+
+Detection TrackerImpl::search_window_warp(cv::Point2d centre, double margin_model_px, double angle_centre_deg,
+                                          double angle_span_deg, double angle_step_deg) {
+  Detection best;
+  best.score = -2.0;
+  const int m = std::max(1, static_cast<int>(std::ceil(margin_model_px)));
+  const cv::Size wsize(model_size_.width + 2 * m, model_size_.height + 2 * m);
+  const cv::Size rsize(2 * m + 1, 2 * m + 1);
+  const int n_angles = static_cast<int>(std::floor(angle_span_deg / angle_step_deg + 1e-9));
+  const int half_scales = params.scale_count / 2;
+  double best_adjusted = -1e9;
+  for (int ia = -n_angles; ia <= n_angles; ++ia) {
+    const double angle = angle_centre_deg + ia * angle_step_deg;
+    for (int is = -half_scales; is <= half_scales; ++is) {
+      const double s = std::clamp(scale_ * std::pow(params.scale_step, is), params.scale_min, params.scale_max);
+      const double k = k_frame_per_model(s);
+      cv::Mat window = view(window_buf_, wsize, CV_8UC1);
+      sample_at(centre, angle, k, wsize, window);
+      cv::Mat result = view(result_buf_, rsize, CV_32FC1);
+      zncc_map(window, templ_, result);
+      const Peak peak = find_peak(result, params.subpixel_peak, params.min_peak_sharpness > 0.0);
+      const double adjusted = peak.score - params.scale_penalty * std::abs(is);
+      if (adjusted > best_adjusted) {
+        best_adjusted = adjusted;
+        best.score = peak.score;
+        best.sharpness = peak.sharpness;
+        best.angle_deg = wrap_deg(angle);
+        best.scale = s;
+        best.centre = to_frame(centre, angle, k, peak.location - cv::Point2d(m, m));
+      }
+    }
+  }
+  if (params.match_anchor && !anchor_.empty()) {
+    // The original template at the winning pose: it wins when the running template has drifted.
+    const double k = k_frame_per_model(best.scale);
+    cv::Mat window = view(window_buf_, wsize, CV_8UC1);
+    sample_at(centre, best.angle_deg, k, wsize, window);
+    cv::Mat result = view(result_buf_, rsize, CV_32FC1);
+    zncc_map(window, anchor_, result);
+    const Peak peak = find_peak(result, params.subpixel_peak, params.min_peak_sharpness > 0.0);
+    if (peak.score > best.score) {
+      best.score = peak.score;
+      best.sharpness = peak.sharpness;
+      best.centre = to_frame(centre, best.angle_deg, k, peak.location - cv::Point2d(m, m));
+      best.from_anchor = true;
+    }
+  }
+  best.found = accept(best, params.relative_ratio);
+  return best;
+}
+
+Detection TrackerImpl::redetect_whole_frame() {
+  if (!params.warp_window || params.pyramid_levels == 0) {
+    const bool was = whole_frame_next_;
+    whole_frame_next_ = true;  // search_window_bank: all rotations
+    Detection d = search_window_bank(cv::Rect(0, 0, grey_.cols, grey_.rows));
+    whole_frame_next_ = was;
+    return d;
+  }
+  // Coarse level j: the bank halved j times, no side under pyramid_min_template_px.
+  int j = 0;
+  while (j < params.pyramid_levels &&
+         std::min(model_size_.width, model_size_.height) / static_cast<double>(2 << j) >= params.pyramid_min_template_px)
+    ++j;
+  const std::vector<cv::Mat>& bank = j == 0 ? bank_ : bank_pyramid_[static_cast<std::size_t>(j - 1)];
+  // Coarse frame: where the target (current scale) appears at the bank's level-j size.
+  const double k = k_frame_per_model(scale_) * static_cast<double>(1 << j);
+  const int L = level_for(k);
+  const cv::Mat& src = level(L);
+  const double g = static_cast<double>(1 << L) / k;  // coarse px per level-L px (≤ 1)
+  const cv::Size csize(std::max(1, static_cast<int>(std::lround(src.cols * g))),
+                       std::max(1, static_cast<int>(std::lround(src.rows * g))));
+  const cv::Size tsize = bank.front().size();
+  if (csize.width < tsize.width || csize.height < tsize.height) return {};
+  cv::Mat coarse = view(coarse_frame_buf_, csize, CV_8UC1);
+  cv::resize(src, coarse, csize, 0, 0, cv::INTER_AREA);
+  const double gx = static_cast<double>(csize.width) / src.cols;
+  const double gy = static_cast<double>(csize.height) / src.rows;
+
+  struct Candidate {
+    double score;
+    cv::Point2d at;  // coarse continuous centre
+    double angle_deg;
+  };
+  std::array<Candidate, 64> found{};
+  int n_found = 0;
+  const int n = static_cast<int>(bank.size());
+  const cv::Size rsize(csize.width - tsize.width + 1, csize.height - tsize.height + 1);
+  const double min_dist2 = 0.25 * (tsize.width * tsize.width + tsize.height * tsize.height);
+  for (int i = 0; i < n; ++i) {
+    cv::Mat result = view(coarse_result_buf_, rsize, CV_32FC1);
+    zncc_map(coarse, bank[static_cast<std::size_t>(i)], result);
+    const Peak peak = find_peak(result, false, false);
+    const Candidate c{peak.score, peak.location + cv::Point2d(0.5 * tsize.width, 0.5 * tsize.height), 360.0 * i / n};
+    // Keep the best few, one per place (a place found at several angles keeps its best angle).
+    bool merged = false;
+    for (int f = 0; f < n_found; ++f) {
+      const cv::Point2d d = found[static_cast<std::size_t>(f)].at - c.at;
+      if (d.dot(d) < min_dist2) {
+        if (c.score > found[static_cast<std::size_t>(f)].score) found[static_cast<std::size_t>(f)] = c;
+        merged = true;
+        break;
+      }
+    }
+    if (!merged && n_found < static_cast<int>(found.size())) found[static_cast<std::size_t>(n_found++)] = c;
+  }
+  std::sort(found.begin(), found.begin() + n_found, [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  Detection best;
+  best.score = -2.0;
+  const double step = 360.0 / n;
+  const int refine = std::min(n_found, params.redetect_candidates);
+  for (int f = 0; f < refine; ++f) {
+    const Candidate& c = found[static_cast<std::size_t>(f)];
+    const cv::Point2d at_frame = up_levels({c.at.x / gx, c.at.y / gy}, L);
+    const Detection d = search_window_warp(at_frame, static_cast<double>(1 << j) + 2.0, c.angle_deg, 0.5 * step,
+                                           std::max(0.5 * step, 1.0));
+    if (d.score > best.score) best = d;
+  }
+  best.found = best.score > -2.0 && accept(best, params.redetect_ratio);
+  return best;
+}
+
+bool TrackerImpl::accept(const Detection& d, double ratio) const {
+  if (!std::isfinite(d.score) || d.score < params.match_threshold) return false;
+  if (params.relative_decision && !history_.empty() && d.score < ratio * history_.median()) return false;
+  if (params.min_peak_sharpness > 0.0 && d.sharpness < params.min_peak_sharpness) return false;
+  return true;
+}
+
+void TrackerImpl::maybe_update_template(const Detection& d) {
+  if (params.template_update_rate <= 0.0) return;
+  if (d.from_anchor) {  // the running template had drifted: start again from the original
+    anchor_.convertTo(templ_acc_, CV_32F);
+    anchor_.copyTo(templ_);
+    return;
+  }
+  if (!history_.empty() && d.score < params.template_update_min_ratio * history_.median()) return;
+  cv::Mat patch = view(patch_buf_, model_size_, CV_8UC1);
+  sample_at(d.centre, d.angle_deg, k_frame_per_model(d.scale), model_size_, patch);
+  cv::accumulateWeighted(patch, templ_acc_, params.template_update_rate);
+  cv::Mat candidate = view(candidate_buf_, model_size_, CV_8UC1);
+  templ_acc_.convertTo(candidate, CV_8U);
+  if (zncc_same_size(candidate, anchor_) < params.anchor_min_zncc || stddev(candidate) < 1e-3) {
+    templ_.convertTo(templ_acc_, CV_32F);  // refused: it would drift off the original
+    return;
+  }
+  candidate.copyTo(templ_);
+}
+
+}  // namespace skytrack::tracking::detail

@@ -1,0 +1,110 @@
+#pragma once
+// The tracker's implementation (private): state, buffers, and the search steps.
+#include <skytrack/tracking/detail/kalman.hpp>
+#include <skytrack/tracking/tracker.hpp>
+
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <vector>
+
+namespace skytrack::tracking::detail {
+
+// One candidate detection in frame pixels.
+struct Detection {
+  bool found = false;
+  cv::Point2d centre;
+  double score = 0.0;
+  double sharpness = 0.0;
+  double angle_deg = 0.0;
+  double scale = 1.0;
+  bool from_anchor = false;
+};
+
+// Median of the last N accepted scores (ring buffer, no allocation after construction).
+class ScoreHistory {
+ public:
+  explicit ScoreHistory(int capacity);
+  void push(double score);
+  void clear() { count_ = 0; next_ = 0; }
+  [[nodiscard]] bool empty() const { return count_ == 0; }
+  [[nodiscard]] double median() const;
+
+ private:
+  std::vector<double> values_;
+  mutable std::vector<double> scratch_;
+  int count_ = 0;
+  int next_ = 0;
+};
+
+class TrackerImpl {
+ public:
+  explicit TrackerImpl(Params params);
+
+  skytrack::expected<void, TrackError> init(const cv::Mat& frame, const cv::Rect& box, double t_s);
+  skytrack::expected<void, TrackError> init_from_template(const cv::Mat& patch, double t_s);
+  skytrack::expected<TrackResult, TrackError> update(const cv::Mat& frame, double t_s);
+  void set_scale_hint(double scale);
+  void add_image_shift(cv::Point2d shift_px);
+
+  Params params;
+  TrackState state = TrackState::Acquiring;
+
+ private:
+  skytrack::expected<void, TrackError> check_frame(const cv::Mat& frame, bool at_init) const;
+  void to_grey(const cv::Mat& frame);
+  skytrack::expected<void, TrackError> set_template(const cv::Mat& model_template);
+  void build_banks(const cv::Mat& grey, cv::Point2d centre);
+  void allocate_buffers();
+
+  // Searches; each returns the best detection it accepts by its own rule (found = false otherwise).
+  Detection search_window_bank(const cv::Rect& window);                        // paper: rotated templates
+  Detection search_window_warp(cv::Point2d centre, double margin_model_px, double angle_centre_deg,
+                               double angle_span_deg, double angle_step_deg);   // warp the window
+  Detection redetect_whole_frame();
+  bool accept(const Detection& d, double ratio) const;
+  void maybe_update_template(const Detection& d);
+
+  [[nodiscard]] double k_frame_per_model(double scale) const { return 1.0 / (model_f_ * scale); }
+  [[nodiscard]] cv::Size2d target_size_px() const;
+  // Frame pyramid level L (built on demand) and the sampling there of a model image at c, α, k.
+  const cv::Mat& level(int L);
+  int level_for(double k) const;
+  void sample_at(cv::Point2d c, double angle_deg, double k, cv::Size size, cv::Mat& out);
+  static cv::Mat view(cv::Mat& buffer, cv::Size size, int type);  // grow-only buffer, ROI header of `size`
+
+  KalmanFilter kf_;
+  bool initialised_ = false;
+  bool whole_frame_next_ = false;
+  cv::Size frame_size_;
+  int frame_type_ = -1;
+  double t_prev_s_ = 0.0;
+  cv::Mat grey_;                 // reused grey conversion of the current frame
+  std::vector<cv::Mat> pyr_;     // pyr_[0] = grey_, pyr_[L] = pyrDown(pyr_[L−1]), built on demand
+  int pyr_built_ = 0;            // levels valid for this frame
+
+  double model_f_ = 1.0;         // model px per frame px at scale 1
+  cv::Size box_size_;            // template size in frame px (scale 1)
+  cv::Size model_size_;          // template size in model px
+  cv::Mat templ_;                // current template (CV_8UC1, model px)
+  cv::Mat templ_acc_;            // its running blend (CV_32FC1)
+  cv::Mat anchor_;               // the original template
+  std::vector<cv::Mat> bank_;    // rotated copies (paper: zero corners; default: context)
+  std::vector<std::vector<cv::Mat>> bank_pyramid_;  // bank_ halved j times, j = 1..levels
+
+  double angle_deg_ = 0.0;
+  double scale_ = 1.0;
+  double scale_hint_ = 0.0;      // > 0 when a hint is pending
+  cv::Point2d pending_shift_;
+  int misses_ = 0;
+  ScoreHistory history_;
+
+  cv::Mat window_buf_;           // preallocated sample/result buffers (ROI headers are used per frame)
+  cv::Mat result_buf_;
+  cv::Mat patch_buf_;
+  cv::Mat coarse_frame_buf_;
+  cv::Mat coarse_result_buf_;
+  cv::Mat candidate_buf_;
+};
+
+}  // namespace skytrack::tracking::detail
