@@ -1,0 +1,117 @@
+#pragma once
+// The payload's typed configuration (STYLE.md 8): plain structs, a validate() that names every bad
+// field, and a YAML loader that fills them and reports file:line:field for what it cannot read.
+//
+// Layout of config/payload*.yaml (every key optional; the defaults are the issue's):
+//   system_id: 1                      camera_component: 100     gimbal_component: 154
+//   camera:    { uri: "sim:", fov_h_deg: 0, capture_timeout_ms: 1000 }
+//   gimbal:    { backend: sim, ... }  (handed to the gimbal library as it is)
+//   tracker:   { preset: paper, ... } (handed to the tracking library as it is)
+//   mode:      { template: FILE, autostart: false, generate_template_from_sim: false }
+//   links:     { downlink: "udp:127.0.0.1:14550", uplink: "udpin:0.0.0.0:14555" }
+//   signing:   { required: true, key_file: FILE, state_file: FILE }
+//   telemetry: { heartbeat_hz: 1, attitude_hz: 10, tracking_status_hz: 10, tracker_status_hz: 10,
+//                frames_hz: 1, frame_jpeg_quality: 60, frame_max_width: 320 }
+//   watchdogs: { gcs_timeout_ms: 3000, setpoint_timeout_ms: 500 }
+//   frame_buffer: { frames: 90, max_target_speed_px_s: 150, min_window_px: 32 }
+//   stats:     { print_interval_s: 5 }
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <skytrack/shared/expected.hpp>
+
+namespace skytrack::payload {
+
+struct CameraSection {
+  std::string uri = "sim:";         // v4l2:/dev/videoN, file:PATH, images:DIR, sim:CONFIG, crop:SOURCE
+  double fov_h_deg = 0.0;           // horizontal field of view; 0 = what the camera reports
+  int capture_timeout_ms = 1000;    // a camera silent this long is reported failed
+};
+
+struct ModeSection {
+  std::string template_file;        // stored template (image); empty = wait for an operator
+  bool autostart = false;           // search for the stored template from the first frame
+  bool generate_template_from_sim = false;  // sim: camera only: write the template file when absent
+};
+
+struct LinksSection {
+  std::string downlink = "udp:127.0.0.1:14550";  // telemetry + sampled frames (where GCSs listen)
+  std::string uplink = "udpin:0.0.0.0:14555";    // commands, setpoints, templates (or serial:DEV:BAUD)
+};
+
+struct SigningSection {
+  bool required = true;             // refuse unsigned / badly signed / replayed uplink frames
+  std::string key_file;             // from `skytrack-gcs keygen`; empty or missing = refuse everything
+  std::string state_file;           // last signing timestamps, kept across restarts
+};
+
+struct TelemetrySection {
+  double heartbeat_hz = 1.0;
+  double attitude_hz = 10.0;        // GIMBAL_DEVICE_ATTITUDE_STATUS
+  double manager_status_hz = 5.0;   // GIMBAL_MANAGER_STATUS
+  double tracking_status_hz = 10.0; // CAMERA_TRACKING_IMAGE_STATUS
+  double tracker_status_hz = 10.0;  // SKYTRACK_TRACKER_STATUS
+  double frames_hz = 1.0;           // sampled JPEG frames
+  int frame_jpeg_quality = 60;      // 1..100
+  int frame_max_width = 320;        // sampled frames are scaled down to at most this width (px)
+};
+
+struct WatchdogSection {
+  int gcs_timeout_ms = 3000;        // no GCS heartbeat this long = link lost
+  int setpoint_timeout_ms = 500;    // a joystick setpoint older than this = zero rate
+};
+
+struct FrameBufferSection {
+  int frames = 90;                  // recent full-resolution frames kept for selections by id
+  double max_target_speed_px_s = 150.0;  // how fast the search window grows with the selection's age
+  int min_window_px = 32;           // margin around the selection even when it is fresh
+};
+
+struct StatsSection {
+  double print_interval_s = 5.0;    // 0 = only at exit
+};
+
+struct PayloadConfig {
+  std::filesystem::path source;     // the file it came from (for messages); empty when built in code
+  int system_id = 1;
+  int camera_component = 100;
+  int gimbal_component = 154;
+  CameraSection camera;
+  ModeSection mode;
+  LinksSection links;
+  SigningSection signing;
+  TelemetrySection telemetry;
+  WatchdogSection watchdogs;
+  FrameBufferSection frame_buffer;
+  StatsSection stats;
+  // Sections owned by other libraries, kept as YAML text and parsed by them (gimbal, tracker).
+  std::string gimbal_yaml;
+  std::string tracker_yaml;
+};
+
+// One problem found in a configuration: the dotted field name and what is wrong with it.
+struct ConfigProblem {
+  std::string field;                // e.g. "telemetry.frames_hz"
+  std::string message;              // e.g. "must be between 0 and 50 (got 80)"
+  int line = 0;                     // 1-based line in the file, 0 when not from a file
+};
+
+// Every bad field, not just the first. Empty = valid.
+[[nodiscard]] std::vector<ConfigProblem> validate(const PayloadConfig& config);
+
+// "config/payload.yaml:12: telemetry.frames_hz: must be ..." — one line per problem.
+[[nodiscard]] std::string describe(const std::vector<ConfigProblem>& problems,
+                                   const std::filesystem::path& file);
+
+// Reads and validates a YAML file. Unknown keys and wrong types are problems too. Relative paths in
+// the file (template, key and state files) are kept as written: they are relative to the working
+// directory, which for the example configs is the repository root.
+[[nodiscard]] expected<PayloadConfig, std::vector<ConfigProblem>> load_config(
+    const std::filesystem::path& file);
+// The same from YAML text (tests); `origin` only names it in messages.
+[[nodiscard]] expected<PayloadConfig, std::vector<ConfigProblem>> parse_config(
+    const std::string& yaml_text, const std::filesystem::path& origin = {});
+
+}  // namespace skytrack::payload

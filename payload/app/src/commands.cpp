@@ -1,0 +1,205 @@
+#include <skytrack/payload/commands.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace skytrack::payload {
+namespace {
+
+constexpr auto retry_memory = std::chrono::seconds{10};  // > a GCS's 3 tries × 3 s
+constexpr std::size_t max_answered = 32;
+
+bool in_unit(double v) { return std::isfinite(v) && v >= 0.0 && v <= 1.0; }
+double deg_to_rad(float deg) { return static_cast<double>(deg) * std::numbers::pi / 180.0; }
+bool contains(const std::vector<std::uint32_t>& v, std::uint32_t x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+bool same_command(const CommandLong& a, const CommandLong& b) {
+  return a.command == b.command && a.source_system == b.source_system &&
+         a.source_component == b.source_component && a.target_component == b.target_component &&
+         std::equal(a.param.begin(), a.param.end(), b.param.begin(), [](float x, float y) {
+           return x == y || (std::isnan(x) && std::isnan(y));
+         });
+}
+// Camera-side target id (p4/p5/p1 of the tracking commands): 0 = all cameras, else our compid.
+bool camera_id_matches(float p, std::uint8_t camera_component) {
+  return p == 0.0F || p == static_cast<float>(camera_component) || std::isnan(p);
+}
+
+}  // namespace
+
+std::string_view to_string(MavResult r) {
+  switch (r) {
+    case MavResult::accepted: return "ACCEPTED";
+    case MavResult::temporarily_rejected: return "TEMPORARILY_REJECTED";
+    case MavResult::denied: return "DENIED";
+    case MavResult::unsupported: return "UNSUPPORTED";
+    case MavResult::failed: return "FAILED";
+    case MavResult::in_progress: return "IN_PROGRESS";
+  }
+  return "?";
+}
+
+CommandTable::CommandTable(Identity id, Capabilities caps) : id_{id}, caps_{std::move(caps)} {}
+
+CommandDecision CommandTable::classify(const CommandLong& c) const {
+  CommandDecision d;
+  const bool to_camera = c.target_component == id_.camera_component;
+  const bool to_gimbal = c.target_component == id_.gimbal_component;
+  const bool broadcast = c.target_component == 0;
+  if (c.target_system != id_.system_id && c.target_system != 0) {
+    d.answer = false;
+    d.reason = "for another system";
+    return d;
+  }
+  if (!to_camera && !to_gimbal && !broadcast) {
+    d.answer = false;
+    d.reason = "for another component";
+    return d;
+  }
+  const auto deny = [&d](MavResult r, std::string why) {
+    d.result = r;
+    d.reason = std::move(why);
+    return d;
+  };
+  const auto accept = [&d](CommandAction a) {
+    d.result = MavResult::accepted;
+    d.action = std::move(a);
+    return d;
+  };
+  const auto& p = c.param;
+  switch (static_cast<MavCmd>(c.command)) {
+    case MavCmd::camera_track_point:
+    case MavCmd::camera_track_rectangle:
+    case MavCmd::camera_stop_tracking: {
+      d.from_component = id_.camera_component;
+      if (to_gimbal) return deny(MavResult::unsupported, "tracking commands go to the camera");
+      break;
+    }
+    case MavCmd::do_gimbal_manager_pitchyaw:
+    case MavCmd::do_gimbal_manager_configure:
+      d.from_component = id_.gimbal_component;
+      if (to_camera) return deny(MavResult::unsupported, "gimbal commands go to the gimbal");
+      break;
+    default:
+      // Broadcast commands we do not know are answered by the camera component.
+      d.from_component = to_gimbal ? id_.gimbal_component : id_.camera_component;
+      break;
+  }
+  switch (static_cast<MavCmd>(c.command)) {
+    case MavCmd::camera_track_point: {
+      if (!camera_id_matches(p[3], id_.camera_component)) {
+        d.answer = false;
+        return d;
+      }
+      const double r = std::isfinite(p[2]) ? p[2] : 0.0;
+      if (!in_unit(p[0]) || !in_unit(p[1]) || r < 0.0 || r > 0.5) {
+        return deny(MavResult::denied, "point outside the image or radius not in 0..0.5");
+      }
+      return accept(TrackPoint{p[0], p[1], r});
+    }
+    case MavCmd::camera_track_rectangle: {
+      if (!camera_id_matches(p[4], id_.camera_component)) {
+        d.answer = false;
+        return d;
+      }
+      if (!in_unit(p[0]) || !in_unit(p[1]) || !in_unit(p[2]) || !in_unit(p[3]) || !(p[2] > p[0]) ||
+          !(p[3] > p[1])) {
+        return deny(MavResult::denied, "rectangle not inside 0..1 with top-left before bottom-right");
+      }
+      return accept(TrackRectangle{p[0], p[1], p[2], p[3]});
+    }
+    case MavCmd::camera_stop_tracking:
+      if (!camera_id_matches(p[0], id_.camera_component)) {
+        d.answer = false;
+        return d;
+      }
+      return accept(StopTracking{});
+    case MavCmd::do_gimbal_manager_pitchyaw: {
+      // p7: gimbal device id; 0 = all, else our compid (1..6 would be non-MAVLink gimbals: not ours).
+      if (!(p[6] == 0.0F || std::isnan(p[6]) || p[6] == static_cast<float>(id_.gimbal_component))) {
+        return deny(MavResult::denied, "no such gimbal device");
+      }
+      const auto opt = [](float deg) { return std::isnan(deg) ? std::nan("") : deg_to_rad(deg); };
+      const double pitch = opt(p[0]);
+      const double yaw = opt(p[1]);
+      const double pitch_rate = opt(p[2]);
+      const double yaw_rate = opt(p[3]);
+      for (double v : {pitch, yaw, pitch_rate, yaw_rate}) {
+        if (std::isinf(v)) return deny(MavResult::denied, "infinite angle or rate");
+      }
+      if (std::isnan(pitch) && std::isnan(yaw) && std::isnan(pitch_rate) && std::isnan(yaw_rate)) {
+        return deny(MavResult::denied, "no angle and no rate given");
+      }
+      const auto flags = std::isfinite(p[4]) && p[4] >= 0 ? static_cast<std::uint32_t>(p[4]) : 0U;
+      return accept(GimbalPitchYaw{pitch, yaw, pitch_rate, yaw_rate, flags});
+    }
+    case MavCmd::do_gimbal_manager_configure:
+      return accept(GimbalConfigure{});
+    case MavCmd::request_message: {
+      if (!std::isfinite(p[0]) || p[0] < 0) return deny(MavResult::denied, "bad message id");
+      const auto id = static_cast<std::uint32_t>(p[0]);
+      if (!contains(caps_.requestable, id) && !contains(caps_.streamable, id)) {
+        return deny(MavResult::unsupported, "message " + std::to_string(id) + " not available");
+      }
+      return accept(RequestMessage{id});
+    }
+    case MavCmd::set_message_interval: {
+      if (!std::isfinite(p[0]) || p[0] < 0) return deny(MavResult::denied, "bad message id");
+      const auto id = static_cast<std::uint32_t>(p[0]);
+      if (!contains(caps_.streamable, id)) {
+        return deny(MavResult::unsupported, "message " + std::to_string(id) + " is not streamed");
+      }
+      const double us = p[1];
+      if (!(us == -1.0 || us >= 0.0) || !std::isfinite(us)) {
+        return deny(MavResult::denied, "interval must be -1, 0 or > 0 microseconds");
+      }
+      return accept(SetMessageInterval{id, us});
+    }
+    case MavCmd::get_message_interval: {
+      if (!std::isfinite(p[0]) || p[0] < 0) return deny(MavResult::denied, "bad message id");
+      const auto id = static_cast<std::uint32_t>(p[0]);
+      if (!contains(caps_.streamable, id)) return deny(MavResult::unsupported, "not streamed");
+      return accept(GetMessageInterval{id});
+    }
+  }
+  return deny(MavResult::unsupported, "command " + std::to_string(c.command) + " not supported");
+}
+
+std::optional<CommandTable::Answered> CommandTable::find_answered(const CommandLong& cmd,
+                                                                  MonoTime now) const {
+  for (auto it = answered_.rbegin(); it != answered_.rend(); ++it) {
+    if (now - it->at <= retry_memory && same_command(it->cmd, cmd)) return *it;
+  }
+  return std::nullopt;
+}
+
+CommandDecision CommandTable::decide(const CommandLong& cmd, MonoTime now) {
+  CommandDecision d = classify(cmd);
+  if (!d.answer) return d;
+  if (cmd.confirmation > 0) {
+    if (auto prev = find_answered(cmd, now)) {
+      d.result = prev->result;
+      d.action.reset();
+      d.duplicate = true;
+      return d;
+    }
+  }
+  record_result(cmd, d.result, now);
+  return d;
+}
+
+void CommandTable::record_result(const CommandLong& cmd, MavResult result, MonoTime now) {
+  for (auto& a : answered_) {
+    if (same_command(a.cmd, cmd) && now - a.at <= retry_memory) {
+      a.result = result;
+      a.at = now;
+      return;
+    }
+  }
+  answered_.push_back(Answered{cmd, result, now});
+  if (answered_.size() > max_answered) answered_.erase(answered_.begin());
+}
+
+}  // namespace skytrack::payload

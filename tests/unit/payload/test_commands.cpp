@@ -1,0 +1,145 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include <skytrack/payload/commands.hpp>
+
+namespace skytrack::payload {
+namespace {
+
+using namespace std::chrono_literals;
+
+CommandTable make_table() {
+  return CommandTable{Identity{1, 100, 154},
+                      {.requestable = {259, 280, 283}, .streamable = {0, 285, 275, 60003}}};
+}
+
+CommandLong cmd(MavCmd c, std::array<float, 7> p = {}, std::uint8_t comp = 100) {
+  CommandLong x;
+  x.command = static_cast<std::uint16_t>(c);
+  x.param = p;
+  x.target_system = 1;
+  x.target_component = comp;
+  x.source_system = 255;
+  x.source_component = 190;
+  return x;
+}
+
+const MonoTime t0{std::chrono::seconds{50}};
+
+TEST(CommandTable, TrackRectangleAcceptedWithinTheImage) {
+  auto t = make_table();
+  const auto d = t.decide(cmd(MavCmd::camera_track_rectangle, {0.2F, 0.3F, 0.4F, 0.5F, 0, 0, 0}), t0);
+  EXPECT_TRUE(d.answer);
+  EXPECT_EQ(d.from_component, 100);
+  EXPECT_EQ(d.result, MavResult::accepted);
+  ASSERT_TRUE(d.action);
+  const auto& r = std::get<TrackRectangle>(*d.action);
+  EXPECT_NEAR(r.x0, 0.2, 1e-6);
+  EXPECT_NEAR(r.y1, 0.5, 1e-6);
+}
+
+TEST(CommandTable, BadRectanglesAndPointsAreDenied) {
+  auto t = make_table();
+  EXPECT_EQ(t.decide(cmd(MavCmd::camera_track_rectangle, {0.5F, 0.3F, 0.4F, 0.5F}), t0).result,
+            MavResult::denied);  // right before left
+  EXPECT_EQ(t.decide(cmd(MavCmd::camera_track_rectangle, {0.1F, 0.1F, 1.4F, 0.5F}), t0).result,
+            MavResult::denied);
+  EXPECT_EQ(t.decide(cmd(MavCmd::camera_track_rectangle, {std::nanf(""), 0.1F, 0.4F, 0.5F}), t0).result,
+            MavResult::denied);
+  EXPECT_EQ(t.decide(cmd(MavCmd::camera_track_point, {-0.1F, 0.5F, 0.05F}), t0).result, MavResult::denied);
+  const auto ok = t.decide(cmd(MavCmd::camera_track_point, {0.5F, 0.5F, 0.05F}), t0);
+  EXPECT_EQ(ok.result, MavResult::accepted);
+  EXPECT_TRUE(std::holds_alternative<TrackPoint>(*ok.action));
+}
+
+TEST(CommandTable, StopTracking) {
+  auto t = make_table();
+  const auto d = t.decide(cmd(MavCmd::camera_stop_tracking), t0);
+  EXPECT_EQ(d.result, MavResult::accepted);
+  EXPECT_TRUE(std::holds_alternative<StopTracking>(*d.action));
+}
+
+TEST(CommandTable, GimbalPitchYawInRadiansFromTheGimbalComponent) {
+  auto t = make_table();
+  const float nan = std::nanf("");
+  const auto d = t.decide(cmd(MavCmd::do_gimbal_manager_pitchyaw, {-30.0F, 45.0F, nan, nan, 0, 0, 0}, 154), t0);
+  EXPECT_EQ(d.result, MavResult::accepted);
+  EXPECT_EQ(d.from_component, 154);
+  const auto& g = std::get<GimbalPitchYaw>(*d.action);
+  EXPECT_NEAR(g.pitch_rad, -30.0 * std::numbers::pi / 180.0, 1e-6);
+  EXPECT_NEAR(g.yaw_rad, 45.0 * std::numbers::pi / 180.0, 1e-6);
+  EXPECT_TRUE(std::isnan(g.pitch_rate_rads));
+  EXPECT_EQ(t.decide(cmd(MavCmd::do_gimbal_manager_pitchyaw, {nan, nan, nan, nan, 0, 0, 0}, 154), t0).result,
+            MavResult::denied);
+  EXPECT_EQ(t.decide(cmd(MavCmd::do_gimbal_manager_pitchyaw, {1, 1, nan, nan, 0, 0, 3}, 154), t0).result,
+            MavResult::denied);  // gimbal device 3 is not ours
+}
+
+TEST(CommandTable, RequestMessageForInformationMessages) {
+  auto t = make_table();
+  for (float id : {259.0F, 280.0F, 283.0F, 285.0F}) {
+    const auto d = t.decide(cmd(MavCmd::request_message, {id}, 0), t0);
+    EXPECT_EQ(d.result, MavResult::accepted) << id;
+    EXPECT_EQ(std::get<RequestMessage>(*d.action).message_id, static_cast<std::uint32_t>(id));
+  }
+  EXPECT_EQ(t.decide(cmd(MavCmd::request_message, {148.0F}, 0), t0).result, MavResult::unsupported);
+}
+
+TEST(CommandTable, SetMessageIntervalOnlyForStreams) {
+  auto t = make_table();
+  const auto d = t.decide(cmd(MavCmd::set_message_interval, {285.0F, 50000.0F}), t0);
+  EXPECT_EQ(d.result, MavResult::accepted);
+  EXPECT_DOUBLE_EQ(std::get<SetMessageInterval>(*d.action).interval_us, 50000.0);
+  EXPECT_EQ(t.decide(cmd(MavCmd::set_message_interval, {259.0F, 50000.0F}), t0).result,
+            MavResult::unsupported);
+  EXPECT_EQ(t.decide(cmd(MavCmd::set_message_interval, {285.0F, -5.0F}), t0).result, MavResult::denied);
+}
+
+TEST(CommandTable, UnknownCommandsAreUnsupported) {
+  auto t = make_table();
+  const auto d = t.decide(cmd(static_cast<MavCmd>(400), {1.0F}), t0);  // COMPONENT_ARM_DISARM
+  EXPECT_TRUE(d.answer);
+  EXPECT_EQ(d.result, MavResult::unsupported);
+  EXPECT_FALSE(d.action);
+}
+
+TEST(CommandTable, OtherSystemsAndComponentsGetNoAnswer) {
+  auto t = make_table();
+  auto c = cmd(MavCmd::camera_stop_tracking);
+  c.target_system = 2;
+  EXPECT_FALSE(t.decide(c, t0).answer);
+  c = cmd(MavCmd::camera_stop_tracking, {}, 1);  // the autopilot
+  EXPECT_FALSE(t.decide(c, t0).answer);
+  c = cmd(MavCmd::camera_stop_tracking, {50});  // another camera id
+  EXPECT_FALSE(t.decide(c, t0).answer);
+  // Tracking sent to the gimbal component is answered, as unsupported there.
+  EXPECT_EQ(t.decide(cmd(MavCmd::camera_stop_tracking, {}, 154), t0).result, MavResult::unsupported);
+}
+
+TEST(CommandTable, RetriesGetTheStoredResultWithoutRunningTwice) {
+  auto t = make_table();
+  auto c = cmd(MavCmd::camera_track_rectangle, {0.2F, 0.3F, 0.4F, 0.5F});
+  const auto first = t.decide(c, t0);
+  ASSERT_TRUE(first.action);
+  t.record_result(c, MavResult::failed, t0 + 40ms);  // the app found the patch flat
+  c.confirmation = 1;
+  const auto retry = t.decide(c, t0 + 2s);
+  EXPECT_TRUE(retry.duplicate);
+  EXPECT_FALSE(retry.action);
+  EXPECT_EQ(retry.result, MavResult::failed);
+  // A retry of a command that never arrived is executed.
+  auto other = cmd(MavCmd::camera_stop_tracking);
+  other.confirmation = 2;
+  const auto lone = t.decide(other, t0 + 3s);
+  EXPECT_FALSE(lone.duplicate);
+  EXPECT_TRUE(lone.action);
+  // Long after, the same retry is a new command again.
+  const auto late = t.decide(c, t0 + 60s);
+  EXPECT_FALSE(late.duplicate);
+  EXPECT_TRUE(late.action);
+}
+
+}  // namespace
+}  // namespace skytrack::payload

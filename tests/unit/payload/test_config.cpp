@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <skytrack/payload/config.hpp>
+#include <skytrack/test/paths.hpp>
+
+namespace skytrack::payload {
+namespace {
+
+bool names(const std::vector<ConfigProblem>& problems, const std::string& field) {
+  for (const auto& p : problems) {
+    if (p.field == field) return true;
+  }
+  return false;
+}
+
+TEST(PayloadConfig, DefaultsAreValidAndTheIssues) {
+  const PayloadConfig c;
+  EXPECT_TRUE(validate(c).empty());
+  EXPECT_EQ(c.links.downlink, "udp:127.0.0.1:14550");
+  EXPECT_EQ(c.links.uplink, "udpin:0.0.0.0:14555");
+  EXPECT_EQ(c.watchdogs.gcs_timeout_ms, 3000);
+  EXPECT_EQ(c.watchdogs.setpoint_timeout_ms, 500);
+  EXPECT_DOUBLE_EQ(c.telemetry.heartbeat_hz, 1.0);
+  EXPECT_DOUBLE_EQ(c.telemetry.attitude_hz, 10.0);
+  EXPECT_DOUBLE_EQ(c.telemetry.frames_hz, 1.0);
+  EXPECT_TRUE(c.signing.required);
+}
+
+TEST(PayloadConfig, ValidateNamesEveryBadField) {
+  PayloadConfig c;
+  c.system_id = 0;
+  c.camera.fov_h_deg = 400;
+  c.camera.uri.clear();
+  c.mode.autostart = true;  // without a template
+  c.links.downlink = "tcp:1.2.3.4:5";
+  c.links.uplink = "udpin:0.0.0.0:99999";
+  c.telemetry.frames_hz = -1;
+  c.telemetry.frame_jpeg_quality = 0;
+  c.watchdogs.gcs_timeout_ms = 0;
+  c.watchdogs.setpoint_timeout_ms = -5;
+  c.frame_buffer.frames = 0;
+  const auto p = validate(c);
+  for (const char* f : {"system_id", "camera.fov_h_deg", "camera.uri", "mode.autostart", "links.downlink",
+                        "links.uplink", "telemetry.frames_hz", "telemetry.frame_jpeg_quality",
+                        "watchdogs.gcs_timeout_ms", "watchdogs.setpoint_timeout_ms", "frame_buffer.frames"}) {
+    EXPECT_TRUE(names(p, f)) << "not named: " << f;
+  }
+  EXPECT_EQ(p.size(), 11U) << describe(p, "x.yaml");
+}
+
+TEST(PayloadConfig, SerialUplinkIsValidButNotAsDownlink) {
+  PayloadConfig c;
+  c.links.uplink = "serial:/dev/ttyUSB0:57600";
+  EXPECT_TRUE(validate(c).empty());
+  c.links.downlink = "serial:/dev/ttyUSB0:57600";
+  EXPECT_TRUE(names(validate(c), "links.downlink"));
+}
+
+TEST(PayloadConfig, ParsesEveryKey) {
+  const auto c = parse_config(R"(
+system_id: 3
+camera: { uri: "file:/tmp/x.avi", fov_h_deg: 45, capture_timeout_ms: 500 }
+mode: { template: "t.png", autostart: true }
+links: { downlink: "udp:10.0.0.2:14550", uplink: "serial:/dev/ttyS1:57600" }
+signing: { required: false, key_file: k.key, state_file: s.state }
+telemetry: { frames_hz: 2, attitude_hz: 5, frame_jpeg_quality: 80 }
+watchdogs: { gcs_timeout_ms: 2000, setpoint_timeout_ms: 300 }
+frame_buffer: { frames: 30 }
+gimbal: { backend: sim, max_rate_dps: 60 }
+tracker: { preset: paper }
+)");
+  ASSERT_TRUE(c.has_value()) << describe(c.error(), "");
+  EXPECT_EQ(c->system_id, 3);
+  EXPECT_EQ(c->camera.uri, "file:/tmp/x.avi");
+  EXPECT_DOUBLE_EQ(c->camera.fov_h_deg, 45);
+  EXPECT_EQ(c->mode.template_file, "t.png");
+  EXPECT_TRUE(c->mode.autostart);
+  EXPECT_EQ(c->links.uplink, "serial:/dev/ttyS1:57600");
+  EXPECT_FALSE(c->signing.required);
+  EXPECT_EQ(c->signing.key_file, "k.key");
+  EXPECT_DOUBLE_EQ(c->telemetry.frames_hz, 2);
+  EXPECT_EQ(c->telemetry.frame_jpeg_quality, 80);
+  EXPECT_EQ(c->watchdogs.setpoint_timeout_ms, 300);
+  EXPECT_EQ(c->frame_buffer.frames, 30);
+  EXPECT_NE(c->gimbal_yaml.find("max_rate_dps"), std::string::npos);
+  EXPECT_NE(c->tracker_yaml.find("paper"), std::string::npos);
+}
+
+TEST(PayloadConfig, UnknownKeysWrongTypesAndRangesCarryTheirLine) {
+  const auto c = parse_config("system_id: 1\n"
+                              "camera:\n"
+                              "  fov_h_deg: wide\n"
+                              "  colour: red\n"
+                              "telemetry:\n"
+                              "  frames_hz: 99\n"
+                              "bogus: 1\n",
+                              "bad.yaml");
+  ASSERT_FALSE(c.has_value());
+  const auto& p = c.error();
+  ASSERT_EQ(p.size(), 4U) << describe(p, "bad.yaml");
+  const auto line_of = [&p](const std::string& f) {
+    for (const auto& x : p) {
+      if (x.field == f) return x.line;
+    }
+    return -1;
+  };
+  EXPECT_EQ(line_of("camera.fov_h_deg"), 3);
+  EXPECT_EQ(line_of("camera.colour"), 4);
+  EXPECT_EQ(line_of("telemetry.frames_hz"), 6);
+  EXPECT_EQ(line_of("bogus"), 7);
+  const auto text = describe(p, "bad.yaml");
+  EXPECT_NE(text.find("bad.yaml:3: camera.fov_h_deg: must be a number"), std::string::npos) << text;
+  EXPECT_NE(text.find("bad.yaml:7: bogus: unknown key"), std::string::npos) << text;
+}
+
+TEST(PayloadConfig, SyntaxErrorAndMissingFileAreNamed) {
+  const auto bad = parse_config("camera: [unclosed\n", "broken.yaml");
+  ASSERT_FALSE(bad.has_value());
+  EXPECT_EQ(bad.error().front().field, "(syntax)");
+  const auto missing = load_config("/nonexistent/payload.yaml");
+  ASSERT_FALSE(missing.has_value());
+  EXPECT_NE(missing.error().front().message.find("/nonexistent/payload.yaml"), std::string::npos);
+  const auto not_a_map = parse_config("camera: 5\n");
+  ASSERT_FALSE(not_a_map.has_value());
+  EXPECT_EQ(not_a_map.error().front().field, "camera");
+}
+
+TEST(PayloadConfig, RepositoryConfigsLoad) {
+  for (const char* name : {"payload.yaml", "payload-sim.yaml", "payload-sim-autonomous.yaml"}) {
+    const auto path = test::source_dir() / "config" / name;
+    const auto c = load_config(path);
+    EXPECT_TRUE(c.has_value()) << name << ": " << (c ? "" : describe(c.error(), path));
+  }
+}
+
+}  // namespace
+}  // namespace skytrack::payload
