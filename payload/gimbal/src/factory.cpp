@@ -1,0 +1,29 @@
+#include <skytrack/gimbal/factory.hpp>
+
+#include <skytrack/gimbal/byte_transport.hpp>
+#include <skytrack/gimbal/can_bus.hpp>
+#include <skytrack/gimbal/canopen_driver.hpp>
+#include <skytrack/gimbal/faulhaber_driver.hpp>
+#include <skytrack/gimbal/sim_gimbal.hpp>
+
+namespace skytrack::gimbal {
+
+expected<std::unique_ptr<GimbalDriver>, FactoryError> make_driver(const GimbalConfig& config, MonoTime now) {
+  if (auto ok = config.validate(); !ok) return unexpected(FactoryError{ok.error().to_string()});
+  switch (config.backend) {
+    case Backend::sim: return std::unique_ptr<GimbalDriver>{std::make_unique<SimGimbal>(config, now)};
+    case Backend::faulhaber_serial: {
+      auto port = open_serial(config.faulhaber.device, config.faulhaber.baud);
+      if (!port) return unexpected(FactoryError{"gimbal faulhaber-serial: " + port.error().what});
+      return std::unique_ptr<GimbalDriver>{std::make_unique<FaulhaberDriver>(config, std::move(*port), now)};
+    }
+    case Backend::canopen: {
+      auto bus = open_socketcan(config.canopen.interface);
+      if (!bus) return unexpected(FactoryError{"gimbal canopen: " + bus.error().what});
+      return std::unique_ptr<GimbalDriver>{std::make_unique<CanopenDriver>(config, std::move(*bus), now)};
+    }
+  }
+  return unexpected(FactoryError{"gimbal.backend: unknown backend"});
+}
+
+}  // namespace skytrack::gimbal
