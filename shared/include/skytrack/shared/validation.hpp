@@ -1,0 +1,31 @@
+#pragma once
+// What every config struct's validate() returns (STYLE.md 8): one entry per bad field, named by its
+// path in the YAML ("loss.random_pct"), so the loader can point at the file and line.
+#include <string>
+#include <vector>
+
+namespace skytrack {
+
+struct FieldError {
+  std::string field;    // dotted path, e.g. "a_to_b.loss.random_pct"
+  std::string message;  // e.g. "must be in [0, 100]"
+  friend bool operator==(const FieldError&, const FieldError&) = default;
+};
+using FieldErrors = std::vector<FieldError>;
+
+// Prefixes every field of `inner` with `prefix.` and appends them to `out` (nested structs).
+inline void append_prefixed(FieldErrors& out, const std::string& prefix, const FieldErrors& inner) {
+  for (const auto& e : inner) out.push_back(FieldError{prefix.empty() ? e.field : prefix + "." + e.field, e.message});
+}
+
+// "field: message; field: message"
+[[nodiscard]] inline std::string to_string(const FieldErrors& errors) {
+  std::string text;
+  for (const auto& e : errors) {
+    if (!text.empty()) text += "; ";
+    text += e.field + ": " + e.message;
+  }
+  return text;
+}
+
+}  // namespace skytrack

@@ -1,0 +1,50 @@
+#pragma once
+// skytrack-link's configuration: the two endpoints, the seed, and one DirectionConfig per direction.
+// YAML layout (config/link.yaml is the documented example):
+//
+//   a: udpin:127.0.0.1:14600        # endpoint strings, see skytrack/shared/endpoint.hpp
+//   b: serial:/dev/ttyUSB0:57600
+//   seed: 42                        # optional; random (and printed) when absent
+//   framing: auto                   # auto: MAVLink frames where found, else per read | raw
+//   frame_timeout_ms: 250           # a partial frame held this long goes out as raw bytes
+//   stats_interval_s: 0             # print counters every N s (0 = only on SIGUSR1 and exit)
+//   link: { ...DirectionConfig... } # both directions
+//   a_to_b: { ... }                 # per-direction overrides of `link`, field by field
+//   b_to_a: { ... }
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "skytrack/linkemu/fault_model.hpp"
+#include "skytrack/shared/config.hpp"
+#include "skytrack/shared/expected.hpp"
+#include "skytrack/shared/validation.hpp"
+
+namespace skytrack::link::emu {
+
+struct EmulatorConfig {
+  std::string a;  // endpoint strings
+  std::string b;
+  std::optional<std::uint64_t> seed;
+  Framing framing = Framing::automatic;
+  double frame_timeout_ms = 250.0;
+  double stats_interval_s = 0.0;
+  DirectionConfig a_to_b;
+  DirectionConfig b_to_a;
+
+  // Names every bad field ("a", "a_to_b.loss.random_pct", ...); endpoints are parsed too.
+  [[nodiscard]] FieldErrors validate() const;
+};
+
+// Fills `config` from YAML text over its current values (so defaults and earlier files stay where a
+// key is absent), then validates. `name` stands for the file in messages.
+[[nodiscard]] std::vector<config::ConfigError> load_emulator_config(config::Reader& reader, EmulatorConfig& config);
+[[nodiscard]] std::vector<config::ConfigError> load_emulator_config_file(const std::filesystem::path& file,
+                                                                         EmulatorConfig& config);
+
+// "auto" / "raw"
+[[nodiscard]] std::optional<Framing> parse_framing(const std::string& text);
+
+}  // namespace skytrack::link::emu
