@@ -1,0 +1,198 @@
+#pragma once
+// Chunked template upload over the slow pass-through, with selective-repeat acknowledgement.
+//
+//   ground (TemplateSender)                         payload (TemplateReceiver)
+//   BEGIN(id, w, h, format, bytes, crc32, n) ───▶   allocates, answers ACK(IN_PROGRESS, all missing)
+//   CHUNK(id, 0..n-1) ──────────────────────────▶   stores; ACK every `ack_every` chunks, after the last
+//                                                   one, and when chunks stop arriving while some are missing
+//                    ◀──────────────────────────    ACK(id, received_count, base_index, missing bitmap)
+//   resends only the chunks the ACK says are missing (and old enough not to be still in flight);
+//   no ACK for a while → resends BEGIN, which doubles as "tell me what you have" (backing off during an outage)
+//                    ◀──────────────────────────    ACK(COMPLETE | CRC_MISMATCH | REJECTED_*), repeated for
+//                                                   any later BEGIN/CHUNK of that transfer (the final ACK may be lost)
+//
+// Both sides are pure state machines: messages in, messages out, time passed in. The sender is pulled:
+// the link asks next(now) whenever its rate limiter has room, so nothing queues up in front of a slow link.
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "skytrack/protocol/messages.hpp"
+#include "skytrack/shared/clock.hpp"
+#include "skytrack/shared/expected.hpp"
+
+namespace skytrack::transfer {
+
+namespace msg = skytrack::protocol::msg;
+
+enum class PixelFormat : std::uint8_t { Grey8 = 0, Bgr8 = 1 };
+[[nodiscard]] std::optional<int> bytes_per_pixel(std::uint8_t format);
+
+// A template patch as it crosses the link: row-major, no padding.
+struct TemplateImage {
+  std::uint16_t width = 0;
+  std::uint16_t height = 0;
+  PixelFormat format = PixelFormat::Grey8;
+  std::vector<std::uint8_t> bytes;
+};
+
+// The final outcome of a transfer, as both ends see it (SKYTRACK_TRANSFER_STATUS values, plus local ones).
+enum class UploadState : std::uint8_t { InProgress, Complete, Rejected, TimedOut };
+[[nodiscard]] std::string_view to_string(UploadState);
+
+struct SenderConfig {
+  std::uint8_t target_system = 1;
+  std::uint8_t target_component = 100;
+  std::uint8_t flags = 1;                           // SKYTRACK_TEMPLATE_FLAGS (START_TRACKING by default)
+  std::uint8_t chunk_size = 200;                    // data bytes per chunk, 1..200
+  std::chrono::milliseconds initial_rtt{800};       // before the first ACK measures it
+  std::chrono::milliseconds max_probe_interval{4000};  // backoff cap while no ACK arrives (an outage)
+  std::chrono::milliseconds give_up_after{120000};     // no ACK at all for this long → TimedOut
+  [[nodiscard]] std::optional<std::string_view> validate() const;
+};
+
+struct UploadProgress {
+  std::uint16_t chunks_total = 0;
+  std::uint16_t chunks_acked = 0;
+  std::uint32_t chunks_sent = 0;      // including retransmissions
+  std::uint32_t retransmissions = 0;
+  std::uint32_t begins_sent = 0;
+  std::uint32_t acks_received = 0;
+  std::uint32_t bytes_sent = 0;       // payload bytes of BEGIN and CHUNK messages (framing excluded)
+  std::chrono::milliseconds rtt{0};   // smoothed
+};
+
+using SenderMessage = std::variant<msg::SkytrackTemplateBegin, msg::SkytrackTemplateChunk>;
+
+class TemplateSender {
+ public:
+  // The image must be non-empty and its size must match width * height * bytes per pixel (checked by
+  // make_sender below, which is the way to build one from untrusted input).
+  TemplateSender(TemplateImage image, std::uint16_t transfer_id, SenderConfig config, MonoTime now);
+
+  // The next message due now, if any: BEGIN (first, and as a probe), else the lowest chunk that was
+  // never sent or is known missing and old enough. nullopt = nothing to send before next_wakeup().
+  [[nodiscard]] std::optional<SenderMessage> next(MonoTime now);
+  // Absorbs an ACK for this transfer (others are ignored).
+  void on_ack(const msg::SkytrackTemplateAck& ack, MonoTime now);
+
+  [[nodiscard]] UploadState state() const { return state_; }
+  // For Rejected: the receiver's SKYTRACK_TRANSFER_STATUS value.
+  [[nodiscard]] std::uint8_t remote_status() const { return remote_status_; }
+  [[nodiscard]] const UploadProgress& progress() const { return progress_; }
+  [[nodiscard]] std::uint16_t transfer_id() const { return transfer_id_; }
+  // When next() may have something without new input (a retransmission timer or probe).
+  [[nodiscard]] MonoTime next_wakeup() const;
+
+ private:
+  struct Chunk {
+    bool acked = false;
+    bool reported_missing = false;
+    std::optional<MonoTime> last_sent;
+  };
+  [[nodiscard]] msg::SkytrackTemplateBegin make_begin() const;
+  [[nodiscard]] msg::SkytrackTemplateChunk make_chunk(std::uint16_t index) const;
+  [[nodiscard]] std::chrono::nanoseconds rto() const;
+  [[nodiscard]] bool chunk_due(const Chunk& c, MonoTime now) const;
+
+  TemplateImage image_;
+  std::uint16_t transfer_id_;
+  SenderConfig config_;
+  std::uint32_t crc_;
+  std::vector<Chunk> chunks_;
+  UploadState state_ = UploadState::InProgress;
+  std::uint8_t remote_status_ = 0;
+  UploadProgress progress_;
+  MonoTime started_;
+  MonoTime last_ack_;
+  std::optional<MonoTime> last_begin_;
+  std::optional<MonoTime> first_begin_;
+  bool begin_acked_ = false;
+  std::chrono::nanoseconds probe_interval_;
+  std::chrono::nanoseconds srtt_;
+};
+
+enum class SenderError : std::uint8_t { EmptyImage, SizeMismatch, TooLarge, BadFormat, BadConfig };
+[[nodiscard]] std::string_view to_string(SenderError);
+[[nodiscard]] skytrack::expected<TemplateSender, SenderError> make_sender(TemplateImage image, std::uint16_t transfer_id,
+                                                                          SenderConfig config, MonoTime now);
+
+struct ReceiverConfig {
+  std::uint8_t own_system = 1;            // who we answer as (ACK target ids point back at the sender)
+  std::uint8_t own_component = 100;
+  std::uint16_t min_side_px = 4;
+  std::uint16_t max_side_px = 512;
+  std::uint32_t max_bytes = 256U * 256U * 3U;
+  std::uint16_t ack_every = 16;                      // chunks between ACKs while receiving
+  std::chrono::milliseconds gap_ack_after{250};      // missing chunks and nothing new for this long → ACK
+  std::chrono::milliseconds abandon_after{60000};    // an unfinished transfer idle this long is dropped
+};
+
+class TemplateReceiver {
+ public:
+  explicit TemplateReceiver(ReceiverConfig config = {});
+
+  // Each returns the ACK to send now, if one is due. sender_system/component: who the ACK goes to.
+  [[nodiscard]] std::optional<msg::SkytrackTemplateAck> on_begin(const msg::SkytrackTemplateBegin& begin,
+                                                                 std::uint8_t sender_system,
+                                                                 std::uint8_t sender_component, MonoTime now);
+  [[nodiscard]] std::optional<msg::SkytrackTemplateAck> on_chunk(const msg::SkytrackTemplateChunk& chunk,
+                                                                 MonoTime now);
+  // Periodic: an ACK when chunks stopped arriving with some missing; drops abandoned transfers.
+  [[nodiscard]] std::optional<msg::SkytrackTemplateAck> poll(MonoTime now);
+
+  // A transfer whose bytes all arrived with a matching CRC, handed out once. The caller judges it
+  // (e.g. a zero-variance patch) and answers with finish(), which is then repeated on request.
+  [[nodiscard]] std::optional<TemplateImage> take_completed();
+  [[nodiscard]] std::uint8_t completed_flags() const { return flags_; }
+  [[nodiscard]] msg::SkytrackTemplateAck finish(std::uint8_t final_status);
+
+  struct Stats {
+    std::uint32_t transfers_started = 0;
+    std::uint32_t transfers_completed = 0;
+    std::uint32_t transfers_rejected = 0;
+    std::uint32_t crc_mismatches = 0;
+    std::uint32_t chunks_received = 0;
+    std::uint32_t chunks_duplicate = 0;
+    std::uint32_t chunks_invalid = 0;   // wrong length, out of range, no such transfer
+  };
+  [[nodiscard]] const Stats& stats() const { return stats_; }
+  [[nodiscard]] bool active() const { return active_.has_value(); }
+
+ private:
+  struct Active {
+    msg::SkytrackTemplateBegin begin;
+    std::uint8_t sender_system = 0;
+    std::uint8_t sender_component = 0;
+    std::vector<std::uint8_t> bytes;
+    std::vector<bool> have;
+    std::uint16_t received = 0;
+    std::uint16_t since_ack = 0;
+    MonoTime last_chunk;
+    MonoTime last_ack;
+    bool assembled = false;  // all bytes in, CRC good, waiting for finish()
+  };
+  struct Finished {
+    std::uint16_t transfer_id = 0;
+    std::uint8_t status = 0;
+    std::uint16_t chunk_count = 0;
+    std::uint8_t sender_system = 0;
+    std::uint8_t sender_component = 0;
+  };
+  [[nodiscard]] msg::SkytrackTemplateAck make_ack(const Active& a, std::uint8_t status) const;
+  [[nodiscard]] msg::SkytrackTemplateAck make_final_ack(const Finished& f) const;
+  [[nodiscard]] std::optional<std::uint8_t> check_begin(const msg::SkytrackTemplateBegin& b) const;
+
+  ReceiverConfig config_;
+  std::optional<Active> active_;
+  std::optional<Finished> finished_;
+  std::optional<TemplateImage> completed_;
+  std::uint8_t flags_ = 0;
+  Stats stats_;
+};
+
+}  // namespace skytrack::transfer

@@ -1,0 +1,252 @@
+// The template upload state machines against each other over a simulated slow, lossy channel:
+// bit rate, latency, loss, duplication, reordering and outages, all seeded (the seed is printed).
+#include <gtest/gtest.h>
+
+#include <deque>
+#include <iostream>
+#include <random>
+
+#include "skytrack/transfer/template_upload.hpp"
+
+using namespace std::chrono_literals;
+using namespace skytrack;
+using namespace skytrack::transfer;
+
+namespace {
+
+TemplateImage textured(std::uint16_t w, std::uint16_t h, std::uint32_t seed) {
+  TemplateImage img{w, h, PixelFormat::Grey8, std::vector<std::uint8_t>(std::size_t{w} * h)};
+  std::mt19937 rng{seed};
+  for (auto& b : img.bytes) b = static_cast<std::uint8_t>(rng() & 0xFF);
+  // Zero runs at the end of some chunks: data_len, not truncation, must carry their length.
+  for (std::size_t i = 0; i < 10 && i < img.bytes.size(); ++i) img.bytes[img.bytes.size() - 1 - i] = 0;
+  return img;
+}
+
+struct Faults {
+  double loss = 0.0;
+  double duplicate = 0.0;
+  double reorder = 0.0;                 // chance a message is held back by 2..5 message times
+  MonoTime outage_from{}, outage_to{};  // everything sent in [from, to) is lost
+};
+
+// One direction of a slow serial link: messages take bytes*10/bit_rate to clock out, then latency.
+template <typename M>
+class Channel {
+ public:
+  Channel(double bit_rate, std::chrono::milliseconds latency, Faults faults, std::uint32_t seed)
+      : bit_rate_{bit_rate}, latency_{latency}, faults_{faults}, rng_{seed} {}
+  bool idle(MonoTime now) const { return busy_until_ <= now; }
+  void send(const M& m, std::size_t wire_bytes, MonoTime now) {
+    const auto tx = std::chrono::nanoseconds{static_cast<long long>(wire_bytes * 10.0 / bit_rate_ * 1e9)};
+    busy_until_ = std::max(busy_until_, now) + tx;
+    ++sent_;
+    if (now >= faults_.outage_from && now < faults_.outage_to) return;
+    if (coin(faults_.loss)) return;
+    auto arrive = busy_until_ + latency_;
+    if (coin(faults_.reorder)) arrive += tx * (2 + rng_() % 4);
+    in_flight_.push_back({arrive, m});
+    if (coin(faults_.duplicate)) in_flight_.push_back({arrive + tx, m});
+  }
+  std::vector<M> deliver(MonoTime now) {
+    std::vector<M> out;
+    for (auto it = in_flight_.begin(); it != in_flight_.end();) {
+      if (it->first <= now) {
+        out.push_back(it->second);
+        it = in_flight_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    return out;
+  }
+  int sent() const { return sent_; }
+
+ private:
+  bool coin(double p) { return std::uniform_real_distribution<double>{0, 1}(rng_) < p; }
+  double bit_rate_;
+  std::chrono::milliseconds latency_;
+  Faults faults_;
+  std::mt19937 rng_;
+  MonoTime busy_until_{};
+  std::deque<std::pair<MonoTime, M>> in_flight_;
+  int sent_ = 0;
+};
+
+struct Outcome {
+  UploadState state;
+  std::optional<TemplateImage> received;
+  UploadProgress progress;
+  double seconds;
+};
+
+std::size_t wire_size(const SenderMessage& m) {
+  // MAVLink 2 signed framing (25 B) + the truncated payload.
+  if (const auto* c = std::get_if<msg::SkytrackTemplateChunk>(&m)) return 25 + 7 + c->data_len;
+  return 25 + 20;
+}
+
+Outcome upload(const TemplateImage& image, Faults up, Faults down, std::uint32_t seed,
+               std::chrono::seconds limit = 300s, std::uint8_t verdict = 1 /* COMPLETE */) {
+  std::cout << "seed=" << seed << "\n";
+  MonoTime now{std::chrono::hours{1}};
+  if (up.outage_to != MonoTime{}) {
+    up.outage_from += now.time_since_epoch();
+    up.outage_to += now.time_since_epoch();
+  }
+  const MonoTime start = now;
+  Channel<SenderMessage> uplink{57600, 40ms, up, seed};
+  Channel<msg::SkytrackTemplateAck> downlink{57600, 40ms, down, seed + 1};
+  auto sender = make_sender(image, 7, SenderConfig{}, now);
+  EXPECT_TRUE(sender.has_value());
+  TemplateReceiver receiver;
+  std::optional<TemplateImage> got;
+  while (sender->state() == UploadState::InProgress && now - start < limit) {
+    if (uplink.idle(now)) {
+      if (auto m = sender->next(now)) uplink.send(*m, wire_size(*m), now);
+    }
+    for (const auto& m : uplink.deliver(now)) {
+      std::optional<msg::SkytrackTemplateAck> ack;
+      if (const auto* b = std::get_if<msg::SkytrackTemplateBegin>(&m)) ack = receiver.on_begin(*b, 255, 190, now);
+      if (const auto* c = std::get_if<msg::SkytrackTemplateChunk>(&m)) ack = receiver.on_chunk(*c, now);
+      if (auto done = receiver.take_completed()) {
+        got = done;
+        ack = receiver.finish(verdict);
+      }
+      if (ack) downlink.send(*ack, 25 + 40, now);
+    }
+    if (auto ack = receiver.poll(now)) downlink.send(*ack, 25 + 40, now);
+    for (const auto& a : downlink.deliver(now)) sender->on_ack(a, now);
+    now += 1ms;
+  }
+  const auto& pr = sender->progress();
+  std::cout << "upload " << image.width << "x" << image.height << ": " << to_string(sender->state()) << " after "
+            << seconds_between(start, now) << " s (simulated), chunks sent " << pr.chunks_sent << " of "
+            << pr.chunks_total << ", begins " << pr.begins_sent << ", acks " << pr.acks_received << "\n";
+  return {sender->state(), got, pr, seconds_between(start, now)};
+}
+
+}  // namespace
+
+TEST(TemplateUpload, CompletesByteIdenticalOnACleanLinkWithoutRetransmission) {
+  const auto image = textured(36, 22, 1);
+  const auto r = upload(image, {}, {}, 11);
+  ASSERT_EQ(r.state, UploadState::Complete);
+  ASSERT_TRUE(r.received);
+  EXPECT_EQ(r.received->bytes, image.bytes);
+  EXPECT_EQ(r.received->width, 36);
+  EXPECT_EQ(r.progress.retransmissions, 0U);
+  EXPECT_EQ(r.progress.begins_sent, 1U);
+}
+
+TEST(TemplateUpload, CompletesOverTwentyPercentLossWithDuplicatesAndReordering) {
+  const auto image = textured(64, 64, 2);
+  const Faults bad{0.2, 0.05, 0.05};
+  for (std::uint32_t seed : {21U, 22U, 23U, 24U, 25U}) {
+    const auto r = upload(image, bad, bad, seed);
+    ASSERT_EQ(r.state, UploadState::Complete) << "seed " << seed;
+    EXPECT_EQ(r.received->bytes, image.bytes) << "seed " << seed;
+    // Selective repeat: a lost chunk costs one resend, not the whole patch again.
+    EXPECT_LT(r.progress.chunks_sent, 3U * r.progress.chunks_total) << "seed " << seed;
+  }
+}
+
+TEST(TemplateUpload, ResumesAfterAnOutageInTheMiddle) {
+  const auto image = textured(64, 64, 3);
+  Faults up{};
+  up.outage_from = MonoTime{300ms};
+  up.outage_to = MonoTime{20300ms};
+  const auto r = upload(image, up, {}, 31);
+  ASSERT_EQ(r.state, UploadState::Complete);
+  EXPECT_EQ(r.received->bytes, image.bytes);
+  EXPECT_GT(r.seconds, 20.0);
+  EXPECT_LT(r.seconds, 30.0);  // simulated time: probes back off to 4 s, so it resumes within ~5 s
+}
+
+TEST(TemplateUpload, ReportsTheReceiversRejection) {
+  const auto image = textured(16, 16, 4);
+  const auto r = upload(image, {}, {}, 41, 60s, /*REJECTED_ZERO_VARIANCE*/ 4);
+  EXPECT_EQ(r.state, UploadState::Rejected);
+}
+
+TEST(TemplateUpload, TimesOutWhenNothingAnswers) {
+  const auto image = textured(16, 16, 5);
+  Faults dead{};
+  dead.loss = 1.0;
+  const auto r = upload(image, dead, {}, 51, 200s);
+  EXPECT_EQ(r.state, UploadState::TimedOut);
+  EXPECT_LT(r.progress.begins_sent, 60U);  // backs off instead of flooding the link
+}
+
+TEST(TemplateSenderFactory, RefusesInconsistentImages) {
+  const MonoTime now{};
+  TemplateImage empty{};
+  EXPECT_EQ(make_sender(empty, 1, {}, now).error(), SenderError::EmptyImage);
+  TemplateImage wrong{4, 4, PixelFormat::Bgr8, std::vector<std::uint8_t>(16)};
+  EXPECT_EQ(make_sender(wrong, 1, {}, now).error(), SenderError::SizeMismatch);
+  SenderConfig bad_chunk{};
+  bad_chunk.chunk_size = 0;
+  EXPECT_EQ(make_sender(textured(8, 8, 1), 1, bad_chunk, now).error(), SenderError::BadConfig);
+}
+
+TEST(TemplateReceiver, RejectsBeginsThatCannotBeATemplate) {
+  TemplateReceiver rx;
+  const MonoTime now{};
+  msg::SkytrackTemplateBegin b{};
+  b.transfer_id = 1;
+  b.width = 10;
+  b.height = 10;
+  b.pixel_format = 0;
+  b.byte_count = 100;
+  b.chunk_size = 200;
+  b.chunk_count = 1;
+  EXPECT_EQ(rx.on_begin(b, 255, 190, now)->status, 0);  // IN_PROGRESS: valid
+  auto wrong_count = b;
+  wrong_count.transfer_id = 2;
+  wrong_count.byte_count = 99;
+  EXPECT_EQ(rx.on_begin(wrong_count, 255, 190, now)->status, 3);  // REJECTED_SIZE
+  auto huge = b;
+  huge.transfer_id = 3;
+  huge.width = huge.height = 4000;
+  huge.byte_count = 16000000;
+  huge.chunk_count = 0xFFFF;
+  EXPECT_EQ(rx.on_begin(huge, 255, 190, now)->status, 3);
+  auto format = b;
+  format.transfer_id = 4;
+  format.pixel_format = 9;
+  EXPECT_EQ(rx.on_begin(format, 255, 190, now)->status, 5);  // REJECTED_FORMAT
+  EXPECT_EQ(rx.stats().transfers_rejected, 3U);
+}
+
+TEST(TemplateReceiver, AnswersChunksOfAnUnknownTransferSoTheSenderStartsOver) {
+  TemplateReceiver rx;
+  msg::SkytrackTemplateChunk c{};
+  c.transfer_id = 9;
+  c.data_len = 5;
+  const auto ack = rx.on_chunk(c, MonoTime{});
+  ASSERT_TRUE(ack);
+  EXPECT_EQ(ack->status, 8);  // UNKNOWN_TRANSFER
+
+  auto sender = make_sender(textured(8, 8, 1), 9, {}, MonoTime{});
+  ASSERT_TRUE(sender);
+  (void)sender->next(MonoTime{});
+  sender->on_ack(*ack, MonoTime{1s});
+  const auto again = sender->next(MonoTime{1s});
+  ASSERT_TRUE(again);
+  EXPECT_TRUE(std::holds_alternative<msg::SkytrackTemplateBegin>(*again));
+}
+
+TEST(TemplateReceiver, DetectsACorruptedPatchByItsCrc) {
+  TemplateReceiver rx;
+  const MonoTime now{};
+  const auto image = textured(10, 10, 6);
+  auto sender = make_sender(image, 5, {}, now);
+  auto begin = std::get<msg::SkytrackTemplateBegin>(*sender->next(now));
+  begin.crc32 ^= 1U;
+  (void)rx.on_begin(begin, 255, 190, now);
+  const auto chunk = std::get<msg::SkytrackTemplateChunk>(*sender->next(now));
+  const auto ack = rx.on_chunk(chunk, now);
+  ASSERT_TRUE(ack);
+  EXPECT_EQ(ack->status, 2);  // CRC_MISMATCH
+  EXPECT_FALSE(rx.take_completed());
+}
