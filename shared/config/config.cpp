@@ -108,6 +108,10 @@ expected<Reader, ConfigError> Reader::from_string(const std::string& text, std::
 }
 
 void Reader::add_error(const std::string& field, int line, const std::string& message) {
+  // A section read into two structs (skytrack-link's `link`) would report its errors twice.
+  for (const auto& e : errors_) {
+    if (e.field == field && e.line == line && e.message == message) return;
+  }
   errors_.push_back(ConfigError{file_, line, field, message});
 }
 
@@ -120,7 +124,8 @@ void Reader::add_field_errors(const FieldErrors& errors, const std::string& pref
 
 bool Reader::walk(const std::string& field, int& line) const {
   // Tokens of "a.b[2].c": keys a, b, c and index 2.
-  YAML::Node node = root_;
+  YAML::Node node;
+  node.reset(root_);
   line = 0;
   std::size_t pos = 0;
   while (pos < field.size()) {
@@ -138,11 +143,11 @@ bool Reader::walk(const std::string& field, int& line) const {
         return false;
       }
       if (!node.IsSequence() || index >= node.size()) return false;
-      node = node[index];
+      node.reset(node[index]);  // reset(): Node::operator= would overwrite the tree
       pos = close + 1;
     } else {
       const std::size_t end = std::min(field.find_first_of(".[", pos), field.size());
-      node = lookup(node, std::string_view{field}.substr(pos, end - pos));
+      node.reset(lookup(node, std::string_view{field}.substr(pos, end - pos)));
       pos = end;
     }
     if (!node.IsDefined()) return false;

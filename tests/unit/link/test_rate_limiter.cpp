@@ -1,0 +1,154 @@
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "skytrack/shared/clock.hpp"
+#include "skytrack/shared/rate_limiter.hpp"
+
+using namespace std::chrono_literals;
+using skytrack::FakeClock;
+using skytrack::link::EnqueueError;
+using skytrack::link::EnqueueResult;
+using skytrack::link::Priority;
+using skytrack::link::RateLimiter;
+using skytrack::link::RateLimiterConfig;
+
+namespace {
+std::vector<std::uint8_t> frame(std::size_t n, std::uint8_t fill) { return std::vector<std::uint8_t>(n, fill); }
+
+RateLimiterConfig config_8000bps() {
+  RateLimiterConfig c;
+  c.bits_per_second = 8000;  // 800 byte/s at 10 bits per byte
+  c.bits_per_byte = 10;
+  c.bucket_depth_bytes = 100;
+  return c;
+}
+}  // namespace
+
+TEST(RateLimiter, CommandsLeaveBeforeSetpointsBeforeBulk) {
+  FakeClock clock;
+  RateLimiter rl{config_8000bps(), clock.now()};
+  ASSERT_TRUE(rl.enqueue(Priority::bulk, frame(10, 3)));
+  ASSERT_TRUE(rl.enqueue(Priority::setpoint, frame(10, 2)));
+  ASSERT_TRUE(rl.enqueue(Priority::command, frame(10, 1)));
+  std::vector<Priority> order;
+  while (auto f = rl.pop(clock.now())) order.push_back(f->priority);
+  EXPECT_EQ(order, (std::vector<Priority>{Priority::command, Priority::setpoint, Priority::bulk}));
+}
+
+TEST(RateLimiter, HoldsTheConfiguredRateOverTime) {
+  FakeClock clock;
+  RateLimiter rl{config_8000bps(), clock.now()};
+  std::size_t sent_bytes = 0;
+  // Offer far more than the rate for 10 s of fake time, 1 ms steps.
+  for (int ms = 0; ms < 10000; ++ms) {
+    if (rl.can_accept(Priority::bulk, 50)) (void)rl.enqueue(Priority::bulk, frame(50, 0));
+    while (auto f = rl.pop(clock.now())) sent_bytes += f->bytes.size();
+    clock.advance(1ms);
+  }
+  // 800 byte/s for 10 s, plus the initial full bucket (100 bytes), within one frame.
+  EXPECT_NEAR(static_cast<double>(sent_bytes), 8000.0 + 100.0, 50.0);
+}
+
+TEST(RateLimiter, ACommandWaitsForTokensAndBulkCannotOvertakeIt) {
+  FakeClock clock;
+  RateLimiter rl{config_8000bps(), clock.now()};
+  ASSERT_TRUE(rl.enqueue(Priority::bulk, frame(100, 0)));
+  ASSERT_TRUE(rl.pop(clock.now()));  // empties the bucket
+  ASSERT_TRUE(rl.enqueue(Priority::bulk, frame(10, 0)));
+  ASSERT_TRUE(rl.enqueue(Priority::command, frame(40, 1)));
+  EXPECT_FALSE(rl.pop(clock.now()));
+  const auto ready = rl.next_ready(clock.now());
+  ASSERT_TRUE(ready);
+  // 40 bytes * 10 bits at 8000 bit/s = 50 ms.
+  EXPECT_NEAR(skytrack::seconds_between(clock.now(), *ready), 0.050, 0.001);
+  clock.advance(49ms);
+  EXPECT_FALSE(rl.pop(clock.now()));
+  clock.advance(2ms);
+  const auto f = rl.pop(clock.now());
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->priority, Priority::command);
+}
+
+TEST(RateLimiter, OnlyTheNewestSetpointsAreKept) {
+  FakeClock clock;
+  auto c = config_8000bps();
+  c.setpoint_queue_frames = 2;
+  RateLimiter rl{c, clock.now()};
+  ASSERT_TRUE(rl.enqueue(Priority::command, frame(100, 0)));
+  ASSERT_TRUE(rl.pop(clock.now()));  // bucket empty: setpoints pile up
+  for (std::uint8_t i = 1; i <= 5; ++i) {
+    const auto r = rl.enqueue(Priority::setpoint, frame(10, i));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(*r, i <= 2 ? EnqueueResult::queued : EnqueueResult::queued_dropped_oldest);
+  }
+  EXPECT_EQ(rl.stats().dropped_oldest[1], 3U);
+  clock.advance(1s);
+  const auto first = rl.pop(clock.now());
+  const auto second = rl.pop(clock.now());
+  ASSERT_TRUE(first && second);
+  EXPECT_EQ(first->bytes[0], 4);
+  EXPECT_EQ(second->bytes[0], 5);
+}
+
+TEST(RateLimiter, BulkIsRefusedWhenFullSoTheSenderBacksOff) {
+  FakeClock clock;
+  auto c = config_8000bps();
+  c.bulk_queue_bytes = 100;
+  RateLimiter rl{c, clock.now()};
+  ASSERT_TRUE(rl.enqueue(Priority::command, frame(100, 0)));
+  ASSERT_TRUE(rl.pop(clock.now()));
+  ASSERT_TRUE(rl.enqueue(Priority::bulk, frame(60, 0)));
+  EXPECT_FALSE(rl.can_accept(Priority::bulk, 60));
+  const auto refused = rl.enqueue(Priority::bulk, frame(60, 0));
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error(), EnqueueError::queue_full);
+  EXPECT_EQ(rl.stats().refused[2], 1U);
+  EXPECT_EQ(rl.queued_bytes(Priority::bulk), 60U);
+}
+
+TEST(RateLimiter, CommandQueueIsBounded) {
+  FakeClock clock;
+  auto c = config_8000bps();
+  c.command_queue_frames = 3;
+  RateLimiter rl{c, clock.now()};
+  ASSERT_TRUE(rl.enqueue(Priority::bulk, frame(100, 0)));
+  ASSERT_TRUE(rl.pop(clock.now()));
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(rl.enqueue(Priority::command, frame(5, 0)));
+  EXPECT_FALSE(rl.enqueue(Priority::command, frame(5, 0)));
+}
+
+TEST(RateLimiter, AFrameLargerThanTheBucketStillLeaves) {
+  FakeClock clock;
+  RateLimiter rl{config_8000bps(), clock.now()};
+  ASSERT_TRUE(rl.enqueue(Priority::bulk, frame(250, 0)));
+  EXPECT_TRUE(rl.pop(clock.now()));
+  // It borrowed 150 bytes' worth: the next 10-byte frame waits (150 + 10) bytes = 200 ms.
+  ASSERT_TRUE(rl.enqueue(Priority::command, frame(10, 0)));
+  const auto ready = rl.next_ready(clock.now());
+  ASSERT_TRUE(ready);
+  EXPECT_NEAR(skytrack::seconds_between(clock.now(), *ready), 0.200, 0.001);
+}
+
+TEST(RateLimiter, EmptyFramesAreRefused) {
+  FakeClock clock;
+  RateLimiter rl{config_8000bps(), clock.now()};
+  const auto r = rl.enqueue(Priority::command, {});
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error(), EnqueueError::empty_frame);
+}
+
+TEST(RateLimiter, ValidateNamesEveryBadField) {
+  RateLimiterConfig c;
+  c.bits_per_second = 0;
+  c.bits_per_byte = 3;
+  c.bucket_depth_bytes = 0;
+  c.command_queue_frames = 0;
+  c.setpoint_queue_frames = 0;
+  c.bulk_queue_bytes = 0;
+  std::vector<std::string> fields;
+  for (const auto& e : c.validate()) fields.push_back(e.field);
+  EXPECT_EQ(fields, (std::vector<std::string>{"bits_per_second", "bits_per_byte", "bucket_depth_bytes",
+                                              "command_queue_frames", "setpoint_queue_frames", "bulk_queue_bytes"}));
+  EXPECT_TRUE(RateLimiterConfig{}.validate().empty());
+}
