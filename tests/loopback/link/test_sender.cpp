@@ -1,0 +1,89 @@
+// RateLimitedSender and BatchingTransport driving real UDP sockets from the event loop.
+#include <gtest/gtest.h>
+
+#include "skytrack/shared/clock.hpp"
+#include "skytrack/shared/link_sender.hpp"
+#include "skytrack/shared/udp.hpp"
+#include "wait.hpp"
+
+using namespace std::chrono_literals;
+using skytrack::SystemClock;
+using skytrack::link::EventLoop;
+using skytrack::link::Priority;
+using skytrack::link::UdpAddress;
+using skytrack::link::UdpOptions;
+using skytrack::link::UdpTransport;
+using skytrack::link::test::read_some;
+
+namespace {
+constexpr std::uint32_t kLoopback = 0x7F000001;
+struct Pair {
+  std::unique_ptr<UdpTransport> rx;
+  std::unique_ptr<UdpTransport> tx;
+};
+Pair udp_pair() {
+  auto rx = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, std::nullopt, 0});
+  EXPECT_TRUE(rx);
+  auto tx = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, (*rx)->local_address(), 0});
+  EXPECT_TRUE(tx);
+  return Pair{std::move(*rx), std::move(*tx)};
+}
+}  // namespace
+
+TEST(RateLimitedSender, DeliversInPriorityOrderAndNoFasterThanTheRate) {
+  SystemClock clock;
+  auto loop = EventLoop::create(clock);
+  ASSERT_TRUE(loop);
+  auto p = udp_pair();
+  skytrack::link::RateLimiterConfig config;
+  config.bits_per_second = 20000;  // 2000 byte/s
+  config.bucket_depth_bytes = 50;
+  config.bulk_queue_bytes = 100000;
+  skytrack::link::RateLimitedSender sender{**loop, *p.tx, config};
+  const auto start = clock.now();
+  // 20 bulk frames of 50 bytes, then a command: the command must overtake all queued bulk.
+  for (std::uint8_t i = 0; i < 20; ++i) ASSERT_TRUE(sender.send(Priority::bulk, std::vector<std::uint8_t>(50, i)));
+  ASSERT_TRUE(sender.send(Priority::command, std::vector<std::uint8_t>(10, 0xCC)));
+  (*loop)->call_after(30s, [&] { (*loop)->stop(); });
+  std::vector<std::vector<std::uint8_t>> got;
+  ASSERT_TRUE((*loop)->watch(p.rx->fd(), skytrack::link::IoEvents::readable, [&](skytrack::link::IoEvents) {
+    std::vector<std::uint8_t> buf(2000);
+    while (true) {
+      auto n = p.rx->read(buf);
+      if (!n || *n == 0) break;
+      got.emplace_back(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(*n));
+    }
+    if (got.size() == 21) (*loop)->stop();
+  }));
+  (*loop)->run();
+  const double elapsed_s = skytrack::seconds_between(start, clock.now());
+  ASSERT_EQ(got.size(), 21U);
+  EXPECT_EQ(got[0][0], 0);     // the first bulk frame left at once on the full bucket
+  EXPECT_EQ(got[1][0], 0xCC);  // then the command, ahead of 19 waiting bulk frames
+  for (std::size_t k = 2; k < got.size(); ++k) EXPECT_EQ(got[k][0], k - 1);
+  // 1010 bytes * 10 bits at 20000 bit/s, less the 50-byte bucket: at least 0.48 s.
+  EXPECT_GE(elapsed_s, 0.48);
+  EXPECT_EQ(sender.limiter().stats().sent_frames[0], 1U);
+  (*loop)->unwatch(p.rx->fd());
+}
+
+TEST(BatchingTransport, PacksFramesIntoFewerDatagramsAndFlushesTheRest) {
+  SystemClock clock;
+  auto loop = EventLoop::create(clock);
+  ASSERT_TRUE(loop);
+  auto p = udp_pair();
+  skytrack::link::BatchingTransport batched{**loop, *p.tx, skytrack::link::BatchConfig{300, 20ms}};
+  for (std::uint8_t i = 0; i < 10; ++i) ASSERT_TRUE(batched.write(std::vector<std::uint8_t>(100, i)));
+  EXPECT_EQ(batched.datagrams_sent(), 3U);  // 3 x 300 bytes; the 10th frame waits for its deadline
+  (*loop)->run_for(100ms);
+  EXPECT_EQ(batched.datagrams_sent(), 4U);
+  std::vector<std::size_t> sizes;
+  std::vector<std::uint8_t> all;
+  for (int i = 0; i < 4; ++i) {
+    const auto d = read_some(*p.rx, 5000ms);
+    sizes.push_back(d.size());
+    all.insert(all.end(), d.begin(), d.end());
+  }
+  EXPECT_EQ(sizes, (std::vector<std::size_t>{300, 300, 300, 100}));
+  for (std::size_t k = 0; k < all.size(); ++k) ASSERT_EQ(all[k], k / 100);
+}

@@ -1,0 +1,253 @@
+// skytrack-link as a real process between UDP sockets and ptys on 127.0.0.1. Speed is only ever
+// checked as a lower bound (the emulated bit rate); upper bounds depend on the machine's load.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <regex>
+#include <thread>
+
+#include "skytrack/shared/serial.hpp"
+#include "skytrack/shared/udp.hpp"
+#include "skytrack/test/paths.hpp"
+#include "skytrack/test/ports.hpp"
+#include "skytrack/test/process.hpp"
+#include "wait.hpp"
+
+using namespace std::chrono_literals;
+using skytrack::link::UdpAddress;
+using skytrack::link::UdpOptions;
+using skytrack::link::UdpTransport;
+using skytrack::link::test::read_exactly;
+using skytrack::link::test::read_some;
+using skytrack::link::test::write_all;
+using skytrack::test::Process;
+
+namespace {
+
+constexpr std::uint32_t kLoopback = 0x7F000001;
+constexpr std::uint64_t kSeed = 4242;
+
+std::vector<std::uint8_t> frame(std::uint16_t seq, std::uint8_t payload_len = 36) {
+  std::vector<std::uint8_t> f{0xFD, payload_len, 0, 0, static_cast<std::uint8_t>(seq & 0xFF), 1, 100, 0, 0, 0};
+  for (int i = 0; i < payload_len; ++i) f.push_back(static_cast<std::uint8_t>(i * 7));
+  f[10] = static_cast<std::uint8_t>(seq >> 8);  // keep a 16-bit sequence in the payload
+  f[11] = static_cast<std::uint8_t>(seq & 0xFF);
+  f.push_back(0x55);
+  f.push_back(0xAA);
+  return f;
+}
+std::uint16_t seq_of(const std::vector<std::uint8_t>& f) { return static_cast<std::uint16_t>((f[10] << 8) | f[11]); }
+
+// The emulator between a UDP client (which talks to A) and a UDP server (B), all on free ports.
+struct UdpRig {
+  skytrack::test::TempDir dir{"skytrack-link-test"};
+  std::uint16_t a_port = skytrack::test::free_udp_port();
+  std::unique_ptr<UdpTransport> client;  // sends to A
+  std::unique_ptr<UdpTransport> server;  // B sends here
+  std::unique_ptr<Process> link;
+
+  explicit UdpRig(std::vector<std::string> extra) {
+    auto s = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, std::nullopt, 1 << 20});
+    auto c = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, UdpAddress{kLoopback, a_port}, 1 << 20});
+    EXPECT_TRUE(s && c);
+    server = std::move(*s);
+    client = std::move(*c);
+    std::vector<std::string> argv{skytrack::test::program("skytrack-link").string(),
+                                  "-a", "udpin:127.0.0.1:" + std::to_string(a_port),
+                                  "-b", "udp:127.0.0.1:" + std::to_string(server->local_address().port),
+                                  "--seed", std::to_string(kSeed)};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    std::cout << "seed=" << kSeed << '\n';
+    link = std::make_unique<Process>("skytrack-link", argv, dir.path());
+    EXPECT_TRUE(link->wait_for_output("skytrack-link ready", 20s)) << link->stderr_text();
+  }
+};
+
+// Reads datagrams until `count` came or nothing arrives for `quiet`.
+std::vector<std::vector<std::uint8_t>> receive(UdpTransport& t, std::size_t count, std::chrono::milliseconds quiet) {
+  std::vector<std::vector<std::uint8_t>> got;
+  while (got.size() < count) {
+    auto d = read_some(t, quiet);
+    if (d.empty()) break;
+    got.push_back(std::move(d));
+  }
+  return got;
+}
+
+std::uint64_t counter(const std::string& text, const std::string& direction, const std::string& key) {
+  const std::regex re{"counters " + direction + ":[^\\n]* " + key + "=([0-9]+)"};
+  std::smatch m;
+  std::uint64_t last = 0;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it) {
+    last = std::stoull((*it)[1].str());
+  }
+  (void)m;
+  return last;
+}
+
+}  // namespace
+
+TEST(SkytrackLink, RelaysUdpBothWaysWithEveryByteWhenFaultsAreOff) {
+  UdpRig rig{{}};
+  for (std::uint16_t i = 0; i < 200; ++i) {
+    ASSERT_TRUE(rig.client->write(frame(i)));
+    if (i % 20 == 19) std::this_thread::sleep_for(2ms);  // stay within the socket buffers
+  }
+  const auto got = receive(*rig.server, 200, 5000ms);
+  ASSERT_EQ(got.size(), 200U);
+  for (std::uint16_t i = 0; i < 200; ++i) ASSERT_EQ(got[i], frame(i)) << i;
+
+  // The reply goes back to whoever sent to A.
+  const auto link_b = rig.server->last_sender();
+  ASSERT_TRUE(link_b);
+  ASSERT_TRUE(rig.server->send_to(frame(999), *link_b));
+  EXPECT_EQ(read_some(*rig.client, 5000ms), frame(999));
+
+  rig.link->signal(SIGINT);
+  ASSERT_TRUE(rig.link->wait(10s));
+  const std::string out = rig.link->stdout_text();
+  EXPECT_NE(out.find("skytrack-link seed=4242"), std::string::npos) << out;
+  EXPECT_EQ(counter(out, "a_to_b", "delivered_frames"), 200U) << out;
+  EXPECT_EQ(counter(out, "b_to_a", "delivered_frames"), 1U) << out;
+  EXPECT_EQ(counter(out, "a_to_b", "dropped"), 0U) << out;
+}
+
+TEST(SkytrackLink, NeverDeliversFasterThanTheConfiguredBitRate) {
+  UdpRig rig{{"--rate-bps", "57600"}};
+  // 60 frames of 48 bytes = 2880 bytes = 28800 bits: at 57600 bit/s at least 0.5 s less one frame.
+  const auto start = std::chrono::steady_clock::now();
+  for (std::uint16_t i = 0; i < 60; ++i) ASSERT_TRUE(rig.client->write(frame(i)));
+  const auto got = receive(*rig.server, 60, 5000ms);
+  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(got.size(), 60U);
+  EXPECT_GE(elapsed_s, (2880.0 - 48.0) * 10.0 / 57600.0);
+  for (std::uint16_t i = 0; i < 60; ++i) EXPECT_EQ(seq_of(got[i]), i);
+}
+
+TEST(SkytrackLink, AnOutageDropsItsWindowAndTrafficResumesAfter) {
+  UdpRig rig{{"--outage", "0.8:1.6"}};
+  // A frame every 20 ms for 2.4 s of emulator time (it started just before printing "ready").
+  std::vector<double> sent_at;
+  const auto start = std::chrono::steady_clock::now();
+  std::uint16_t n = 0;
+  while (std::chrono::steady_clock::now() - start < 2400ms) {
+    ASSERT_TRUE(rig.client->write(frame(n++)));
+    sent_at.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    std::this_thread::sleep_for(20ms);
+  }
+  const auto got = receive(*rig.server, n, 2000ms);
+  rig.link->signal(SIGTERM);
+  ASSERT_TRUE(rig.link->wait(10s));
+  const std::string out = rig.link->stdout_text();
+
+  // Exactly one contiguous run is missing, the rest arrived in order, and the counters agree.
+  ASSERT_FALSE(got.empty());
+  std::vector<std::uint16_t> seqs;
+  for (const auto& g : got) seqs.push_back(seq_of(g));
+  std::size_t gap_at = 0;
+  int gaps = 0;
+  for (std::size_t k = 1; k < seqs.size(); ++k) {
+    if (seqs[k] != seqs[k - 1] + 1) {
+      ++gaps;
+      gap_at = k;
+    }
+  }
+  ASSERT_EQ(gaps, 1) << "frames must be lost only in the outage";
+  EXPECT_EQ(seqs.front(), 0);
+  EXPECT_EQ(seqs.back(), n - 1);  // resumed and kept going after the window
+  const double gap_s = sent_at[seqs[gap_at]] - sent_at[seqs[gap_at - 1]];
+  EXPECT_GE(gap_s, 0.8 - 0.05) << "the window is 0.8 s of emulator time";
+  EXPECT_EQ(counter(out, "a_to_b", "dropped_outage"), static_cast<std::uint64_t>(n) - got.size()) << out;
+  EXPECT_EQ(counter(out, "a_to_b", "dropped"), counter(out, "a_to_b", "dropped_outage")) << out;
+}
+
+TEST(SkytrackLink, PrintsItsCountersOnSigusr1) {
+  UdpRig rig{{"--loss-pct", "0"}};
+  for (std::uint16_t i = 0; i < 10; ++i) ASSERT_TRUE(rig.client->write(frame(i)));
+  ASSERT_EQ(receive(*rig.server, 10, 5000ms).size(), 10U);
+  rig.link->signal(SIGUSR1);
+  ASSERT_TRUE(rig.link->wait_for_output("counters b_to_a:", 10s));
+  EXPECT_TRUE(rig.link->running());  // SIGUSR1 does not stop it
+  const std::string out = rig.link->stdout_text();
+  EXPECT_EQ(counter(out, "a_to_b", "frames_in"), 10U) << out;
+  EXPECT_EQ(counter(out, "a_to_b", "delivered_frames"), 10U) << out;
+  EXPECT_EQ(counter(out, "a_to_b", "bytes_in"), 480U) << out;
+}
+
+TEST(SkytrackLink, BridgesAPtyToUdpBinaryClean) {
+  skytrack::test::TempDir dir{"skytrack-link-pty"};
+  const auto pty_link = (dir / "a.pty").string();
+  auto server = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, std::nullopt, 1 << 20});
+  ASSERT_TRUE(server);
+  Process link{"skytrack-link",
+               {skytrack::test::program("skytrack-link").string(), "-a", "pty:" + pty_link, "-b",
+                "udp:127.0.0.1:" + std::to_string((*server)->local_address().port), "--framing", "raw"},
+               dir.path()};
+  ASSERT_TRUE(link.wait_for_output("skytrack-link ready", 20s)) << link.stderr_text();
+  EXPECT_NE(link.stdout_text().find(" pty=/dev/pts/"), std::string::npos) << link.stdout_text();
+  auto port = skytrack::link::open_serial(pty_link, 57600);
+  ASSERT_TRUE(port) << port.error().message();
+
+  std::vector<std::uint8_t> data;
+  for (int r = 0; r < 16; ++r) {
+    for (int b = 0; b < 256; ++b) data.push_back(static_cast<std::uint8_t>(b ^ r));
+  }
+  ASSERT_TRUE(write_all(**port, data, 10000ms));
+  std::vector<std::uint8_t> got;
+  while (got.size() < data.size()) {
+    const auto d = read_some(**server, 5000ms);
+    if (d.empty()) break;
+    got.insert(got.end(), d.begin(), d.end());
+  }
+  EXPECT_EQ(got, data);
+
+  // And back: UDP -> pty.
+  ASSERT_TRUE((*server)->last_sender());
+  for (std::size_t off = 0; off < data.size(); off += 512) {
+    ASSERT_TRUE((*server)->send_to(std::span<const std::uint8_t>{data}.subspan(off, 512), *(*server)->last_sender()));
+  }
+  EXPECT_EQ(read_exactly(**port, data.size(), 10000ms), data);
+}
+
+TEST(SkytrackLink, RefusesBadFlagsNamingThem) {
+  const auto bin = skytrack::test::program("skytrack-link").string();
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const std::vector<Case> cases{
+      {{"--bogus"}, "--bogus"},
+      {{"-a", "udpin:127.0.0.1:0", "-b", "udp:127.0.0.1:9", "--loss-pct", "150"}, "--loss-pct"},
+      {{"-a", "tcp:1.2.3.4:5", "-b", "udp:127.0.0.1:9"}, "a: endpoint 'tcp:1.2.3.4:5'"},
+      {{"-a", "udpin:127.0.0.1:0"}, "b: missing"},
+      {{"-a", "udpin:127.0.0.1:0", "-b", "udp:127.0.0.1:9", "--outage", "5"}, "--outage: '5'"},
+      {{"-a", "udpin:127.0.0.1:0", "-b", "udp:127.0.0.1:9", "--rate-bps", "fast"}, "--rate-bps"},
+      {{"--config", "/nonexistent.yaml"}, "/nonexistent.yaml"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> argv{bin};
+    argv.insert(argv.end(), c.args.begin(), c.args.end());
+    const auto r = skytrack::test::run(argv, 20s);
+    EXPECT_EQ(r.exit_code, 2) << c.says << "\n" << r.err;
+    EXPECT_NE((r.out + r.err).find(c.says), std::string::npos) << "want '" << c.says << "' in:\n" << r.out << r.err;
+  }
+  const auto help = skytrack::test::run({bin, "--help"}, 20s);
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* flag : {"--config", "--seed", "--rate-bps", "--loss-pct", "--outage", "--poll-ms", "--dup-pct"}) {
+    EXPECT_NE(help.out.find(flag), std::string::npos) << flag;
+  }
+}
+
+TEST(SkytrackLink, ABadConfigFileIsNamedWithItsLine) {
+  skytrack::test::TempDir dir;
+  const auto file = dir / "link.yaml";
+  {
+    std::ofstream out{file};
+    out << "a: udpin:127.0.0.1:0\nb: udp:127.0.0.1:9\nlink:\n  loss:\n    random_pct: 250\n";
+  }
+  const auto r = skytrack::test::run({skytrack::test::program("skytrack-link").string(), "--config", file.string()}, 20s);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("link.yaml:5: link.loss.random_pct: must be in [0, 100]"), std::string::npos) << r.err;
+}

@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include "skytrack/shared/endpoint.hpp"
+#include "skytrack/shared/udp.hpp"
+#include "skytrack/test/ports.hpp"
+#include "wait.hpp"
+
+using namespace std::chrono_literals;
+using skytrack::link::LinkErrc;
+using skytrack::link::UdpAddress;
+using skytrack::link::UdpOptions;
+using skytrack::link::UdpTransport;
+using skytrack::link::test::read_some;
+
+namespace {
+constexpr std::uint32_t kLoopback = 0x7F000001;
+
+std::unique_ptr<UdpTransport> open_udp(UdpOptions options) {
+  auto t = UdpTransport::open(options);
+  EXPECT_TRUE(t) << t.error().message();
+  return t ? std::move(*t) : nullptr;
+}
+}  // namespace
+
+TEST(UdpTransport, SendsToAFixedRemoteAndTheListenerRepliesToTheLastSender) {
+  const auto listen_port = skytrack::test::free_udp_port();
+  auto listener = open_udp(UdpOptions{UdpAddress{kLoopback, listen_port}, std::nullopt, 0});
+  auto sender = open_udp(UdpOptions{UdpAddress{kLoopback, 0}, UdpAddress{kLoopback, listen_port}, 0});
+  ASSERT_TRUE(listener && sender);
+
+  const std::vector<std::uint8_t> ping{0xFD, 0x00, 0x01, 0xFF};
+  ASSERT_TRUE(sender->write(ping));
+  EXPECT_EQ(read_some(*listener, 5000ms), ping);
+  ASSERT_TRUE(listener->last_sender());
+  EXPECT_EQ(listener->last_sender()->port, sender->local_address().port);
+
+  const std::vector<std::uint8_t> pong{1, 2, 3};
+  ASSERT_TRUE(listener->write(pong));
+  EXPECT_EQ(read_some(*sender, 5000ms), pong);
+}
+
+TEST(UdpTransport, AListenerWithNoSenderYetSaysNoPeer) {
+  auto listener = open_udp(UdpOptions{UdpAddress{kLoopback, 0}, std::nullopt, 0});
+  ASSERT_TRUE(listener);
+  const std::vector<std::uint8_t> data{1};
+  const auto r = listener->write(data);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, LinkErrc::no_peer);
+}
+
+TEST(UdpTransport, ReadReturnsZeroWhenNothingIsWaiting) {
+  auto listener = open_udp(UdpOptions{UdpAddress{kLoopback, 0}, std::nullopt, 0});
+  ASSERT_TRUE(listener);
+  std::vector<std::uint8_t> buffer(100);
+  const auto r = listener->read(buffer);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(*r, 0U);
+}
+
+TEST(UdpTransport, BindingAPortInUseNamesAddressAndErrno) {
+  auto first = open_udp(UdpOptions{UdpAddress{kLoopback, 0}, std::nullopt, 0});
+  ASSERT_TRUE(first);
+  auto second = UdpTransport::open(UdpOptions{first->local_address(), std::nullopt, 0});
+  ASSERT_FALSE(second);
+  EXPECT_EQ(second.error().code, LinkErrc::configure_failed);
+  EXPECT_NE(second.error().message().find(first->local_address().to_string()), std::string::npos);
+  EXPECT_NE(second.error().message().find("in use"), std::string::npos) << second.error().message();
+}
+
+TEST(UdpTransport, EndpointStringsOpenBothRoles) {
+  const auto port = skytrack::test::free_udp_port();
+  auto in_spec = skytrack::link::parse_endpoint("udpin:127.0.0.1:" + std::to_string(port));
+  auto out_spec = skytrack::link::parse_endpoint("udp:localhost:" + std::to_string(port));
+  ASSERT_TRUE(in_spec && out_spec);
+  auto in = skytrack::link::open_endpoint(*in_spec);
+  auto out = skytrack::link::open_endpoint(*out_spec);
+  ASSERT_TRUE(in) << in.error().message();
+  ASSERT_TRUE(out) << out.error().message();
+  const std::vector<std::uint8_t> data(1200, 0xA5);
+  ASSERT_TRUE(out->transport().write(data));
+  EXPECT_EQ(read_some(in->transport(), 5000ms), data);
+  EXPECT_TRUE(in->transport().is_datagram());
+}
+
+TEST(UdpTransport, AnUnknownHostIsAResolveError) {
+  auto spec = skytrack::link::parse_endpoint("udp:no-such-host.invalid:5");
+  ASSERT_TRUE(spec);
+  auto ep = skytrack::link::open_endpoint(*spec);
+  ASSERT_FALSE(ep);
+  EXPECT_EQ(ep.error().code, LinkErrc::resolve_failed);
+  EXPECT_NE(ep.error().message().find("no-such-host.invalid"), std::string::npos);
+}
