@@ -45,7 +45,7 @@ expected<void, TransportError> make_raw(int fd, speed_t speed, const std::string
 
 }  // namespace
 
-FdTransport::FdTransport(int fd, std::string name) : fd_{fd}, name_{std::move(name)} {}
+FdTransport::FdTransport(int fd, std::string name) : fd_{fd}, name_{std::move(name)}, is_tty_{::isatty(fd) == 1} {}
 
 FdTransport::~FdTransport() {
   if (fd_ >= 0) ::close(fd_);
@@ -55,7 +55,11 @@ expected<std::size_t, TransportError> FdTransport::read(std::span<std::uint8_t> 
   if (into.empty()) return std::size_t{0};
   const ssize_t n = ::read(fd_, into.data(), into.size());
   if (n > 0) return static_cast<std::size_t>(n);
-  if (n == 0) return unexpected(TransportError{TransportErrorCode::closed, 0, name_ + ": end of file"});
+  // A raw tty with VMIN = VTIME = 0 reads 0 when nothing waits; its hang-up shows as EIO instead.
+  if (n == 0) {
+    if (is_tty_) return std::size_t{0};
+    return unexpected(TransportError{TransportErrorCode::closed, 0, name_ + ": end of file"});
+  }
   if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return std::size_t{0};
   // A pty master reads EIO while no slave is open: the other end is gone.
   if (errno == EIO) return unexpected(sys_error(TransportErrorCode::closed, "read " + name_));

@@ -203,6 +203,7 @@ void FaulhaberDriver::on_reply(const faulhaber::ReplyParser::Item& item, MonoTim
         parsed = true;
         if (!s->enabled && ax.state == State::ready) {
           ax.state = State::init;  // disabled behind our back (power cycle, overtemperature)
+          ax.answer_mode_set = false;  // a power cycle also forgot ANSW2
           ax.stats.enabled = false;
           ax.sent_counts.reset();
           ax.tracker->reseed();
@@ -254,7 +255,7 @@ void FaulhaberDriver::flush() {
 }
 
 void FaulhaberDriver::send_next(MonoTime now) {
-  if (outstanding_ || queue_.empty() || !tx_.empty()) return;
+  if (outstanding_ || queue_.empty() || !tx_.empty() || now < quiet_until_) return;
   // Anything still waiting now answers a request we already gave up on: drop it.
   std::array<std::uint8_t, 256> stale{};
   for (int i = 0; i < 16; ++i) {
@@ -278,6 +279,8 @@ void FaulhaberDriver::poll(MonoTime now) {
     const std::string what = outstanding_->wire;
     outstanding_.reset();
     on_failure(ax, "no answer to " + what + " within " + std::to_string(cfg_.reply_timeout_ms) + " ms", now);
+    // A late answer must not be taken for the next request's: let the line go quiet first.
+    quiet_until_ = now + ms(std::max(1, cfg_.reply_timeout_ms / 4));
   }
   flush();
   // A request answered within this poll lets the next one go at once; a few per poll at most.
@@ -288,6 +291,7 @@ void FaulhaberDriver::poll(MonoTime now) {
       plan_cycle(now);
       if (queue_.empty()) break;
     }
+    if (now < quiet_until_) break;
     send_next(now);
     read_input(now);
   }

@@ -58,6 +58,7 @@ class FdTransport final : public ByteTransport {
  private:
   int fd_;
   std::string name_;
+  bool is_tty_;
 };
 
 // Opens a serial device raw (8N1, no flow control, no echo), non-blocking, at `baud`

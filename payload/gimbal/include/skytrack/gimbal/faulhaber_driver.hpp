@@ -102,6 +102,7 @@ class FaulhaberDriver final : public GimbalDriver {
   std::deque<Request> queue_;
   std::optional<Request> outstanding_;
   MonoTime sent_at_{};
+  MonoTime quiet_until_{};
   std::vector<std::uint8_t> tx_;
   MonoTime next_cycle_;
   std::uint64_t cycle_count_ = 0;
