@@ -1,0 +1,71 @@
+#pragma once
+// Runs several trackers side by side over one sequence, in lock-step: every frame is decoded once
+// (and scaled once by RunOptions::scale), then handed to each tracker in turn, so all of them see the
+// same pixels while only one frame is held in memory. Each tracker is initialised from the first
+// scored ground-truth box; only its update() call is timed (steady_clock).
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "skytrack/eval/dataset.hpp"
+#include "skytrack/eval/metrics.hpp"
+#include "skytrack/shared/expected.hpp"
+
+namespace skytrack::eval {
+
+struct RunOptions {
+  double scale = 1.0;            // frames (and the init box) are resized by this before tracking
+  double fps = 30.0;             // t_s = frame index / fps is what trackers are given
+  std::size_t max_frames = 0;    // stop after this many frames from the first scored one (0 = all)
+  std::size_t snapshots = 4;     // frames kept, with every tracker's box, for annotated pictures
+};
+
+struct TrackerRun {
+  std::string tracker;
+  std::vector<FrameRecord> frames;  // one per frame of the sequence, boxes in original pixels
+  std::vector<double> update_ms;    // one per update() call
+  std::size_t update_errors = 0;    // error values / exceptions from update() (scored as misses)
+  std::string first_error;          // the first of them, or the init failure, for the log
+  bool init_failed = false;         // then every frame is a miss
+};
+
+struct Snapshot {
+  std::size_t frame_index = 0;
+  cv::Mat image;                               // the original frame (BGR)
+  std::optional<cv::Rect2d> truth;             // when scored
+  std::vector<std::optional<cv::Rect2d>> boxes;  // per tracker, in TrackerRun order, original pixels
+};
+
+struct SequenceRun {
+  std::string sequence;
+  cv::Size original_size;
+  std::vector<TrackerRun> runs;  // in the order of the tracker names given
+  std::vector<Snapshot> snapshots;
+};
+
+enum class RunError { UnknownTracker, UnreadableFrame, FrameSizeChanged, BadOptions };
+[[nodiscard]] std::string_view to_string(RunError error);
+
+struct RunFailure {
+  RunError code;
+  std::string detail;
+  [[nodiscard]] std::string message() const;
+};
+
+struct Progress {
+  const std::string& sequence;
+  std::size_t frames_done;   // from the first scored frame
+  std::size_t frames_total;
+  const std::vector<TrackerRun>& runs;  // so far
+};
+
+[[nodiscard]] expected<SequenceRun, RunFailure> run_sequence(const Sequence& sequence,
+                                                             const std::vector<std::string>& trackers,
+                                                             const RunOptions& options,
+                                                             const std::function<void(const Progress&)>& progress);
+
+}  // namespace skytrack::eval

@@ -1,0 +1,42 @@
+#include "skytrack/eval/trackers.hpp"
+
+#include "presets.hpp"
+
+namespace skytrack::eval {
+
+std::string_view to_string(TrackerError error) {
+  switch (error) {
+    case TrackerError::UnknownName: return "unknown tracker";
+    case TrackerError::InitFailed: return "tracker init failed";
+    case TrackerError::UpdateFailed: return "tracker update failed";
+  }
+  return "?";
+}
+
+std::string TrackerFailure::message() const { return std::string{to_string(code)} + ": " + detail; }
+
+std::vector<TrackerSpec> known_trackers() {
+#if defined(SKYTRACK_EVAL_HAVE_TRACKING)
+  auto all = detail::skytrack_presets();
+#else
+  std::vector<TrackerSpec> all;
+#endif
+  for (auto& spec : detail::opencv_trackers()) all.push_back(std::move(spec));
+  return all;
+}
+
+std::string known_tracker_names() {
+  std::string names;
+  for (const auto& spec : known_trackers()) names += (names.empty() ? "" : ", ") + spec.name;
+  return names;
+}
+
+expected<std::unique_ptr<EvalTracker>, TrackerFailure> make_tracker(std::string_view name) {
+  for (const auto& spec : known_trackers()) {
+    if (spec.name == name) return spec.make();
+  }
+  return skytrack::unexpected(TrackerFailure{
+      TrackerError::UnknownName, "'" + std::string{name} + "' (known: " + known_tracker_names() + ")"});
+}
+
+}  // namespace skytrack::eval
