@@ -147,8 +147,12 @@ ControlOutput ControlLaw::finish(std::array<double, kAxisCount> rates, std::arra
     const double max_dv = accel * dt;
     rate = std::clamp(rate, last_rate_[i] - max_dv, last_rate_[i] + max_dv);
     // Soft stops last: safety wins over smoothness.
-    const double up_allowed = std::sqrt(2.0 * accel * std::max(0.0, soft_max - angle));
-    const double down_allowed = std::sqrt(2.0 * accel * std::max(0.0, angle - soft_min));
+    const double lead = std::max(0.0, params_.stop_lead_s);
+    const auto allowed = [&](double distance) {
+      return accel * (std::sqrt(lead * lead + 2.0 * std::max(0.0, distance) / accel) - lead);
+    };
+    const double up_allowed = allowed(soft_max - angle);
+    const double down_allowed = allowed(angle - soft_min);
     bool cut = false;
     if (rate > up_allowed) { rate = up_allowed; cut = true; }
     if (rate < -down_allowed) { rate = -down_allowed; cut = true; }

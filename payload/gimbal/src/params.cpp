@@ -20,6 +20,7 @@ constexpr std::array kTable{
     ParamSpec{"GMB_FF_RAW", &P::ff_raw_image, 0.0, 1.0, kDefaults.ff_raw_image, "", "1: tracker velocity includes gimbal motion"},
     ParamSpec{"GMB_LAT_COMP", &P::latency_comp, 0.0, 1.0, kDefaults.latency_comp, "", "1: compensate gimbal motion since capture"},
     ParamSpec{"GMB_SOFT_MRG", &P::soft_margin_rad, 0.0, 0.5, kDefaults.soft_margin_rad, "rad", "soft stop inside each hard stop"},
+    ParamSpec{"GMB_STOP_LEAD", &P::stop_lead_s, 0.0, 1.0, kDefaults.stop_lead_s, "s", "reaction time the soft stop allows for"},
     ParamSpec{"GMB_MAN_RATE", &P::manual_rate_rads, 0.01, 10.0, kDefaults.manual_rate_rads, "rad/s", "joystick full-deflection rate"},
     ParamSpec{"GMB_MAN_TOUT", &P::manual_timeout_s, 0.05, 10.0, kDefaults.manual_timeout_s, "s", "joystick setpoint watchdog"},
     ParamSpec{"GMB_ANGLE_OUT", &P::angle_output, 0.0, 1.0, kDefaults.angle_output, "", "1: angle setpoints, 0: rate setpoints"},

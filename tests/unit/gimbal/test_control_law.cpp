@@ -115,6 +115,7 @@ TEST(ControlLaw, SoftStopBrakesBeforeTheHardStop) {
   p.kp_per_s = 50.0;
   p.soft_margin_rad = 0.1;
   p.max_accel_rads2 = 8.0;
+  p.stop_lead_s = 0.0;
   ControlLaw law{p, CameraModel{}, caps()};
   // Pan at 0.88 rad, soft stop at 0.9: at most √(2·8·0.02) ≈ 0.566 rad/s toward it.
   auto out = law.track({{600.0, 240.0}, {}, t0, {}}, at(0.88, 0, t0), t0);
@@ -128,6 +129,22 @@ TEST(ControlLaw, SoftStopBrakesBeforeTheHardStop) {
   EXPECT_LE(out[Axis::pan].target_rad, 0.9);
   out = law.track({{40.0, 240.0}, {}, t0 + 433ms, {}}, at(0.95, 0, t0 + 433ms), t0 + 433ms);
   EXPECT_LT(out.setpoint[Axis::pan].value, 0.0);
+}
+
+TEST(ControlLaw, SoftStopAllowsForTheReactionTime) {
+  ControlParams p = plain();
+  p.kp_per_s = 50.0;
+  p.soft_margin_rad = 0.1;
+  p.max_accel_rads2 = 8.0;
+  p.stop_lead_s = 0.1;
+  ControlLaw law{p, CameraModel{}, caps()};
+  ControlOutput out;
+  for (int i = 0; i < 10; ++i)
+    out = law.track({{600.0, 240.0}, {}, t0 + i * 33ms, {}}, at(0.88, 0, t0 + i * 33ms), t0 + i * 33ms);
+  // v·L + v²/(2a) = d  →  v = a(√(L² + 2d/a) − L)
+  const double v = 8.0 * (std::sqrt(0.01 + 2.0 * 0.02 / 8.0) - 0.1);
+  EXPECT_NEAR(out.setpoint[Axis::pan].value, v, 1e-9);
+  EXPECT_NEAR(v * 0.1 + v * v / 16.0, 0.02, 1e-12);
 }
 
 TEST(ControlLaw, AngleOutputClampsTheTargetToTheSoftStops) {

@@ -11,8 +11,9 @@
 //      ω_target = d/dt atan(x/f) from the tracker's velocity (+ the gimbal rate when that velocity
 //                 is raw image velocity, which includes the gimbal's own motion)
 //    → |ω| ≤ max rate, |Δω| ≤ max accel · dt                 (rate limit and slew limit)
-//    → soft stops: toward a stop ω ≤ √(2·a·distance to (stop − margin)), so the axis brakes to rest
-//      before the hard stop
+//    → soft stops: toward a stop ω ≤ a·(√(L² + 2d/a) − L), d the distance to (stop − margin), L the
+//      reaction time (frame period + command/measurement delays): the axis, still moving for L at
+//      ω and then braking at a, comes to rest before the hard stop
 //    → counts = angle / encoder resolution (100 µrad per count by default, paper III.B)
 //
 // Sign conventions: image x grows right, y grows down, the centre is (width/2, height/2); pan is
@@ -58,6 +59,7 @@ struct ControlParams {
   double ff_raw_image = 1.0;      // 1: the velocity given includes the gimbal's motion (add the gimbal rate)
   double latency_comp = 1.0;      // 1: remove the gimbal motion since capture from the error
   double soft_margin_rad = 0.035; // soft stop this far inside each hard stop
+  double stop_lead_s = 0.1;       // reaction time the soft stop allows for: frame period + delays
   double manual_rate_rads = 1.0;  // joystick full deflection
   double manual_timeout_s = 0.5;  // a joystick setpoint older than this means zero rate
   double angle_output = 0.0;      // 1: angle setpoints (current + error); 0: rate setpoints
