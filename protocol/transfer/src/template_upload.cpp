@@ -148,6 +148,7 @@ std::optional<SenderMessage> TemplateSender::next(MonoTime now) {
   const auto send_begin = [&]() -> std::optional<SenderMessage> {
     if (!first_begin_) first_begin_ = now;
     last_begin_ = now;
+    last_send_ = now;
     ++progress_.begins_sent;
     progress_.bytes_sent += 20;
     return make_begin();
@@ -164,6 +165,7 @@ std::optional<SenderMessage> TemplateSender::next(MonoTime now) {
     if (!chunk_due(c, now)) continue;
     if (c.last_sent) ++progress_.retransmissions;
     c.last_sent = now;
+    last_send_ = now;
     c.reported_missing = false;
     ++progress_.chunks_sent;
     auto chunk = make_chunk(static_cast<std::uint16_t>(i));
@@ -172,7 +174,7 @@ std::optional<SenderMessage> TemplateSender::next(MonoTime now) {
   }
   // Everything sent, no verdict yet: ask what the receiver has (the final ACK or the last report may be
   // lost, or the link may be down), backing off.
-  const MonoTime quiet_since = std::max(last_ack_, *last_begin_);
+  const MonoTime quiet_since = std::max({last_ack_, *last_begin_, last_send_});
   if (now - quiet_since >= std::max(probe_interval_, rto())) {
     probe_interval_ = std::min<nanoseconds>(probe_interval_ * 2, config_.max_probe_interval);
     return send_begin();
@@ -182,7 +184,7 @@ std::optional<SenderMessage> TemplateSender::next(MonoTime now) {
 
 MonoTime TemplateSender::next_wakeup() const {
   if (state_ != UploadState::InProgress || !last_begin_) return started_;
-  MonoTime wake = std::max(last_ack_, *last_begin_) + std::max(probe_interval_, rto());
+  MonoTime wake = std::max({last_ack_, *last_begin_, last_send_}) + std::max(probe_interval_, rto());
   if (!begin_acked_) wake = std::min(wake, *last_begin_ + probe_interval_);
   for (const Chunk& c : chunks_) {
     if (c.acked) continue;
@@ -355,7 +357,12 @@ std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_chunk(const msg::Sk
     completed_ = TemplateImage{a.begin.width, a.begin.height, static_cast<PixelFormat>(a.begin.pixel_format), a.bytes};
     return std::nullopt;  // the caller's verdict (finish) is the ACK
   }
-  if (a.since_ack >= config_.ack_every || index + 1 == a.have.size()) {
+  // A chunk beyond the next expected one opens a hole: report it now (at most once per hole_ack_interval)
+  // so the sender can resend while it is still sending, instead of after the tail.
+  const auto signed_index = static_cast<std::ptrdiff_t>(index);
+  const bool new_hole = signed_index > a.highest_seen + 1 && now - a.last_ack >= config_.hole_ack_interval;
+  a.highest_seen = std::max(a.highest_seen, signed_index);
+  if (a.since_ack >= config_.ack_every || index + 1 == a.have.size() || new_hole) {
     a.since_ack = 0;
     a.last_ack = now;
     return make_ack(a, kInProgress);

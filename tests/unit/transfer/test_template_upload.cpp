@@ -160,7 +160,7 @@ TEST(TemplateUpload, ResumesAfterAnOutageInTheMiddle) {
   ASSERT_EQ(r.state, UploadState::Complete);
   EXPECT_EQ(r.received->bytes, image.bytes);
   EXPECT_GT(r.seconds, 20.0);
-  EXPECT_LT(r.seconds, 30.0);  // simulated time: probes back off to 4 s, so it resumes within ~5 s
+  EXPECT_LT(r.seconds, 25.0);  // simulated time: probes back off to 2 s, so it resumes within ~3 s
 }
 
 TEST(TemplateUpload, ReportsTheReceiversRejection) {
@@ -175,7 +175,8 @@ TEST(TemplateUpload, TimesOutWhenNothingAnswers) {
   dead.loss = 1.0;
   const auto r = upload(image, dead, {}, 51, 200s);
   EXPECT_EQ(r.state, UploadState::TimedOut);
-  EXPECT_LT(r.progress.begins_sent, 60U);  // backs off instead of flooding the link
+  // Backs off to one probe per max_probe_interval (2 s) instead of flooding the link.
+  EXPECT_LE(r.progress.begins_sent, 120U / 2U + 5U);
 }
 
 TEST(TemplateSenderFactory, RefusesInconsistentImages) {

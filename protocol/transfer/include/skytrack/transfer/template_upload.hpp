@@ -12,7 +12,8 @@
 //                                                   any later BEGIN/CHUNK of that transfer (the final ACK may be lost)
 //
 // Both sides are pure state machines: messages in, messages out, time passed in. The sender is pulled:
-// the link asks next(now) whenever its rate limiter has room, so nothing queues up in front of a slow link.
+// the link asks next(now) whenever its bulk queue has emptied, so nothing queues up in front of a slow link
+// and the time a message leaves next() is the time it goes on the wire (round trips are measured from it).
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -50,7 +51,8 @@ struct SenderConfig {
   std::uint8_t flags = 1;                           // SKYTRACK_TEMPLATE_FLAGS (START_TRACKING by default)
   std::uint8_t chunk_size = 200;                    // data bytes per chunk, 1..200
   std::chrono::milliseconds initial_rtt{800};       // before the first ACK measures it
-  std::chrono::milliseconds max_probe_interval{4000};  // backoff cap while no ACK arrives (an outage)
+  std::chrono::milliseconds max_probe_interval{2000};  // backoff cap while no ACK arrives (an outage):
+                                                    // a 45-byte BEGIN every 2 s is 0.4 % of 57600 bit/s
   std::chrono::milliseconds give_up_after{120000};     // no ACK at all for this long → TimedOut
   [[nodiscard]] std::optional<std::string_view> validate() const;
 };
@@ -111,6 +113,7 @@ class TemplateSender {
   MonoTime last_ack_;
   std::optional<MonoTime> last_begin_;
   std::optional<MonoTime> first_begin_;
+  MonoTime last_send_{};
   bool begin_acked_ = false;
   std::chrono::nanoseconds probe_interval_;
   std::chrono::nanoseconds srtt_;
@@ -128,7 +131,8 @@ struct ReceiverConfig {
   std::uint16_t max_side_px = 512;
   std::uint32_t max_bytes = 256U * 256U * 3U;
   std::uint16_t ack_every = 16;                      // chunks between ACKs while receiving
-  std::chrono::milliseconds gap_ack_after{250};      // missing chunks and nothing new for this long → ACK
+  std::chrono::milliseconds gap_ack_after{150};      // missing chunks and nothing new for this long → ACK
+  std::chrono::milliseconds hole_ack_interval{100};  // a chunk arriving past a hole → ACK, at most this often
   std::chrono::milliseconds abandon_after{60000};    // an unfinished transfer idle this long is dropped
 };
 
@@ -172,6 +176,7 @@ class TemplateReceiver {
     std::vector<bool> have;
     std::uint16_t received = 0;
     std::uint16_t since_ack = 0;
+    std::ptrdiff_t highest_seen = -1;  // none yet
     MonoTime last_chunk;
     MonoTime last_ack;
     bool assembled = false;  // all bytes in, CRC good, waiting for finish()
