@@ -9,6 +9,13 @@ if(SKYTRACK_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(SKYTRACK_FUZZ)
+  # Coverage instrumentation for every library the fuzz targets link (not only the harness), so
+  # libFuzzer sees the parser's branches; the targets themselves add -fsanitize=fuzzer to link main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # skytrack_warnings(TARGET): the strict warning set, errors in CI (SKYTRACK_WERROR).
 option(SKYTRACK_WERROR "Treat warnings as errors" OFF)
 function(skytrack_warnings target)
