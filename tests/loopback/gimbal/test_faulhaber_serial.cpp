@@ -168,5 +168,15 @@ TEST_F(FaulhaberLoop, FaultFlagsDegradeTheHealthWithTheReason) {
   EXPECT_TRUE(poll_until([&] { return healthy(); }, 5s)) << driver_->health().reason;
 }
 
+TEST_F(FaulhaberLoop, SerialLineGoneIsLostNamingTheDevice) {
+  start();
+  ASSERT_TRUE(poll_until([&] { return healthy(); }, 5s)) << driver_->health().reason;
+  sim_thread_.reset();
+  sim_.reset();  // closes the pty master: the "cable" is gone
+  ASSERT_TRUE(poll_until([&] { return driver_->health().state == HealthState::lost; }, 5s));
+  EXPECT_NE(driver_->health().reason.find(pty_.slave_path), std::string::npos) << driver_->health().reason;
+  EXPECT_FALSE(driver_->command(Setpoint::rates(0.1, 0.1, clock_.now())));
+}
+
 }  // namespace
 }  // namespace skytrack::gimbal

@@ -1,6 +1,8 @@
 // FAULHABER RS232 ASCII: encoder and parsers on byte strings.
 #include <gtest/gtest.h>
 
+#include <iostream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -119,6 +121,29 @@ TEST(FaulhaberRequests, ParsesWhatTheEncoderWrites) {
   EXPECT_FALSE(parse_request("3LA12x"));
   EXPECT_FALSE(parse_request("300EN"));
   EXPECT_EQ(parse_request("1LA99999999999").error(), RequestError::argument_out_of_range);
+}
+
+TEST(FaulhaberReplies, RandomBytesNeverYieldAnUnboundedLine) {
+  const std::uint32_t seed = 90210;
+  std::cout << "seed=" << seed << "\n";
+  std::mt19937 rng{seed};
+  ReplyParser p;
+  std::size_t lines = 0;
+  for (int round = 0; round < 200; ++round) {
+    std::vector<std::uint8_t> noise(rng() % 300);
+    for (auto& b : noise) b = static_cast<std::uint8_t>(rng());
+    std::vector<ReplyParser::Item> out;
+    p.feed(noise, out);
+    for (const auto& item : out) {
+      ++lines;
+      if (item) {
+        EXPECT_LE(item->text.size(), kMaxLine);
+        for (const char c : item->text) EXPECT_TRUE(c >= 0x20 && c <= 0x7E);
+      }
+    }
+    (void)parse_request(std::string(noise.begin(), noise.end()));  // must not crash either
+  }
+  EXPECT_GT(lines, 0u);
 }
 
 }  // namespace
