@@ -31,6 +31,12 @@ target_include_directories(skytrack_protocol
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(skytrack_protocol PUBLIC skytrack::shared PRIVATE OpenSSL::Crypto)
 skytrack_warnings(skytrack_protocol)
+if(SKYTRACK_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  # Coverage for libFuzzer and the sanitizers inside the library the fuzz targets drive.
+  target_compile_options(skytrack_protocol PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=undefined)
+  target_link_options(skytrack_protocol INTERFACE -fsanitize=address,undefined)
+endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/transfer/CMakeLists.txt)
   add_subdirectory(transfer)
