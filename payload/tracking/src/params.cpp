@@ -43,6 +43,7 @@ Params Params::defaults() {
   p.relative_ratio = 0.7;
   p.subpixel_peak = true;
   p.model_area_px = 1024.0;
+  p.template_inner_fraction = 0.6;
   p.rotation_copy_mode = RotationCopies::Context;
   p.warp_window = true;
   p.track_rotation_span_deg = 5.0;
@@ -53,7 +54,8 @@ Params Params::defaults() {
   p.template_update_rate = 0.1;
   p.template_update_min_ratio = 0.85;
   p.anchor_min_zncc = 0.2;
-  p.match_anchor = true;
+  p.anchor_weight = 0.5;
+  p.scale_learning_rate = 0.5;
   p.measurement_var_px2 = 1.0;
   p.initial_velocity_var = 16.0;
   p.gate_chi2 = 25.0;
@@ -78,6 +80,8 @@ std::optional<std::string> Params::validate() const {
   if (min_template_px < 2) return bad("min_template_px", "must be >= 2");
   if (!finite(model_area_px) || model_area_px < 0.0 || (model_area_px > 0.0 && model_area_px < 16.0))
     return bad("model_area_px", "must be 0 (off) or >= 16");
+  if (!finite(template_inner_fraction) || template_inner_fraction < 0.2 || template_inner_fraction > 1.0)
+    return bad("template_inner_fraction", "must be in [0.2, 1]");
   if (rotation_copies < 1 || rotation_copies > 360) return bad("rotation_copies", "must be in [1, 360]");
   if (!finite(track_rotation_span_deg) || track_rotation_span_deg < 0.0 || track_rotation_span_deg > 180.0)
     return bad("track_rotation_span_deg", "must be in [0, 180]");
@@ -90,6 +94,10 @@ std::optional<std::string> Params::validate() const {
     return bad("scale_min/scale_max", "need 0 < scale_min <= scale_max");
   if (!finite(template_update_rate) || template_update_rate < 0.0 || template_update_rate > 1.0)
     return bad("template_update_rate", "must be in [0, 1]");
+  if (!finite(anchor_weight) || anchor_weight < 0.0 || anchor_weight > 1.0)
+    return bad("anchor_weight", "must be in [0, 1]");
+  if (!finite(scale_learning_rate) || scale_learning_rate <= 0.0 || scale_learning_rate > 1.0)
+    return bad("scale_learning_rate", "must be in (0, 1]");
   if (!finite(template_update_min_ratio) || template_update_min_ratio < 0.0)
     return bad("template_update_min_ratio", "must be >= 0");
   if (!finite(anchor_min_zncc) || anchor_min_zncc < -1.0 || anchor_min_zncc > 1.0)

@@ -145,6 +145,11 @@ Detection TrackerImpl::search_window_warp(cv::Point2d centre, double margin_mode
       sample_at(centre, angle, k, wsize, window);
       cv::Mat result = view(result_buf_, rsize, CV_32FC1);
       zncc_map(window, templ_, result);
+      if (params.anchor_weight > 0.0) {
+        cv::Mat anchor_result = view(anchor_result_buf_, rsize, CV_32FC1);
+        zncc_map(window, anchor_, anchor_result);
+        cv::addWeighted(result, 1.0 - params.anchor_weight, anchor_result, params.anchor_weight, 0.0, result);
+      }
       const Peak peak = find_peak(result, params.subpixel_peak, params.min_peak_sharpness > 0.0);
       const double adjusted = peak.score - params.scale_penalty * std::abs(is);
       if (adjusted > best_adjusted) {
@@ -155,21 +160,6 @@ Detection TrackerImpl::search_window_warp(cv::Point2d centre, double margin_mode
         best.scale = s;
         best.centre = to_frame(centre, angle, k, peak.location - cv::Point2d(m, m));
       }
-    }
-  }
-  if (params.match_anchor && !anchor_.empty()) {
-    // The original template at the winning pose: it wins when the running template has drifted.
-    const double k = k_frame_per_model(best.scale);
-    cv::Mat window = view(window_buf_, wsize, CV_8UC1);
-    sample_at(centre, best.angle_deg, k, wsize, window);
-    cv::Mat result = view(result_buf_, rsize, CV_32FC1);
-    zncc_map(window, anchor_, result);
-    const Peak peak = find_peak(result, params.subpixel_peak, params.min_peak_sharpness > 0.0);
-    if (peak.score > best.score) {
-      best.score = peak.score;
-      best.sharpness = peak.sharpness;
-      best.centre = to_frame(centre, best.angle_deg, k, peak.location - cv::Point2d(m, m));
-      best.from_anchor = true;
     }
   }
   best.found = accept(best, params.relative_ratio);
@@ -194,7 +184,7 @@ Detection TrackerImpl::redetect_whole_frame() {
   const double k = k_frame_per_model(scale_) * static_cast<double>(1 << j);
   const int L = level_for(k);
   const cv::Mat& src = level(L);
-  const double g = static_cast<double>(1 << L) / k;  // coarse px per level-L px (≤ 1)
+  const double g = std::min(1.0, static_cast<double>(1 << L) / k);  // coarse px per level-L px
   const cv::Size csize(std::max(1, static_cast<int>(std::lround(src.cols * g))),
                        std::max(1, static_cast<int>(std::lround(src.rows * g))));
   const cv::Size tsize = bank.front().size();
@@ -256,11 +246,6 @@ bool TrackerImpl::accept(const Detection& d, double ratio) const {
 
 void TrackerImpl::maybe_update_template(const Detection& d) {
   if (params.template_update_rate <= 0.0) return;
-  if (d.from_anchor) {  // the running template had drifted: start again from the original
-    anchor_.convertTo(templ_acc_, CV_32F);
-    anchor_.copyTo(templ_);
-    return;
-  }
   if (!history_.empty() && d.score < params.template_update_min_ratio * history_.median()) return;
   cv::Mat patch = view(patch_buf_, model_size_, CV_8UC1);
   sample_at(d.centre, d.angle_deg, k_frame_per_model(d.scale), model_size_, patch);

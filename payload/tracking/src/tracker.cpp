@@ -110,14 +110,16 @@ skytrack::expected<void, TrackError> TrackerImpl::init(const cv::Mat& frame, con
   if (std::min(box.width, box.height) < params.min_template_px) return skytrack::unexpected(TrackError::TemplateTooSmall);
   to_grey(frame);
   box_size_ = box.size();
-  model_f_ = model_factor(params, box_size_);
-  model_size_ = {std::max(params.min_template_px, static_cast<int>(std::lround(box.width * model_f_))),
-                 std::max(params.min_template_px, static_cast<int>(std::lround(box.height * model_f_)))};
-  model_f_ = static_cast<double>(model_size_.width) / box.width;  // exact for x; y within half a pixel
+  const cv::Size inner(std::max(params.min_template_px, static_cast<int>(std::lround(box.width * params.template_inner_fraction))),
+                       std::max(params.min_template_px, static_cast<int>(std::lround(box.height * params.template_inner_fraction))));
+  model_f_ = model_factor(params, inner);
+  model_size_ = {std::max(params.min_template_px, static_cast<int>(std::lround(inner.width * model_f_))),
+                 std::max(params.min_template_px, static_cast<int>(std::lround(inner.height * model_f_)))};
+  model_f_ = static_cast<double>(model_size_.width) / inner.width;  // exact for x; y within half a pixel
   scale_ = 1.0;
   const cv::Point2d centre(box.x + 0.5 * box.width, box.y + 0.5 * box.height);
   cv::Mat model(model_size_, CV_8UC1);
-  if (model_f_ == 1.0) {
+  if (model_f_ == 1.0 && inner == box.size()) {
     grey_(box).copyTo(model);  // the paper: the operator's patch itself
   } else {
     sample_at(centre, 0.0, k_frame_per_model(1.0), model_size_, model);
@@ -154,10 +156,13 @@ skytrack::expected<void, TrackError> TrackerImpl::init_from_template(const cv::M
     grey_patch = patch;
   }
   box_size_ = patch.size();
-  model_f_ = model_factor(params, box_size_);
-  model_size_ = {std::max(params.min_template_px, static_cast<int>(std::lround(patch.cols * model_f_))),
-                 std::max(params.min_template_px, static_cast<int>(std::lround(patch.rows * model_f_)))};
-  model_f_ = static_cast<double>(model_size_.width) / patch.cols;
+  const cv::Size inner(std::max(params.min_template_px, static_cast<int>(std::lround(patch.cols * params.template_inner_fraction))),
+                       std::max(params.min_template_px, static_cast<int>(std::lround(patch.rows * params.template_inner_fraction))));
+  grey_patch = grey_patch(cv::Rect((patch.cols - inner.width) / 2, (patch.rows - inner.height) / 2, inner.width, inner.height));
+  model_f_ = model_factor(params, inner);
+  model_size_ = {std::max(params.min_template_px, static_cast<int>(std::lround(inner.width * model_f_))),
+                 std::max(params.min_template_px, static_cast<int>(std::lround(inner.height * model_f_)))};
+  model_f_ = static_cast<double>(model_size_.width) / inner.width;
   cv::Mat model;
   cv::resize(grey_patch, model, model_size_, 0, 0, cv::INTER_AREA);
   if (auto ok = set_template(model); !ok) return ok;
@@ -259,7 +264,8 @@ skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& f
     maybe_update_template(d);
     history_.push(d.score);
     angle_deg_ = d.angle_deg;
-    scale_ = d.scale;
+    scale_ = std::exp((1.0 - params.scale_learning_rate) * std::log(scale_) +
+                      params.scale_learning_rate * std::log(d.scale));
   } else {
     ++misses_;
     if (state == TrackState::Tracking) state = TrackState::Coasting;

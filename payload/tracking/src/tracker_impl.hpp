@@ -18,7 +18,6 @@ struct Detection {
   double sharpness = 0.0;
   double angle_deg = 0.0;
   double scale = 1.0;
-  bool from_anchor = false;
 };
 
 // Median of the last N accepted scores (ring buffer, no allocation after construction).
@@ -65,7 +64,7 @@ class TrackerImpl {
   bool accept(const Detection& d, double ratio) const;
   void maybe_update_template(const Detection& d);
 
-  [[nodiscard]] double k_frame_per_model(double scale) const { return 1.0 / (model_f_ * scale); }
+  [[nodiscard]] double k_frame_per_model(double scale) const { return scale / model_f_; }
   [[nodiscard]] cv::Size2d target_size_px() const;
   // Frame pyramid level L (built on demand) and the sampling there of a model image at c, α, k.
   const cv::Mat& level(int L);
@@ -101,6 +100,7 @@ class TrackerImpl {
 
   cv::Mat window_buf_;           // preallocated sample/result buffers (ROI headers are used per frame)
   cv::Mat result_buf_;
+  cv::Mat anchor_result_buf_;
   cv::Mat patch_buf_;
   cv::Mat coarse_frame_buf_;
   cv::Mat coarse_result_buf_;

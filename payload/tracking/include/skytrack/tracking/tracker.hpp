@@ -74,6 +74,8 @@ struct Params {
 
   // --- Model resolution: the template is resampled to about this many pixels (0 = frame pixels) ---
   double model_area_px = 0.0;         // e.g. 1024 ⇒ a 355x255 target is matched as 38x27; cost ∝ this
+  double template_inner_fraction = 1.0;  // the template is the central fraction of the box (per side): less
+                                         // background in it to drift with; the box reported keeps its size
 
   // --- Rotation bank (eq. 2–3, s = 1) ---
   int rotation_copies = 36;                                 // copies at 360°/N (paper: 36, 10°)
@@ -88,13 +90,15 @@ struct Params {
   double scale_step = 1.03;           // ratio between neighbouring scales
   double scale_penalty = 0.0;         // subtracted from the score per scale step away from the current
   double scale_min = 0.2, scale_max = 5.0;  // clamp of the cumulative scale
+  double scale_learning_rate = 1.0;   // the scale moves this fraction (in log) toward the best one per frame
   bool use_scale_hint = true;         // set_scale_hint() replaces the current scale
 
   // --- Template update (paper: fixed template) ---
   double template_update_rate = 0.0;  // blend weight of the new appearance per accepted frame (0 = off)
   double template_update_min_ratio = 0.85;  // update only when score ≥ this × recent median
   double anchor_min_zncc = 0.0;       // refuse an update whose template scores below this against the original
-  bool match_anchor = false;          // also match the original template; the better of the two wins
+  double anchor_weight = 0.0;         // score map = (1 − w)·ZNCC(current) + w·ZNCC(original): the original keeps
+                                      // the running template from drifting in position and scale (0 = off)
 
   // --- Kalman filter: state (x, y, vx, vy) px, A eq. 7, Q eq. 8–10, H eq. 11, R eq. 12 ---
   double kalman_sigma = 0.4;          // σ1..σ4 of eq. 8–10 (paper 0.4)
