@@ -128,11 +128,24 @@ OpenEndpoint::OpenEndpoint(OpenEndpoint&& other) noexcept
       pty_slave_hold_{std::move(other.pty_slave_hold_)},
       symlink_{std::exchange(other.symlink_, std::string{})} {}
 
-OpenEndpoint::~OpenEndpoint() {
-  if (!symlink_.empty()) {
-    std::error_code ignored;
-    std::filesystem::remove(symlink_, ignored);
+OpenEndpoint& OpenEndpoint::operator=(OpenEndpoint&& other) noexcept {
+  if (this != &other) {
+    remove_symlink();
+    transport_ = std::move(other.transport_);
+    pty_path_ = std::move(other.pty_path_);
+    pty_slave_hold_ = std::move(other.pty_slave_hold_);
+    symlink_ = std::exchange(other.symlink_, std::string{});
   }
+  return *this;
+}
+
+OpenEndpoint::~OpenEndpoint() { remove_symlink(); }
+
+void OpenEndpoint::remove_symlink() {
+  if (symlink_.empty()) return;
+  std::error_code ignored;
+  if (std::filesystem::is_symlink(symlink_, ignored)) std::filesystem::remove(symlink_, ignored);
+  symlink_.clear();
 }
 
 expected<OpenEndpoint, LinkError> open_endpoint(const EndpointSpec& spec) {

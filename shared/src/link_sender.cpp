@@ -27,6 +27,19 @@ void RateLimitedSender::schedule(MonoTime when) {
 }
 
 void RateLimitedSender::pump() {
+  if (pumping_) {
+    pump_again_ = true;
+    return;
+  }
+  pumping_ = true;
+  do {
+    pump_again_ = false;
+    pump_once();
+  } while (pump_again_);
+  pumping_ = false;
+}
+
+void RateLimitedSender::pump_once() {
   for (;;) {
     if (!pending_.empty()) {
       const std::span<const std::uint8_t> rest{pending_.data() + pending_offset_, pending_.size() - pending_offset_};
@@ -48,7 +61,7 @@ void RateLimitedSender::pump() {
     if (!frame) break;
     pending_ = std::move(frame->bytes);
     pending_offset_ = 0;
-    if (frame->priority == Priority::bulk && on_bulk_space_) on_bulk_space_();
+    if (frame->priority == Priority::bulk) notify_bulk_space();
   }
   if (const auto next = limiter_.next_ready(loop_.now())) {
     schedule(*next);
@@ -56,6 +69,17 @@ void RateLimitedSender::pump() {
     loop_.cancel(timer_);
     timer_ = TimerId{};
   }
+}
+
+void RateLimitedSender::notify_bulk_space() {
+  if (!on_bulk_space_ || bulk_space_posted_) return;
+  // Posted, not called here: the callback usually send()s more, and send() may be on the stack.
+  bulk_space_posted_ = true;
+  loop_.post([this, alive = std::weak_ptr<int>{alive_}] {
+    if (!alive.lock()) return;  // the sender is gone
+    bulk_space_posted_ = false;
+    if (on_bulk_space_) on_bulk_space_();
+  });
 }
 
 FieldErrors BatchConfig::validate() const {

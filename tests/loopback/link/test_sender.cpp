@@ -87,3 +87,37 @@ TEST(BatchingTransport, PacksFramesIntoFewerDatagramsAndFlushesTheRest) {
   EXPECT_EQ(sizes, (std::vector<std::size_t>{300, 300, 300, 100}));
   for (std::size_t k = 0; k < all.size(); ++k) ASSERT_EQ(all[k], k / 100);
 }
+
+TEST(RateLimitedSender, BulkSpaceCallbackMaySendMoreFromInsideThePump) {
+  SystemClock clock;
+  auto loop = EventLoop::create(clock);
+  ASSERT_TRUE(loop);
+  auto p = udp_pair();
+  skytrack::link::RateLimiterConfig config;
+  config.bits_per_second = 400000;
+  config.bucket_depth_bytes = 1000;
+  config.bulk_queue_bytes = 200;
+  skytrack::link::RateLimitedSender sender{**loop, *p.tx, config};
+  std::uint8_t next = 0;
+  auto refill = [&] {
+    while (next < 50 && sender.can_accept(Priority::bulk, 100)) {
+      const std::uint8_t seq = next++;
+      ASSERT_TRUE(sender.send(Priority::bulk, std::vector<std::uint8_t>(100, seq)));
+    }
+  };
+  sender.set_on_bulk_space(refill);  // the back-pressure loop a chunked transfer runs
+  refill();
+  std::vector<std::uint8_t> firsts;
+  const auto give_up = clock.now() + 30s;
+  while (firsts.size() < 50 && clock.now() < give_up) {
+    (*loop)->run_for(10ms);
+    while (true) {
+      std::vector<std::uint8_t> buf(200);
+      auto n = p.rx->read(buf);
+      if (!n || *n == 0) break;
+      firsts.push_back(buf[0]);
+    }
+  }
+  ASSERT_EQ(firsts.size(), 50U);
+  for (std::size_t k = 0; k < firsts.size(); ++k) EXPECT_EQ(firsts[k], k);
+}

@@ -53,7 +53,9 @@ class OpenEndpoint {
                std::unique_ptr<Transport> pty_slave_hold, std::string symlink);
   ~OpenEndpoint();
   OpenEndpoint(OpenEndpoint&& other) noexcept;
-  OpenEndpoint& operator=(OpenEndpoint&&) = delete;
+  OpenEndpoint& operator=(OpenEndpoint&& other) noexcept;
+  OpenEndpoint(const OpenEndpoint&) = delete;
+  OpenEndpoint& operator=(const OpenEndpoint&) = delete;
 
   [[nodiscard]] Transport& transport() { return *transport_; }
   [[nodiscard]] const Transport& transport() const { return *transport_; }
@@ -61,6 +63,7 @@ class OpenEndpoint {
   [[nodiscard]] const std::string& pty_path() const { return pty_path_; }
 
  private:
+  void remove_symlink();
   std::unique_ptr<Transport> transport_;
   std::string pty_path_;
   // A pty endpoint keeps its own slave fd open (never read), so the master does not fail with EIO

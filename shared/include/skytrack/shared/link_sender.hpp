@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -28,7 +29,8 @@ class RateLimitedSender {
   [[nodiscard]] bool can_accept(Priority priority, std::size_t frame_bytes) const {
     return limiter_.can_accept(priority, frame_bytes);
   }
-  // Called when a write fails (the frame is dropped) and after each bulk frame has left (room for more).
+  // on_error: a write failed (the frame is dropped). on_bulk_space: bulk frames have left, so there is
+  // room for more (back-pressure release); it runs from the loop as posted work, never inside send().
   void set_on_error(std::function<void(const LinkError&)> callback) { on_error_ = std::move(callback); }
   void set_on_bulk_space(std::function<void()> callback) { on_bulk_space_ = std::move(callback); }
 
@@ -37,6 +39,8 @@ class RateLimitedSender {
 
  private:
   void pump();
+  void pump_once();
+  void notify_bulk_space();
   void schedule(MonoTime when);
 
   EventLoop& loop_;
@@ -45,6 +49,10 @@ class RateLimitedSender {
   std::vector<std::uint8_t> pending_;  // a frame the transport took only part of (streams) or none of
   std::size_t pending_offset_ = 0;
   TimerId timer_{};
+  bool pumping_ = false;    // pump() is running: a send() from a callback only asks for another pass
+  bool pump_again_ = false;
+  bool bulk_space_posted_ = false;
+  std::shared_ptr<int> alive_ = std::make_shared<int>(0);  // posted work checks the sender still exists
   std::uint64_t write_errors_ = 0;
   std::function<void(const LinkError&)> on_error_;
   std::function<void()> on_bulk_space_;
