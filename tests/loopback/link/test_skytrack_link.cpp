@@ -251,3 +251,57 @@ TEST(SkytrackLink, ABadConfigFileIsNamedWithItsLine) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("link.yaml:5: link.loss.random_pct: must be in [0, 100]"), std::string::npos) << r.err;
 }
+
+TEST(SkytrackLink, LosesDuplicatesAndReordersWholeFramesOfAByteStream) {
+  skytrack::test::TempDir dir{"skytrack-link-frames"};
+  const auto pty_link = (dir / "a.pty").string();
+  auto server = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, std::nullopt, 1 << 20});
+  ASSERT_TRUE(server);
+  std::cout << "seed=" << kSeed << '\n';
+  Process link{"skytrack-link",
+               {skytrack::test::program("skytrack-link").string(), "-a", "pty:" + pty_link, "-b",
+                "udp:127.0.0.1:" + std::to_string((*server)->local_address().port), "--seed", std::to_string(kSeed),
+                "--loss-pct", "30", "--dup-pct", "5", "--reorder-pct", "5"},
+               dir.path()};
+  ASSERT_TRUE(link.wait_for_output("skytrack-link ready", 20s)) << link.stderr_text();
+  auto port = skytrack::link::open_serial(pty_link, 57600);
+  ASSERT_TRUE(port) << port.error().message();
+
+  // 300 distinct frames of varied length, written as one byte stream in odd-sized pieces.
+  std::vector<std::vector<std::uint8_t>> frames;
+  std::vector<std::uint8_t> stream;
+  for (std::uint16_t i = 0; i < 300; ++i) {
+    frames.push_back(frame(i, static_cast<std::uint8_t>(2 + (i * 13) % 200)));
+    stream.insert(stream.end(), frames.back().begin(), frames.back().end());
+  }
+  for (std::size_t off = 0; off < stream.size(); off += 333) {
+    ASSERT_TRUE(write_all(**port, std::span<const std::uint8_t>{stream}.subspan(off, std::min<std::size_t>(333, stream.size() - off)), 10000ms));
+  }
+  std::vector<std::vector<std::uint8_t>> got;
+  while (true) {
+    auto d = read_some(**server, 1500ms);
+    if (d.empty()) break;
+    got.push_back(std::move(d));
+  }
+  link.signal(SIGTERM);
+  ASSERT_TRUE(link.wait(10s));
+  const std::string out = link.stdout_text();
+
+  // Each datagram is exactly one whole frame that was sent: loss never cuts a frame.
+  std::vector<int> times_seen(300, 0);
+  for (const auto& g : got) {
+    ASSERT_GE(g.size(), 12U);
+    const auto seq = seq_of(g);
+    ASSERT_LT(seq, 300);
+    EXPECT_EQ(g, frames[seq]);
+    ++times_seen[seq];
+  }
+  const auto in = counter(out, "a_to_b", "frames_in");
+  EXPECT_EQ(in, 300U) << out;
+  EXPECT_EQ(counter(out, "a_to_b", "delivered_frames"), got.size()) << out;
+  EXPECT_EQ(counter(out, "a_to_b", "dropped_random_loss") + got.size() - counter(out, "a_to_b", "duplicated"), 300U) << out;
+  const double lost = static_cast<double>(counter(out, "a_to_b", "dropped_random_loss")) / 300.0;
+  EXPECT_NEAR(lost, 0.30, 0.10);
+  EXPECT_GT(counter(out, "a_to_b", "duplicated"), 0U) << out;
+  EXPECT_GT(counter(out, "a_to_b", "reordered"), 0U) << out;
+}
