@@ -1,6 +1,5 @@
 #include "skytrack/linkemu/relay.hpp"
 
-#include <array>
 
 namespace skytrack::link::emu {
 namespace {
@@ -43,9 +42,9 @@ expected<void, LinkError> Relay::start() {
 }
 
 void Relay::on_readable(Path& p) {
-  std::array<std::uint8_t, kReadBytes> buffer{};
+  if (read_buffer_.size() != kReadBytes) read_buffer_.resize(kReadBytes);
   for (int i = 0; i < kReadsPerWakeup; ++i) {
-    auto n = p.in.read(buffer);
+    auto n = p.in.read(read_buffer_);
     if (!n) {
       log_->error("{}: {}; stopping", p.name, n.error().message());
       failed_ = true;
@@ -54,7 +53,7 @@ void Relay::on_readable(Path& p) {
       return;
     }
     if (*n == 0) break;
-    p.direction.input(std::span<const std::uint8_t>{buffer.data(), *n}, p.in.is_datagram(), loop_.now());
+    p.direction.input(std::span<const std::uint8_t>{read_buffer_.data(), *n}, p.in.is_datagram(), loop_.now());
   }
   service(p);
 }

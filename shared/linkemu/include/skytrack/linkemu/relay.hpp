@@ -6,6 +6,7 @@
 #include <deque>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <spdlog/logger.h>
 
@@ -60,6 +61,7 @@ class Relay {
   EventLoop& loop_;
   std::shared_ptr<spdlog::logger> log_;
   Path paths_[2];
+  std::vector<std::uint8_t> read_buffer_;  // one for both sides: reads never overlap
   bool failed_ = false;
   bool warned_[2][kDropReasonCount] = {};
 };
