@@ -15,6 +15,7 @@ using faulhaber::ReplyKind;
 
 namespace {
 std::chrono::milliseconds ms(int v) { return std::chrono::milliseconds{v}; }
+constexpr double kJumpSlackRad = 0.05;
 
 bool same_text(std::string_view a, std::string_view b) {
   std::string x, y;
@@ -93,17 +94,18 @@ void FaulhaberDriver::plan_cycle(MonoTime now) {
       case State::ready: {
         std::optional<double> measured;
         if (ax.position_counts) measured = ax.angle_rad;
+        // Queries first: they share a batch with the LA that follows (see send_next).
+        enqueue(a, Command::position);
+        if (status_due) {
+          enqueue(a, Command::status);
+          enqueue(a, Command::fault_status);
+        }
         if (const auto target = ax.tracker->update(measured, now, caps_.limit(a))) {
           const std::int32_t counts = to_counts(ax, *target);
           if (!ax.sent_counts || *ax.sent_counts != counts) {
             enqueue(a, Command::load_absolute, counts);
             enqueue(a, Command::move);
           }
-        }
-        enqueue(a, Command::position);
-        if (status_due) {
-          enqueue(a, Command::status);
-          enqueue(a, Command::fault_status);
         }
         break;
       }
@@ -117,6 +119,7 @@ void FaulhaberDriver::on_success(AxisCtl& ax, MonoTime now) {
   if (ax.state == State::lost) {
     ax.state = State::init;  // it may have been power-cycled: enable it again
     ax.answer_mode_set = false;
+    ax.position_time.reset();
     ax.sent_counts.reset();
     ax.tracker->reseed();
     ++ax.stats.recoveries;
@@ -140,20 +143,22 @@ void FaulhaberDriver::on_reply(const faulhaber::ReplyParser::Item& item, MonoTim
     if (item->text == "f") fault_notified_ = true;
     return;  // "p" (position notification) and input events carry nothing we track
   }
-  if (!outstanding_) {
+  if (in_flight_.empty()) {
     return;  // unsolicited line (late answer after a timeout): ignore, never mis-assign
   }
-  const Request req = *outstanding_;
+  const Request req = in_flight_.front();
   AxisCtl& ax = ctl(req.axis);
   if (!item) {
     ++ax.stats.garbage;
-    outstanding_.reset();
+    in_flight_.pop_front();
     on_failure(ax, "garbage answer to " + req.wire + " (" + std::string{faulhaber::to_string(item.error())} + ")", now);
     return;
   }
   const faulhaber::Reply& r = *item;
-  if (same_text(r.text, req.wire)) return;  // the controller's echo of our own command
-  outstanding_.reset();
+  // The controller's echo of one of our commands (echoes may run ahead of the answers).
+  for (const Request& f : in_flight_)
+    if (same_text(r.text, f.wire)) return;
+  in_flight_.pop_front();
   if (r.kind == ReplyKind::error) {
     ++ax.stats.error_answers;
     ax.last_error_answer = req.wire + ": " + r.text;
@@ -186,8 +191,13 @@ void FaulhaberDriver::on_reply(const faulhaber::ReplyParser::Item& item, MonoTim
   switch (req.cmd) {
     case Command::position:
       if (const auto v = faulhaber::parse_integer(r.text)) {
-        parsed = true;
         const double angle = to_rad(ax, *v);
+        // A jump no motor can make is a misassigned answer (e.g. a GST string), not a position.
+        if (ax.position_time) {
+          const double dt = std::max(seconds_between(*ax.position_time, now), 1e-3);
+          if (std::abs(angle - ax.angle_rad) > kJumpSlackRad + 3.0 * caps_.limit(req.axis).max_rate_rads * dt) break;
+        }
+        parsed = true;
         if (ax.position_time) {
           const double dt = seconds_between(*ax.position_time, now);
           if (dt > 1e-4) ax.rate_rads = 0.5 * ax.rate_rads + 0.5 * (angle - ax.angle_rad) / dt;
@@ -204,6 +214,7 @@ void FaulhaberDriver::on_reply(const faulhaber::ReplyParser::Item& item, MonoTim
         if (!s->enabled && ax.state == State::ready) {
           ax.state = State::init;  // disabled behind our back (power cycle, overtemperature)
           ax.answer_mode_set = false;  // a power cycle also forgot ANSW2
+          ax.position_time.reset();
           ax.stats.enabled = false;
           ax.sent_counts.reset();
           ax.tracker->reseed();
@@ -255,7 +266,7 @@ void FaulhaberDriver::flush() {
 }
 
 void FaulhaberDriver::send_next(MonoTime now) {
-  if (outstanding_ || queue_.empty() || !tx_.empty() || now < quiet_until_) return;
+  if (!in_flight_.empty() || queue_.empty() || !tx_.empty() || now < quiet_until_) return;
   // Anything still waiting now answers a request we already gave up on: drop it.
   std::array<std::uint8_t, 256> stale{};
   for (int i = 0; i < 16; ++i) {
@@ -263,9 +274,19 @@ void FaulhaberDriver::send_next(MonoTime now) {
     if (!n || *n == 0) break;
   }
   parser_.reset();
-  outstanding_ = queue_.front();
-  queue_.pop_front();
-  faulhaber::encode(ctl(outstanding_->axis).cfg.node, outstanding_->cmd, outstanding_->arg, tx_);
+  // One controller at a time (answers carry no node number and two drives answering at once would
+  // collide), but its requests back to back: it answers them in order. Queries always answer; a
+  // command answers only in ANSW2, which a power-cycled controller has forgotten. So a batch ends
+  // with its first command: a missing OK then times the batch out instead of shifting a later
+  // answer (a GST string is a valid POS number) onto the wrong request.
+  const Axis axis = queue_.front().axis;
+  while (!queue_.empty() && queue_.front().axis == axis && in_flight_.size() < kMaxBatch) {
+    const Request r = queue_.front();
+    faulhaber::encode(ctl(axis).cfg.node, r.cmd, r.arg, tx_);
+    in_flight_.push_back(r);
+    queue_.pop_front();
+    if (!faulhaber::is_query(r.cmd)) break;
+  }
   sent_at_ = now;
   flush();
 }
@@ -273,18 +294,18 @@ void FaulhaberDriver::send_next(MonoTime now) {
 void FaulhaberDriver::poll(MonoTime now) {
   if (transport_error_) return;
   read_input(now);
-  if (outstanding_ && now - sent_at_ > ms(cfg_.reply_timeout_ms)) {
-    AxisCtl& ax = ctl(outstanding_->axis);
+  if (!in_flight_.empty() && now - sent_at_ > ms(cfg_.reply_timeout_ms)) {
+    AxisCtl& ax = ctl(in_flight_.front().axis);
     ++ax.stats.timeouts;
-    const std::string what = outstanding_->wire;
-    outstanding_.reset();
+    const std::string what = in_flight_.front().wire;
+    in_flight_.clear();
     on_failure(ax, "no answer to " + what + " within " + std::to_string(cfg_.reply_timeout_ms) + " ms", now);
     // A late answer must not be taken for the next request's: let the line go quiet first.
     quiet_until_ = now + ms(std::max(1, cfg_.reply_timeout_ms / 4));
   }
   flush();
   // A request answered within this poll lets the next one go at once; a few per poll at most.
-  for (int i = 0; i < 8 && !outstanding_ && !transport_error_; ++i) {
+  for (int i = 0; i < 8 && in_flight_.empty() && !transport_error_; ++i) {
     if (queue_.empty()) {
       if (now < next_cycle_) break;
       next_cycle_ = std::max(next_cycle_ + ms(cfg_.cycle_ms), now);

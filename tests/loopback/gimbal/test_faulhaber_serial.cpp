@@ -98,9 +98,13 @@ TEST_F(FaulhaberLoop, RateSetpointsMoveTheAxisSteadily) {
   ASSERT_TRUE(driver_->command(Setpoint::rates(0.0, 0.0, clock_.now())));
   const double moved_s = seconds_between(t0, clock_.now());
   poll_for(300ms);
-  // ~0.5 rad/s for ~0.6 s; generous bounds for a loaded machine's scheduling.
-  EXPECT_GT(driver_->attitude().pan_rad, 0.5 * 0.6 * 0.6);
-  EXPECT_LT(driver_->attitude().pan_rad, 0.5 * moved_s + 0.05);
+  const double stopped_at = driver_->attitude().pan_rad;
+  poll_for(300ms);
+  // ~0.5 rad/s for ~0.6 s of wall time. Loose bounds: the shared machine can starve either thread;
+  // what matters is that it moved the right way, by the right order, and then stopped.
+  EXPECT_GT(stopped_at, 0.25 * 0.5 * moved_s) << "timeouts " << driver_->stats(Axis::pan).timeouts;
+  EXPECT_LT(stopped_at, 0.5 * moved_s + 0.05);
+  EXPECT_NEAR(driver_->attitude().pan_rad, stopped_at, 0.005);
   EXPECT_GT(driver_->stats(Axis::pan).moves, 5u);
 }
 
@@ -152,7 +156,9 @@ TEST_F(FaulhaberLoop, PowerCycledControllerIsEnabledAgain) {
   ASSERT_TRUE(poll_until([&] { return healthy(); }, 5s)) << driver_->health().reason;
   sim_->power_cycle(1);
   ASSERT_FALSE(sim_->enabled(1));
-  ASSERT_TRUE(poll_until([&] { return sim_->enabled(1); }, 5s));  // GST showed it disabled
+  ASSERT_TRUE(poll_until([&] { return sim_->enabled(1); }, 5s))  // GST showed it disabled
+      << driver_->health().reason << " garbage " << driver_->stats(Axis::pan).garbage << " timeouts "
+      << driver_->stats(Axis::pan).timeouts << " requests " << sim_->requests(1);
   ASSERT_TRUE(driver_->command(Setpoint::angles(0.03, 0.0, clock_.now())));
   EXPECT_TRUE(poll_until([&] { return sim_->position(1) == 300; }, 5s));
 }

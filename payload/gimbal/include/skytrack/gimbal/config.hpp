@@ -35,8 +35,8 @@ struct FaulhaberConfig {
   int baud = 115200;
   FaulhaberAxisConfig pan{1, false, 0};
   FaulhaberAxisConfig tilt{2, false, 0};
-  int reply_timeout_ms = 50;     // one request's answer must arrive within this
-  int lost_after_timeouts = 3;   // consecutive failed requests before a controller counts as lost
+  int reply_timeout_ms = 50;     // the answers to one batch of requests must arrive within this
+  int lost_after_timeouts = 3;   // consecutive failed requests/batches before a controller is lost
   int cycle_ms = 20;             // how often targets are sent and positions read
   int retry_ms = 500;            // how often a lost controller is probed
   int status_every = 10;         // read GST/GFS every N cycles

@@ -1,7 +1,9 @@
 #pragma once
 // The `faulhaber-serial` backend: one FAULHABER motion controller per axis on one RS232 line,
 // addressed by node number (faulhaber_protocol.hpp). Non-blocking: poll(now) reads what arrived,
-// matches it to the one outstanding request, times it out, and writes the next queued request.
+// matches it in order to the requests in flight (a batch of up to 4 for one controller), times the
+// batch out, and writes the next batch. Each batch needs one poll to send and one to collect, so
+// call poll() well above the cycle rate (e.g. every 2–5 ms from the event loop), not once a frame.
 //
 // Per controller (axis):
 //   Init ──ANSW2 OK, EN OK──▶ Ready ──N consecutive timeouts / garbage──▶ Lost
@@ -100,7 +102,8 @@ class FaulhaberDriver final : public GimbalDriver {
   std::vector<faulhaber::ReplyParser::Item> items_;
   std::array<AxisCtl, kAxisCount> axes_;
   std::deque<Request> queue_;
-  std::optional<Request> outstanding_;
+  static constexpr std::size_t kMaxBatch = 4;
+  std::deque<Request> in_flight_;  // all for one controller, answered in order
   MonoTime sent_at_{};
   MonoTime quiet_until_{};
   std::vector<std::uint8_t> tx_;
