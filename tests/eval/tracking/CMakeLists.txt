@@ -1,0 +1,4 @@
+# The default preset against precision floors on ../shared/data (skipped when absent). Runs the real
+# skytrack-eval program, so it is built first.
+skytrack_test(NAME eval_tracking SOURCES test_precision_floors.cpp LIBS skytrack::testsupport LABELS eval TIMEOUT 900)
+add_dependencies(eval_tracking skytrack-eval)
