@@ -305,3 +305,31 @@ TEST(SkytrackLink, LosesDuplicatesAndReordersWholeFramesOfAByteStream) {
   EXPECT_GT(counter(out, "a_to_b", "duplicated"), 0U) << out;
   EXPECT_GT(counter(out, "a_to_b", "reordered"), 0U) << out;
 }
+
+TEST(SkytrackLink, FaultFlagsCanTargetOneDirectionAndCountersCanBePeriodic) {
+  skytrack::test::TempDir dir{"skytrack-link-direction"};
+  const auto a_port = skytrack::test::free_udp_port();
+  const auto b_local = skytrack::test::free_udp_port();  // B sends from this port (udp:HOST:PORT@LPORT)
+  auto client = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, UdpAddress{kLoopback, a_port}, 0});
+  auto server = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, std::nullopt, 0});
+  ASSERT_TRUE(client && server);
+  std::cout << "seed=" << kSeed << '\n';
+  Process link{"skytrack-link",
+               {skytrack::test::program("skytrack-link").string(), "-a", "udpin:127.0.0.1:" + std::to_string(a_port),
+                "-b", "udp:127.0.0.1:" + std::to_string((*server)->local_address().port) + "@" + std::to_string(b_local),
+                "--direction", "a_to_b", "--loss-pct", "100", "--stats-interval-s", "0.2", "--seed", std::to_string(kSeed)},
+               dir.path()};
+  ASSERT_TRUE(link.wait_for_output("skytrack-link ready", 20s)) << link.stderr_text();
+  for (std::uint16_t i = 0; i < 5; ++i) ASSERT_TRUE((*client)->write(frame(i)));
+  EXPECT_TRUE(read_some(**server, 1000ms).empty());  // a_to_b loses everything
+  ASSERT_TRUE((*server)->send_to(frame(77), UdpAddress{kLoopback, b_local}));
+  EXPECT_EQ(read_some(**client, 5000ms), frame(77));  // b_to_a is untouched
+  ASSERT_TRUE(link.wait_for_output("dropped_random_loss=5", 10s)) << link.stdout_text();
+  link.signal(SIGTERM);
+  ASSERT_TRUE(link.wait(10s));
+  const std::string out = link.stdout_text();
+  EXPECT_EQ(counter(out, "b_to_a", "delivered_frames"), 1U) << out;
+  std::size_t periodic = 0;
+  for (auto at = out.find("counters a_to_b:"); at != std::string::npos; at = out.find("counters a_to_b:", at + 1)) ++periodic;
+  EXPECT_GE(periodic, 2U) << out;  // at least one periodic print, plus the one at exit
+}
