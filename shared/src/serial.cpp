@@ -94,6 +94,8 @@ expected<std::unique_ptr<FdTransport>, LinkError> open_serial(const std::string&
     e.detail = "serial " + path + ": " + e.detail;
     return unexpected(std::move(e));
   }
+  // Bytes that arrived before we opened the port belong to nobody's frame.
+  ::tcflush(fd, TCIOFLUSH);
   return port;
 }
 

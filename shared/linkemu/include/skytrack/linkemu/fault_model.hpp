@@ -32,6 +32,11 @@ struct Outage {
 };
 
 // Gilbert–Elliott two-state burst loss, evaluated once per unit. Off while good_to_bad_pct is 0.
+//
+//        good_to_bad_pct
+//   GOOD ───────────────▶ BAD        a unit is lost with loss_in_good_pct in GOOD,
+//   ◀─────────────────── (burst)     loss_in_bad_pct in BAD; the state moves first
+//        bad_to_good_pct
 struct BurstLossConfig {
   double good_to_bad_pct = 0.0;   // chance per unit of entering the bad state
   double bad_to_good_pct = 25.0;  // chance per unit of leaving it (mean burst = 100 / this units)
