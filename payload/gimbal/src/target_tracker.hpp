@@ -15,12 +15,16 @@ class TargetTracker {
   void command(AxisSetpoint sp) { sp_ = sp; }
   // The target angle (rad) for this cycle, or nullopt before any measurement seeds it.
   [[nodiscard]] std::optional<double> update(std::optional<double> measured_rad, MonoTime now, const AxisLimits& lim);
-  void reseed() { target_.reset(); }  // after a controller came back: start from where it is
+  void reseed() {
+    target_.reset();
+    last_rate_ = 0.0;
+  }  // after a controller came back: start from where it is
 
  private:
   AxisSetpoint sp_{AxisMode::rate, 0.0};
   std::optional<double> target_;
   std::optional<MonoTime> last_;
+  double last_rate_ = 0.0;
 };
 
 }  // namespace skytrack::gimbal::detail
