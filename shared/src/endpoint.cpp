@@ -13,6 +13,9 @@
 namespace skytrack::link {
 namespace {
 
+// Room for bursts while the reader is descheduled (the kernel caps it at net.core.rmem_max).
+constexpr int kReceiveBufferBytes = 1 << 20;
+
 constexpr const char* kSyntax =
     "expected udp:HOST:PORT[@LPORT], udpin:ADDR:PORT, serial:PATH[:BAUD] or pty:[LINK]";
 
@@ -156,6 +159,7 @@ expected<OpenEndpoint, LinkError> open_endpoint(const EndpointSpec& spec) {
       UdpOptions options;
       options.bind = UdpAddress{0, spec.local_port};
       options.remote = *remote;
+      options.receive_buffer_bytes = kReceiveBufferBytes;
       auto udp = UdpTransport::open(options);
       if (!udp) return unexpected(udp.error());
       return OpenEndpoint{std::move(*udp), {}, nullptr, {}};
@@ -165,6 +169,7 @@ expected<OpenEndpoint, LinkError> open_endpoint(const EndpointSpec& spec) {
       if (!local) return unexpected(local.error());
       UdpOptions options;
       options.bind = *local;
+      options.receive_buffer_bytes = kReceiveBufferBytes;
       auto udp = UdpTransport::open(options);
       if (!udp) return unexpected(udp.error());
       return OpenEndpoint{std::move(*udp), {}, nullptr, {}};

@@ -91,11 +91,14 @@ std::uint64_t counter(const std::string& text, const std::string& direction, con
 
 TEST(SkytrackLink, RelaysUdpBothWaysWithEveryByteWhenFaultsAreOff) {
   UdpRig rig{{}};
-  for (std::uint16_t i = 0; i < 200; ++i) {
-    ASSERT_TRUE(rig.client->write(frame(i)));
-    if (i % 20 == 19) std::this_thread::sleep_for(2ms);  // stay within the socket buffers
+  // In windows of 20, each sent once the previous one arrived: a descheduled emulator must not
+  // overflow its socket buffer (that would be the kernel's loss, not the emulator's).
+  std::vector<std::vector<std::uint8_t>> got;
+  for (std::uint16_t w = 0; w < 200; w += 20) {
+    for (std::uint16_t i = w; i < w + 20; ++i) ASSERT_TRUE(rig.client->write(frame(i)));
+    const auto part = receive(*rig.server, 20, 5000ms);
+    got.insert(got.end(), part.begin(), part.end());
   }
-  const auto got = receive(*rig.server, 200, 5000ms);
   ASSERT_EQ(got.size(), 200U);
   for (std::uint16_t i = 0; i < 200; ++i) ASSERT_EQ(got[i], frame(i)) << i;
 
@@ -127,12 +130,13 @@ TEST(SkytrackLink, NeverDeliversFasterThanTheConfiguredBitRate) {
 }
 
 TEST(SkytrackLink, AnOutageDropsItsWindowAndTrafficResumesAfter) {
-  UdpRig rig{{"--outage", "0.8:1.6"}};
-  // A frame every 20 ms for 2.4 s of emulator time (it started just before printing "ready").
+  // The emulator's clock starts just before it prints "ready", which the test sees a little later:
+  // the window starts late enough for that delay, and the test sends well past its end.
+  UdpRig rig{{"--outage", "1.5:2.3"}};
   std::vector<double> sent_at;
   const auto start = std::chrono::steady_clock::now();
   std::uint16_t n = 0;
-  while (std::chrono::steady_clock::now() - start < 2400ms) {
+  while (std::chrono::steady_clock::now() - start < 3200ms) {
     ASSERT_TRUE(rig.client->write(frame(n++)));
     sent_at.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     std::this_thread::sleep_for(20ms);
@@ -159,6 +163,7 @@ TEST(SkytrackLink, AnOutageDropsItsWindowAndTrafficResumesAfter) {
   EXPECT_EQ(seqs.back(), n - 1);  // resumed and kept going after the window
   const double gap_s = sent_at[seqs[gap_at]] - sent_at[seqs[gap_at - 1]];
   EXPECT_GE(gap_s, 0.8 - 0.05) << "the window is 0.8 s of emulator time";
+  EXPECT_GT(counter(out, "a_to_b", "dropped_outage"), 0U) << out;
   EXPECT_EQ(counter(out, "a_to_b", "dropped_outage"), static_cast<std::uint64_t>(n) - got.size()) << out;
   EXPECT_EQ(counter(out, "a_to_b", "dropped"), counter(out, "a_to_b", "dropped_outage")) << out;
 }
