@@ -128,12 +128,12 @@ cv::Mat draw_snapshot(const Snapshot& snapshot, const std::vector<std::string>& 
     return cv::Rect{static_cast<int>(std::lround(r.x * zoom)), static_cast<int>(std::lround(r.y * zoom)),
                     static_cast<int>(std::lround(r.width * zoom)), static_cast<int>(std::lround(r.height * zoom))};
   };
-  if (snapshot.truth) {
-    cv::rectangle(img, rect(*snapshot.truth), {0, 0, 0}, thick + 2);
-    cv::rectangle(img, rect(*snapshot.truth), {255, 255, 255}, thick);
-  }
   for (std::size_t k = 0; k < snapshot.boxes.size(); ++k) {
     if (snapshot.boxes[k]) cv::rectangle(img, rect(*snapshot.boxes[k]), colour(static_cast<int>(k)), thick);
+  }
+  if (snapshot.truth) {  // drawn last and thin, so it stays visible under boxes that agree with it
+    cv::rectangle(img, rect(*snapshot.truth), {0, 0, 0}, 3);
+    cv::rectangle(img, rect(*snapshot.truth), {255, 255, 255}, 1);
   }
   const auto label = [&](const std::string& s, cv::Point at, const cv::Scalar& c) {
     cv::putText(img, s, at, kFont, 0.6, {0, 0, 0}, 4, cv::LINE_AA);

@@ -22,10 +22,10 @@ inline std::filesystem::path write_synthetic_sequence(const std::filesystem::pat
   std::filesystem::create_directories(dir / "img");
   cv::RNG rng{seed};
   cv::Mat background(150, 200, CV_8UC3);
-  rng.fill(background, cv::RNG::UNIFORM, 60, 120);
+  rng.fill(background, cv::RNG::UNIFORM, cv::Scalar::all(60), cv::Scalar::all(120));
   cv::GaussianBlur(background, background, {5, 5}, 1.5);
   cv::Mat target(40, 40, CV_8UC3);
-  rng.fill(target, cv::RNG::UNIFORM, 0, 255);
+  rng.fill(target, cv::RNG::UNIFORM, cv::Scalar::all(0), cv::Scalar::all(255));
   cv::GaussianBlur(target, target, {3, 3}, 0.8);  // a little smoothing, as a real lens gives
   cv::rectangle(target, {6, 6, 28, 28}, cv::Scalar(250, 250, 250), 2);
   std::ofstream truth{dir / "groundtruth_rect.txt"};
