@@ -184,5 +184,34 @@ TEST_F(CanopenLoop, ForeignTrafficDoesNotDisturbTheDrives) {
   EXPECT_TRUE(healthy()) << driver_->health().reason;
 }
 
+TEST_F(CanopenLoop, RecoversAfterRandomFramesAimedAtItsOwnNodes) {
+  start();
+  const std::uint32_t seed = 1234567;
+  std::cout << "seed=" << seed << "\n";
+  std::mt19937 rng{seed};
+  auto noise = net_.open_endpoint();
+  bool noisy = true;
+  extra_ = [&] {
+    if (!noisy || rng() % 4 != 0) return;
+    can_frame f{};
+    // NMT, EMCY, TPDOs, SDO both ways, heartbeat — for nodes 3 and 4 (and NMT to all).
+    const std::uint32_t functions[] = {0x000, 0x080, 0x180, 0x280, 0x580, 0x600, 0x700};
+    const std::uint32_t fn = functions[rng() % 7];
+    f.can_id = fn == 0 ? 0 : fn + 3 + rng() % 2;
+    f.len = static_cast<std::uint8_t>(rng() % 9);
+    for (auto& b : f.data) b = static_cast<std::uint8_t>(rng());
+    (void)noise->send(f);
+  };
+  ASSERT_TRUE(step_until([&] { return healthy(); }, 2000ms)) << driver_->health().reason;
+  step(3000ms);  // 3 s of garbage on the drives' own identifiers
+  noisy = false;
+  ASSERT_TRUE(step_until([&] { return healthy(); }, 5000ms)) << driver_->health().reason;
+  ASSERT_TRUE(driver_->command(Setpoint::angles(0.07, -0.07, now_)));
+  std::cout << "frames on the bus: " << net_.frames_sent() << ", pan emergencies " << driver_->stats(Axis::pan).emergencies
+            << ", recoveries " << driver_->stats(Axis::pan).recoveries << "\n";
+  EXPECT_TRUE(step_until([&] { return pan_->position_counts() == 700 && tilt_->position_counts() == -700; }, 5000ms))
+      << pan_->position_counts() << " " << tilt_->position_counts() << " " << driver_->health().reason;
+}
+
 }  // namespace
 }  // namespace skytrack::gimbal
