@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <iostream>
+#include <random>
 #include <vector>
 
 #include <skytrack/gimbal/can_bus.hpp>
@@ -162,6 +164,37 @@ TEST(InProcessCan, DeliversToEveryOtherEndpointInOrder) {
   auto own = a->receive();
   ASSERT_TRUE(own);
   EXPECT_FALSE(*own);  // a sender does not hear itself, as with CAN_RAW's default
+}
+
+TEST(CanopenCodecs, RandomFramesGiveValuesOrTypedErrors) {
+  const std::uint32_t seed = 31337;
+  std::cout << "seed=" << seed << "\n";
+  std::mt19937 rng{seed};
+  int sdo_ok = 0;
+  for (int i = 0; i < 20000; ++i) {
+    can_frame f{};
+    f.can_id = rng() & (CAN_SFF_MASK | CAN_RTR_FLAG);
+    f.len = static_cast<std::uint8_t>(rng() % 9);
+    for (auto& b : f.data) b = static_cast<std::uint8_t>(rng());
+    if (auto r = parse_sdo_reply(f)) {
+      ++sdo_ok;
+      EXPECT_LE(r->size_bytes, 4);
+      if (r->kind == SdoReplyKind::upload_data && r->size_bytes < 4) {
+        EXPECT_LT(r->value, 1u << (8 * r->size_bytes));
+      }
+    }
+    (void)parse_sdo_request(f);
+    if (const auto h = parse_heartbeat(f)) {
+      EXPECT_EQ(f.len, 1);
+    }
+    if (const auto e = parse_emcy(f)) {
+      EXPECT_GT(e->node, 0);
+    }
+    (void)parse_nmt(f);
+    (void)parse_status_position_pdo(f);
+    (void)decode_state(static_cast<std::uint16_t>(rng()));
+  }
+  EXPECT_GT(sdo_ok, 0);
 }
 
 }  // namespace
