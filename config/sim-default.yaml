@@ -37,7 +37,8 @@ target:
   path:                      # a closed loop, driven round and round; the patch turns with the heading
     kind: ellipse            # ellipse | waypoints
     centre_x_m: 0.0          # ellipse: centre and radii
-    centre_y_m: 0.0
+    centre_y_m: -20.0        #   (so the start, the bottom at y = 8 m, is in view of a nadir camera;
+                             #   the far side needs ~22 deg of tilt and the ends ~18 deg of pan)
     radius_x_m: 40.0
     radius_y_m: 28.0
     speed_mps: 8.0           # ellipse: mean speed

@@ -54,6 +54,14 @@ class VideoSource final : public IndexedSource {
       }
       if (ok) ok = cap_.read(pending_) && !pending_.empty();
       if (ok) continue;
+      if (const double count = cap_.get(cv::CAP_PROP_FRAME_COUNT);
+          count > 0 && static_cast<double>(source_pos_) + 1 < count) {
+        // Short of the stated length: a decode failure or FFmpeg's read timeout, not the end.
+        return unexpected(err(CameraErrc::read_failed, uri_,
+                              "cannot decode frame " + std::to_string(source_pos_) + " of " +
+                                  std::to_string(static_cast<long long>(count)) + " in " + path_ +
+                                  " within " + std::to_string(timeout_ms_) + " ms"));
+      }
       if (!loop_) return unexpected(err(CameraErrc::end_of_stream, uri_, "no more frames in " + path_));
       if (source_pos_ == 0) return unexpected(err(CameraErrc::read_failed, uri_, "cannot decode " + path_));
       if (!reopen())

@@ -111,7 +111,7 @@ TEST(FileCamera, RealtimeWithAStoppedClockTimesOutInsteadOfHanging) {
     GTEST_SKIP() << "skipped: " << kVtest << " absent (Debian package opencv-doc)";
   FakeClock clock;
   CameraOptions o;
-  o.timeout_ms = 100;
+  o.timeout_ms = 1500;  // also FFmpeg's read timeout: generous on a loaded machine
   auto cam = open_camera(std::string{"file:"} + kVtest, o, clock);
   ASSERT_TRUE(cam);
   ASSERT_TRUE((*cam)->read());

@@ -1,6 +1,7 @@
 // Effects: dropped frames, vibration blur, noise, illumination drift; ground maps from files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <opencv2/imgproc.hpp>
@@ -167,6 +168,20 @@ TEST(SimEffects, SnapshotTemplateIsTheTargetAsSeen) {
   EXPECT_GT(best, 0.9);
   EXPECT_NEAR(at.x + tpl.cols / 2.0, r.truth.target_centre_px.x, 3.0);
   EXPECT_NEAR(at.y + tpl.rows / 2.0, r.truth.target_centre_px.y, 3.0);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(SimTruthCsv, LineHasAValuePerHeaderColumn) {
+  auto sim = Simulator::create(quiet_default());
+  ASSERT_TRUE(sim);
+  const auto truth = sim->truth(41, 41 / 30.0, {0.01, 0.02});
+  const std::string header = skytrack::sim::TruthCsv::header();
+  const std::string line = skytrack::sim::TruthCsv::line(42, truth);
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(line.begin(), line.end(), ','));
+  EXPECT_EQ(line.rfind("42,41,", 0), 0U) << line;
 }
 
 }  // namespace

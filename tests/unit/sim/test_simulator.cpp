@@ -72,9 +72,12 @@ TEST(Simulator, TargetIsDrawnWhereTheTruthSays) {
     const cv::Rect grown = cv::Rect{cv::Point(cvFloor(box.x) - 2, cvFloor(box.y) - 2),
                                     cv::Point(cvCeil(box.br().x) + 2, cvCeil(box.br().y) + 2)} &
                            cv::Rect{0, 0, 640, 480};
-    // As many green pixels as the patch covers: 4.5 x 1.8 m less the notch, at ~altitude/f m per px.
-    const double gsd_m = 120.0 / sim->focal_length_px();
-    const double patch_px = 4.5 * 1.8 * (1.0 - 80.0 / 1440.0) / (gsd_m * gsd_m);
+    // As many green pixels as the patch covers: 4.5 x 1.8 m less the notch; a ground area A seen near
+    // the image centre with the optical axis at angle theta from vertical covers A f^2 cos^3(theta) / h^2.
+    const double f = sim->focal_length_px();
+    const double cos_theta = std::cos(p.pan_rad) * std::cos(p.tilt_rad);
+    const double patch_px =
+        4.5 * 1.8 * (1.0 - 80.0 / 1440.0) * f * f * std::pow(cos_theta, 3) / (120.0 * 120.0);
     EXPECT_NEAR(cv::countNonZero(green), patch_px, 0.15 * patch_px) << "t=" << t;
     EXPECT_EQ(cv::countNonZero(green(grown)), cv::countNonZero(green)) << "green outside the box, t=" << t;
   }
@@ -206,6 +209,28 @@ TEST(Simulator, DecoysAreDrawnWhereTheTruthSays) {
     EXPECT_NEAR(px[0], 40, 6);
   }
   EXPECT_GT(cv::norm(r.truth.decoy_centres_px[1] - r.truth.target_centre_px), 50.0);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Simulator, DefaultTargetStartsInTheNadirViewAndLaterLeavesIt) {
+  // Autonomous mode searches the first frames with the gimbal at zero: the target must be there; and
+  // the loop must matter: later the target drives out of a camera that does not follow it.
+  auto sim = Simulator::create(small_default());
+  ASSERT_TRUE(sim);
+  EXPECT_TRUE(sim->truth(0, 0.0, {}).in_view);
+  bool left = false;
+  double max_pan = 0, max_tilt = 0;
+  for (double t = 0; t < sim->loop_period_s(); t += 0.1) {
+    left = left || !sim->truth(0, t, {}).in_view;
+    max_pan = std::max(max_pan, std::abs(sim->centring_angles(t).pan_rad));
+    max_tilt = std::max(max_tilt, std::abs(sim->centring_angles(t).tilt_rad));
+  }
+  EXPECT_TRUE(left);
+  EXPECT_LT(max_pan, 25.0 * M_PI / 180);  // inside the paper's +-30 deg gimbal
+  EXPECT_LT(max_tilt, 25.0 * M_PI / 180);
 }
 
 }  // namespace

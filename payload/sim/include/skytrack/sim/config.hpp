@@ -55,9 +55,9 @@ enum class PathKind : std::uint8_t { ellipse, waypoints };
 // through waypoints. The target's heading follows the curve's tangent, so turns rotate it.
 struct PathConfig {
   PathKind kind = PathKind::ellipse;
-  double centre_x_m = 0.0;  // ellipse
-  double centre_y_m = 0.0;
-  double radius_x_m = 40.0;
+  double centre_x_m = 0.0;    // ellipse
+  double centre_y_m = -20.0;  // default: starts (bottom of the ellipse) 8 m south of nadir, in view
+  double radius_x_m = 40.0;   // of a nadir camera; the far side needs ~22 deg of tilt, the ends ~18 of pan
   double radius_y_m = 28.0;
   double speed_mps = 8.0;           // ellipse: mean speed
   double speed_variation = 0.3;     // ellipse: speed swings by +-this fraction, twice per loop
