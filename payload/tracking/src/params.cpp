@@ -65,6 +65,7 @@ Params Params::defaults() {
   p.lost_after_misses = 10;
   p.pyramid_levels = 3;
   p.pyramid_min_template_px = 6;
+  p.redetect_ratio = 0.92;
   return p;
 }
 

@@ -1,0 +1,199 @@
+// Tracker: every bad input gives its TrackError, the state machine, the growing window, the presets.
+#include <skytrack/tracking/tracker.hpp>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+
+#include "synthetic_scene.hpp"
+
+namespace skytrack::tracking {
+namespace {
+
+using test::SceneObject;
+using test::SyntheticScene;
+
+constexpr double kFrameS = 1.0 / 30.0;
+
+TEST(Params, PresetsValidate) {
+  EXPECT_EQ(Params::paper().validate(), std::nullopt);
+  EXPECT_EQ(Params::defaults().validate(), std::nullopt);
+}
+
+TEST(Params, PaperPresetIsThePaper) {
+  const Params p = Params::paper();
+  EXPECT_EQ(p.rotation_copies, 36);
+  EXPECT_EQ(p.rotation_copy_mode, RotationCopies::ZeroCorners);
+  EXPECT_EQ(p.detection, DetectionRule::CentroidAboveThreshold);
+  EXPECT_DOUBLE_EQ(p.match_threshold, 0.9);
+  EXPECT_DOUBLE_EQ(p.kalman_sigma, 0.4);
+  EXPECT_DOUBLE_EQ(p.measurement_var_px2, 1.0);
+  EXPECT_EQ(p.scale_count, 1);
+  EXPECT_DOUBLE_EQ(p.template_update_rate, 0.0);
+  EXPECT_DOUBLE_EQ(p.model_area_px, 0.0);
+  EXPECT_FALSE(p.warp_window);
+  EXPECT_EQ(p.pyramid_levels, 0);
+  EXPECT_DOUBLE_EQ(p.template_inner_fraction, 1.0);
+}
+
+TEST(Params, ValidateNamesTheBadField) {
+  Params p = Params::defaults();
+  p.scale_count = 2;
+  ASSERT_TRUE(p.validate().has_value());
+  EXPECT_NE(p.validate()->find("scale_count"), std::string::npos);
+  p = Params::defaults();
+  p.kalman_sigma = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(p.validate().value_or("").find("kalman_sigma"), std::string::npos);
+  p = Params::paper();
+  p.pyramid_levels = 2;  // needs warp_window
+  EXPECT_NE(p.validate().value_or("").find("pyramid_levels"), std::string::npos);
+}
+
+TEST(TrackerInput, EveryBadInputIsAClearError) {
+  SyntheticScene scene(1, {160, 120}, 24);
+  const cv::Mat frame = scene.render({{80, 60}});
+  Tracker t;
+  EXPECT_EQ(t.update(frame, 0.0).error(), TrackError::NotInitialised);
+  EXPECT_EQ(t.init(cv::Mat(), {10, 10, 20, 20}, 0.0).error(), TrackError::EmptyFrame);
+  EXPECT_EQ(t.init(cv::Mat(120, 160, CV_32F, cv::Scalar(0)), {10, 10, 20, 20}, 0.0).error(),
+            TrackError::FrameTypeMismatch);
+  EXPECT_EQ(t.init(frame, {10, 10, 0, 20}, 0.0).error(), TrackError::EmptyTemplate);
+  EXPECT_EQ(t.init(frame, {0, 0, 200, 20}, 0.0).error(), TrackError::TemplateLargerThanFrame);
+  EXPECT_EQ(t.init(frame, {150, 10, 20, 20}, 0.0).error(), TrackError::BoxOutsideFrame);
+  EXPECT_EQ(t.init(frame, {-5, 10, 20, 20}, 0.0).error(), TrackError::BoxOutsideFrame);
+  EXPECT_EQ(t.init(frame, {10, 10, 3, 20}, 0.0).error(), TrackError::TemplateTooSmall);
+  const cv::Mat flat(120, 160, CV_8UC1, cv::Scalar(77));
+  EXPECT_EQ(t.init(flat, {10, 10, 20, 20}, 0.0).error(), TrackError::ZeroVarianceTemplate);
+  EXPECT_EQ(t.init(frame, {10, 10, 20, 20}, std::numeric_limits<double>::quiet_NaN()).error(),
+            TrackError::NonFiniteInput);
+  EXPECT_EQ(t.init_from_template(cv::Mat(), 0.0).error(), TrackError::EmptyTemplate);
+  EXPECT_EQ(t.init_from_template(cv::Mat(2, 2, CV_8UC1, cv::Scalar(1)), 0.0).error(), TrackError::TemplateTooSmall);
+  EXPECT_EQ(t.init_from_template(cv::Mat(20, 20, CV_8UC1, cv::Scalar(1)), 0.0).error(),
+            TrackError::ZeroVarianceTemplate);
+
+  ASSERT_TRUE(t.init(frame, scene.box_at({80, 60}), 0.0).has_value());
+  EXPECT_EQ(t.update(cv::Mat(), kFrameS).error(), TrackError::EmptyFrame);
+  EXPECT_EQ(t.update(scene.render({{80, 60}}, 1.0, 0.0, true), kFrameS).error(), TrackError::FrameTypeMismatch);
+  EXPECT_EQ(t.update(cv::Mat(100, 160, CV_8UC1, cv::Scalar(0)), kFrameS).error(), TrackError::FrameSizeMismatch);
+  EXPECT_EQ(t.update(frame, 0.0).error(), TrackError::TimeNotIncreasing);
+  EXPECT_EQ(t.update(frame, std::numeric_limits<double>::infinity()).error(), TrackError::NonFiniteInput);
+  t.set_scale_hint(std::numeric_limits<double>::quiet_NaN());  // ignored
+  t.add_image_shift({std::numeric_limits<double>::quiet_NaN(), 0.0});  // ignored
+  const auto r = t.update(frame, kFrameS);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_TRUE(r->found);
+  EXPECT_TRUE(r->kalman.x.allFinite());
+
+  Params bad = Params::defaults();
+  bad.window_sigmas = -1.0;
+  Tracker invalid(bad);
+  EXPECT_EQ(invalid.init(frame, scene.box_at({80, 60}), 0.0).error(), TrackError::InvalidParams);
+
+  Tracker stored;  // a stored template bigger than the frames it then sees
+  ASSERT_TRUE(stored.init_from_template(scene.render({{80, 60}}), 0.0).has_value());
+  EXPECT_EQ(stored.update(cv::Mat(60, 60, CV_8UC1, cv::Scalar(3)), kFrameS).error(),
+            TrackError::TemplateLargerThanFrame);
+}
+
+TEST(TrackerInput, ErrorsHaveNames) {
+  EXPECT_EQ(to_string(TrackError::ZeroVarianceTemplate).substr(0, 13), "zero-variance");
+  EXPECT_EQ(to_string(TrackState::Coasting), "coasting");
+}
+
+// ACQUIRING → TRACKING → COASTING → LOST → TRACKING, and the window grows while coasting.
+void run_state_machine(const Params& params, const char* name) {
+  SCOPED_TRACE(name);
+  SyntheticScene scene(2, {200, 150}, 24);
+  Tracker t(params);
+  const cv::Point2d home(100, 75);
+  ASSERT_TRUE(t.init(scene.render({home}), scene.box_at(home), 0.0).has_value());
+  EXPECT_EQ(t.state(), TrackState::Acquiring);
+  double ts = 0.0;
+  auto step = [&](const SceneObject& o) {
+    ts += kFrameS;
+    auto r = t.update(scene.render(o), ts);
+    EXPECT_TRUE(r.has_value());
+    return r.value_or(TrackResult{});
+  };
+  auto r = step({home});
+  EXPECT_TRUE(r.found);
+  EXPECT_EQ(r.state, TrackState::Tracking);
+  EXPECT_NEAR(r.position.x, home.x, 1.0);
+  EXPECT_NEAR(r.position.y, home.y, 1.0);
+  r = step({home});
+  int last_area = 0;
+  r = step({home, 0.0, true});  // its window comes from the corrected P, so it may be smaller than the last
+  EXPECT_FALSE(r.found);
+  EXPECT_EQ(r.state, TrackState::Coasting);
+  bool lost = false;
+  for (int i = 0; i < 200 && !lost; ++i) {
+    last_area = r.search_window.area();
+    r = step({home, 0.0, true});
+    EXPECT_FALSE(r.found);
+    lost = r.state == TrackState::Lost;
+    if (!lost) {
+      EXPECT_EQ(r.state, TrackState::Coasting);
+      EXPECT_GE(r.search_window.area(), last_area);
+    }
+  }
+  ASSERT_TRUE(lost);
+  const cv::Point2d away(60, 50);  // re-appears elsewhere: found by the whole-frame search
+  r = step({away});
+  EXPECT_EQ(r.search_window, cv::Rect(0, 0, 200, 150));
+  EXPECT_TRUE(r.found);
+  EXPECT_EQ(r.state, TrackState::Tracking);
+  EXPECT_NEAR(r.position.x, away.x, 1.5);
+  EXPECT_NEAR(r.position.y, away.y, 1.5);
+  r = step({away});
+  EXPECT_TRUE(r.found);
+  EXPECT_LT(r.search_window.area(), 200 * 150);
+}
+
+TEST(TrackerStates, PaperPreset) { run_state_machine(Params::paper(), "paper"); }
+TEST(TrackerStates, DefaultPreset) { run_state_machine(Params::defaults(), "defaults"); }
+
+TEST(TrackerStored, StoredTemplateIsFoundByWholeFrameSearch) {
+  SyntheticScene scene(3, {320, 240}, 32);
+  const cv::Point2d at(200, 90);
+  const cv::Mat first = scene.render({at});
+  for (const Params& p : {Params::paper(), Params::defaults()}) {
+    Tracker t(p);
+    ASSERT_TRUE(t.init_from_template(first(scene.box_at(at)).clone(), 0.0).has_value());
+    const auto r = t.update(first, kFrameS);
+    ASSERT_TRUE(r.has_value());
+    EXPECT_TRUE(r->found);
+    EXPECT_EQ(r->search_window, cv::Rect(0, 0, 320, 240));
+    EXPECT_NEAR(r->position.x, at.x, 1.5);
+    EXPECT_NEAR(r->position.y, at.y, 1.5);
+  }
+}
+
+TEST(TrackerHints, ImageShiftMovesThePrediction) {
+  SyntheticScene scene(4, {320, 240}, 32);
+  Params p = Params::paper();
+  Tracker t(p);
+  ASSERT_TRUE(t.init(scene.render({{100, 100}}), scene.box_at({100, 100}), 0.0).has_value());
+  ASSERT_TRUE(t.update(scene.render({{100, 100}}), kFrameS).has_value());
+  // The gimbal turns: the object jumps 40 px, far outside the settled window; the hint brings it back in.
+  t.add_image_shift({40.0, 0.0});
+  const auto r = t.update(scene.render({{140, 100}}), 2 * kFrameS);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_TRUE(r->found);
+  EXPECT_NEAR(r->position.x, 140.0, 1.5);
+}
+
+TEST(TrackerHints, ScaleHintSetsTheBoxSize) {
+  SyntheticScene scene(5, {320, 240}, 32);
+  Tracker t(Params::defaults());
+  ASSERT_TRUE(t.init(scene.render({{160, 120}}), scene.box_at({160, 120}), 0.0).has_value());
+  t.set_scale_hint(1.2);
+  const auto r = t.update(scene.render({{160, 120}}), kFrameS);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_GT(r->scale, 1.05);  // the hint, then the scale search pulls it back toward 1 at its learning rate
+}
+
+}  // namespace
+}  // namespace skytrack::tracking
