@@ -64,7 +64,8 @@ Params Params::defaults() {
   p.window_max_margin_rel = 1.0;
   p.lost_after_misses = 10;
   p.pyramid_levels = 3;
-  p.pyramid_min_template_px = 6;
+  p.pyramid_min_template_px = 5;
+  p.redetect_candidates = 5;
   p.redetect_ratio = 0.92;
   return p;
 }

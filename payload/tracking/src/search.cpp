@@ -73,7 +73,7 @@ void TrackerImpl::sample_at(cv::Point2d c, double angle_deg, double k, cv::Size 
 
 Detection TrackerImpl::search_window_bank(const cv::Rect& window) {
   Detection best;
-  if (window.width < model_size_.width || window.height < model_size_.height) return best;
+  if (window.width < bank_size_.width || window.height < bank_size_.height) return best;
   const cv::Mat image = grey_(window);
   const int n = static_cast<int>(bank_.size());
   const double step = 360.0 / n;
@@ -85,7 +85,7 @@ Detection TrackerImpl::search_window_bank(const cv::Rect& window) {
   double best_score = -2.0;
   cv::Point2d best_at;
   double best_angle = 0.0;
-  const cv::Size rsize(image.cols - model_size_.width + 1, image.rows - model_size_.height + 1);
+  const cv::Size rsize(image.cols - bank_size_.width + 1, image.rows - bank_size_.height + 1);
   for (int i = 0; i < n; ++i) {
     const double angle = step * i;
     if (!all && std::abs(wrap_deg(angle - angle_deg_)) > params.track_rotation_span_deg + 1e-9) continue;
@@ -111,7 +111,7 @@ Detection TrackerImpl::search_window_bank(const cv::Rect& window) {
       best.sharpness = peak.sharpness;
     }
   }
-  const cv::Point2d half(0.5 * model_size_.width, 0.5 * model_size_.height);
+  const cv::Point2d half(0.5 * bank_size_.width, 0.5 * bank_size_.height);
   const cv::Point2d origin(window.x, window.y);
   best.score = std::max(best_score, 0.0);
   best.angle_deg = wrap_deg(best_angle);
@@ -177,7 +177,7 @@ Detection TrackerImpl::redetect_whole_frame() {
   // Coarse level j: the bank halved j times, no side under pyramid_min_template_px.
   int j = 0;
   while (j < params.pyramid_levels &&
-         std::min(model_size_.width, model_size_.height) / static_cast<double>(2 << j) >= params.pyramid_min_template_px)
+         std::min(bank_size_.width, bank_size_.height) / static_cast<double>(2 << j) >= params.pyramid_min_template_px)
     ++j;
   const std::vector<cv::Mat>& bank = j == 0 ? bank_ : bank_pyramid_[static_cast<std::size_t>(j - 1)];
   // Coarse frame: where the target (current scale) appears at the bank's level-j size.

@@ -72,21 +72,32 @@ skytrack::expected<void, TrackError> TrackerImpl::set_template(const cv::Mat& mo
   return {};
 }
 
-void TrackerImpl::build_banks(const cv::Mat& grey, cv::Point2d centre) {
+void TrackerImpl::build_banks(const cv::Mat& grey, cv::Point2d centre, const cv::Mat& stored_patch) {
+  // The bank covers the whole box (not only the inner template): more pixels for the whole-frame search.
+  bank_size_ = {std::max(2, static_cast<int>(std::lround(box_size_.width * model_f_))),
+                std::max(2, static_cast<int>(std::lround(box_size_.height * model_f_)))};
   const int n = params.rotation_copies;
   if (params.rotation_copy_mode == RotationCopies::Context && !grey.empty()) {
     bank_.clear();
     for (int i = 0; i < n; ++i) {
-      cv::Mat copy(model_size_, CV_8UC1);
-      sample_at(centre, -360.0 * i / n, k_frame_per_model(1.0), model_size_, copy);
+      cv::Mat copy(bank_size_, CV_8UC1);
+      sample_at(centre, -360.0 * i / n, k_frame_per_model(1.0), bank_size_, copy);
       bank_.push_back(copy);
     }
-  } else {
+  } else if (bank_size_ == model_size_) {
     bank_ = rotated_copies_zero_corners(templ_, n);
+  } else {
+    cv::Mat full(bank_size_, CV_8UC1);
+    if (!grey.empty()) {
+      sample_at(centre, 0.0, k_frame_per_model(1.0), bank_size_, full);
+    } else {
+      cv::resize(stored_patch, full, bank_size_, 0, 0, cv::INTER_AREA);
+    }
+    bank_ = rotated_copies_zero_corners(full, n);
   }
   bank_pyramid_.clear();
   for (int j = 1; j <= params.pyramid_levels; ++j) {
-    const cv::Size s(std::max(2, model_size_.width >> j), std::max(2, model_size_.height >> j));
+    const cv::Size s(std::max(2, bank_size_.width >> j), std::max(2, bank_size_.height >> j));
     std::vector<cv::Mat> level_bank;
     for (const cv::Mat& copy : bank_) {
       cv::Mat small;
@@ -125,7 +136,7 @@ skytrack::expected<void, TrackError> TrackerImpl::init(const cv::Mat& frame, con
     sample_at(centre, 0.0, k_frame_per_model(1.0), model_size_, model);
   }
   if (auto ok = set_template(model); !ok) return ok;
-  build_banks(grey_, centre);
+  build_banks(grey_, centre, cv::Mat());
   frame_size_ = frame.size();
   frame_type_ = frame.type();
   kf_ = KalmanFilter(kalman_config(params));
@@ -158,6 +169,7 @@ skytrack::expected<void, TrackError> TrackerImpl::init_from_template(const cv::M
   box_size_ = patch.size();
   const cv::Size inner(std::max(params.min_template_px, static_cast<int>(std::lround(patch.cols * params.template_inner_fraction))),
                        std::max(params.min_template_px, static_cast<int>(std::lround(patch.rows * params.template_inner_fraction))));
+  const cv::Mat full_patch = grey_patch;
   grey_patch = grey_patch(cv::Rect((patch.cols - inner.width) / 2, (patch.rows - inner.height) / 2, inner.width, inner.height));
   model_f_ = model_factor(params, inner);
   model_size_ = {std::max(params.min_template_px, static_cast<int>(std::lround(inner.width * model_f_))),
@@ -167,7 +179,7 @@ skytrack::expected<void, TrackError> TrackerImpl::init_from_template(const cv::M
   cv::resize(grey_patch, model, model_size_, 0, 0, cv::INTER_AREA);
   if (auto ok = set_template(model); !ok) return ok;
   grey_.release();
-  build_banks(cv::Mat(), {});  // no context around a stored patch: zero corners (RotationCopies::ZeroCorners)
+  build_banks(cv::Mat(), {}, full_patch);  // no context around a stored patch: zero corners
   frame_type_ = -1;
   kf_ = KalmanFilter(kalman_config(params));
   history_ = ScoreHistory(params.score_history);

@@ -53,7 +53,7 @@ class TrackerImpl {
   skytrack::expected<void, TrackError> check_frame(const cv::Mat& frame, bool at_init) const;
   void to_grey(const cv::Mat& frame);
   skytrack::expected<void, TrackError> set_template(const cv::Mat& model_template);
-  void build_banks(const cv::Mat& grey, cv::Point2d centre);
+  void build_banks(const cv::Mat& grey, cv::Point2d centre, const cv::Mat& stored_patch);
   void allocate_buffers();
 
   // Searches; each returns the best detection it accepts by its own rule (found = false otherwise).
@@ -85,6 +85,7 @@ class TrackerImpl {
   double model_f_ = 1.0;         // model px per frame px at scale 1
   cv::Size box_size_;            // template size in frame px (scale 1)
   cv::Size model_size_;          // template size in model px
+  cv::Size bank_size_;           // rotated copies' size in model px (the whole box)
   cv::Mat templ_;                // current template (CV_8UC1, model px)
   cv::Mat templ_acc_;            // its running blend (CV_32FC1)
   cv::Mat anchor_;               // the original template

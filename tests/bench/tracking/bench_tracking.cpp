@@ -1,0 +1,148 @@
+// Tracker costs, single thread. Run twice to compare allocators:
+//   bench_tracking                 glibc defaults (matchTemplate's big buffers go back to the kernel per call)
+//   bench_tracking --malloc=tuned  M_MMAP_THRESHOLD 32 MiB, M_TRIM_THRESHOLD 1 GiB (they stay)
+#include <skytrack/tracking/detail/matching.hpp>
+#include <skytrack/tracking/tracker.hpp>
+
+#include <benchmark/benchmark.h>
+#include <malloc.h>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstring>
+#include <iostream>
+#include <vector>
+
+namespace {
+
+using skytrack::tracking::Params;
+using skytrack::tracking::Tracker;
+
+cv::Mat ground(cv::Size size, std::uint32_t seed) {
+  cv::RNG rng(seed);
+  cv::Mat noise(size, CV_32F);
+  rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
+  cv::GaussianBlur(noise, noise, cv::Size(), 2.5);
+  cv::normalize(noise, noise, 0, 255, cv::NORM_MINMAX);
+  cv::Mat out;
+  noise.convertTo(out, CV_8U);
+  return out;
+}
+
+// One 22x36 template (the paper's model-car patch) over windows of several sizes.
+void BM_ZnccKernel(benchmark::State& state) {
+  const cv::Size window(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const cv::Mat image = ground(window, 1);
+  const cv::Mat templ = ground({22, 36}, 2);
+  cv::Mat result(window.height - 35, window.width - 21, CV_32FC1);  // preallocated, reused
+  for (auto _ : state) {
+    skytrack::tracking::detail::zncc_map(image, templ, result);
+    benchmark::DoNotOptimize(result.data);
+  }
+}
+BENCHMARK(BM_ZnccKernel)->Args({32, 46})->Args({100, 100})->Args({640, 480})->Unit(benchmark::kMillisecond);
+
+// A 640x480 frame with the stored 22x36 template somewhere in it, turned by 130°: every update() right
+// after init_from_template() is a whole-frame search with all 36 rotations.
+struct RedetectScene {
+  cv::Mat frame = ground({640, 480}, 3);
+  cv::Mat patch;
+  RedetectScene() {
+    const cv::Mat original = frame.clone();
+    patch = original(cv::Rect(400, 300, 22, 36)).clone();
+    cv::Mat turned;
+    cv::warpAffine(original, turned, cv::getRotationMatrix2D({410.5f, 317.5f}, 130.0, 1.0), frame.size());
+    frame = turned;
+  }
+};
+
+void run_redetect(benchmark::State& state, const Params& params) {
+  static const RedetectScene scene;
+  Tracker tracker(params);
+  int found = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    if (!tracker.init_from_template(scene.patch, 0.0)) state.SkipWithError("init failed");
+    state.ResumeTiming();
+    const auto r = tracker.update(scene.frame, 1.0 / 30.0);
+    found += r && r->found ? 1 : 0;
+  }
+  state.counters["found"] = benchmark::Counter(found, benchmark::Counter::kAvgIterations);
+}
+
+void BM_Redetect36_PaperBruteForce(benchmark::State& state) { run_redetect(state, Params::paper()); }
+BENCHMARK(BM_Redetect36_PaperBruteForce)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+// The default preset's coarse-to-fine search, on the same 22x36 template at full size (inner fraction 1,
+// 792 px < model_area_px, so no resampling): only the search structure differs from the paper's.
+void BM_Redetect36_Pyramid(benchmark::State& state) {
+  Params p = Params::defaults();
+  p.template_inner_fraction = 1.0;
+  run_redetect(state, p);
+}
+BENCHMARK(BM_Redetect36_Pyramid)->Unit(benchmark::kMillisecond);
+
+void BM_Redetect36_DefaultPreset(benchmark::State& state) { run_redetect(state, Params::defaults()); }
+BENCHMARK(BM_Redetect36_DefaultPreset)->Unit(benchmark::kMillisecond);
+
+// update() per frame while tracking a 40x40 object moving 1.5 px a frame over 640x480 ground.
+void run_tracking(benchmark::State& state, const Params& params) {
+  const cv::Mat base = ground({640, 480}, 4);
+  const cv::Mat object = ground({40, 40}, 5);
+  constexpr int kFrames = 120;
+  std::vector<cv::Mat> frames;
+  std::vector<cv::Point2d> centres;
+  for (int i = 0; i < kFrames; ++i) {
+    cv::Mat f = base.clone();
+    const cv::Point tl(200 + (i * 3) / 2, 200 + i / 2);
+    object.copyTo(f(cv::Rect(tl, object.size())));
+    frames.push_back(f);
+    centres.emplace_back(tl.x + 20.0, tl.y + 20.0);
+  }
+  Tracker tracker(params);
+  int i = 0;
+  double t = 0.0;
+  int found = 0;
+  for (auto _ : state) {
+    if (i % kFrames == 0) {
+      state.PauseTiming();
+      if (!tracker.init(frames[0], cv::Rect(200, 200, 40, 40), t)) state.SkipWithError("init failed");
+      i = 1;
+      state.ResumeTiming();
+    }
+    t += 1.0 / 30.0;
+    const auto r = tracker.update(frames[static_cast<std::size_t>(i++)], t);
+    found += r && r->found ? 1 : 0;
+  }
+  state.counters["found"] = benchmark::Counter(found, benchmark::Counter::kAvgIterations);
+}
+
+void BM_UpdateTracking_Paper(benchmark::State& state) { run_tracking(state, Params::paper()); }
+BENCHMARK(BM_UpdateTracking_Paper)->Unit(benchmark::kMillisecond);
+void BM_UpdateTracking_Default(benchmark::State& state) { run_tracking(state, Params::defaults()); }
+BENCHMARK(BM_UpdateTracking_Default)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);
+  bool tuned = false;
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--malloc=tuned") == 0) {
+      tuned = true;
+    } else {
+      args.push_back(argv[i]);
+    }
+  }
+  if (tuned) {
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
+  }
+  std::cout << "malloc: " << (tuned ? "tuned (mmap threshold 32 MiB, trim threshold 1 GiB)" : "glibc defaults") << "\n";
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
