@@ -81,11 +81,19 @@ std::vector<Ablation> ablations() {
          return take(p.track_rotation_step_deg, q.track_rotation_step_deg) || c;
        }},
       {"no-scale", "no scale bank",
-       [](Params& p, const Params& q) { return take(p.scale_count, q.scale_count); }},
+       [](Params& p, const Params& q) {
+         bool c = take(p.scale_count, q.scale_count);
+         return take(p.scale_learning_rate, q.scale_learning_rate) || c;
+       }},
+      {"no-inner", "template is the whole box (no inner fraction)",
+       [](Params& p, const Params& q) { return take(p.template_inner_fraction, q.template_inner_fraction); }},
       {"no-update", "fixed template (no guarded update)",
        [](Params& p, const Params& q) { return take(p.template_update_rate, q.template_update_rate); }},
-      {"no-anchor", "template update not checked against the original",
-       [](Params& p, const Params& q) { return take(p.anchor_min_zncc, q.anchor_min_zncc); }},
+      {"no-anchor", "no original-template anchor (neither in the score map nor as an update check)",
+       [](Params& p, const Params& q) {
+         bool c = take(p.anchor_min_zncc, q.anchor_min_zncc);
+         return take(p.anchor_weight, q.anchor_weight) || c;
+       }},
       {"no-gate", "every detection corrects the Kalman filter (no outlier gate)",
        [](Params& p, const Params& q) {
          bool c = take(p.gate_chi2, q.gate_chi2);
