@@ -54,12 +54,20 @@ void apply_motion_blur(cv::Mat& image, int kernel_length_px, std::uint64_t seed,
   cv::filter2D(image, image, -1, kernel, cv::Point{-1, -1}, 0, cv::BORDER_REFLECT101);
 }
 
-void apply_noise(cv::Mat& image, double sigma, std::uint64_t seed, std::uint64_t frame_index) {
-  if (sigma <= 0) return;
-  cv::RNG rng{mix(seed, kNoise, frame_index)};
-  cv::Mat noise(image.size(), CV_16SC(image.channels()));
-  rng.fill(noise, cv::RNG::NORMAL, 0.0, sigma);
-  cv::add(image, noise, image, cv::noArray(), image.type());
+cv::Mat make_noise_bank(cv::Size frame, int channels, double sigma, std::uint64_t seed) {
+  if (sigma <= 0) return {};
+  cv::RNG rng{mix(seed, kNoise, 0)};
+  cv::Mat bank(frame.height + kNoisePad, frame.width + kNoisePad, CV_16SC(channels));
+  rng.fill(bank, cv::RNG::NORMAL, 0.0, sigma);
+  return bank;
+}
+
+void apply_noise(cv::Mat& image, const cv::Mat& bank, std::uint64_t seed, std::uint64_t frame_index) {
+  if (bank.empty()) return;
+  const std::uint64_t h = mix(seed, kNoise, frame_index + 1);
+  const int dx = static_cast<int>(h % kNoisePad);
+  const int dy = static_cast<int>((h >> 32U) % kNoisePad);
+  cv::add(image, bank(cv::Rect{dx, dy, image.cols, image.rows}), image, cv::noArray(), image.type());
 }
 
 }  // namespace skytrack::sim::detail

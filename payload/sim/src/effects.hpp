@@ -21,6 +21,10 @@ struct Illumination {
 // In place on a CV_8UC3 image.
 void apply_illumination(cv::Mat& image, Illumination il);
 void apply_motion_blur(cv::Mat& image, int kernel_length_px, std::uint64_t seed, std::int64_t burst_id);
-void apply_noise(cv::Mat& image, double sigma, std::uint64_t seed, std::uint64_t frame_index);
+// Gaussian noise: a bank drawn once (seeded), larger than the frame by kNoisePad on each axis; each
+// frame adds the window at a seeded per-frame offset (drawing fresh normals per frame cost ~2.5 ms).
+inline constexpr int kNoisePad = 96;
+[[nodiscard]] cv::Mat make_noise_bank(cv::Size frame, int channels, double sigma, std::uint64_t seed);
+void apply_noise(cv::Mat& image, const cv::Mat& bank, std::uint64_t seed, std::uint64_t frame_index);
 
 }  // namespace skytrack::sim::detail

@@ -146,6 +146,7 @@ struct Simulator::Impl {
   Sprite target;
   std::vector<Sprite> decoys;
   Sprite cloud;
+  cv::Mat noise_bank;  // CV_16SC3, see effects.hpp
 
   explicit Impl(const SimConfig& c) : config{c}, path{c.target.path} {}
 
@@ -237,6 +238,8 @@ expected<Simulator, SimError> Simulator::create(const SimConfig& config) {
   impl->target = at_scale(make_sprite(patch, config.target.length_m), nadir_m_per_px);
   for (const auto& d : config.decoys) impl->decoys.push_back(tinted(impl->target, d.tint_bgr));
   impl->cloud = make_sprite(detail::procedural_cloud(config.seed, 192), 1.0);
+  impl->noise_bank =
+      detail::make_noise_bank({cam.width_px, cam.height_px}, 3, config.effects.noise_sigma, config.seed);
   return Simulator{std::move(impl)};
 }
 
@@ -267,7 +270,7 @@ Rendered Simulator::render(std::uint64_t frame_index, double time_s, GimbalAngle
   if (const auto burst = detail::burst_at(fx.vibration, m.config.seed, time_s); burst >= 0) {
     detail::apply_motion_blur(out.image, fx.vibration.kernel_length_px, m.config.seed, burst);
   }
-  detail::apply_noise(out.image, fx.noise_sigma, m.config.seed, frame_index);
+  detail::apply_noise(out.image, m.noise_bank, m.config.seed, frame_index);
   return out;
 }
 
