@@ -31,6 +31,7 @@ mode:
 links:
   downlink: "udp:127.0.0.1:14550"   # telemetry + sampled frames (where MAVLink ground stations listen)
   uplink: "udpin:0.0.0.0:14555"     # commands, joystick, templates; or serial:/dev/ttyUSB0:57600
+  uplink_bps: 57600       # the pass-through's bit rate: answers and status are paced to it
 
 signing:
   required: true          # refuse unsigned, badly signed and replayed uplink frames (counted)

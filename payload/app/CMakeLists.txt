@@ -1,16 +1,43 @@
 # payload/app: skytrack-payload, the on-board peer, and the pure logic it is wired from.
-#   skytrack::payload_core — config, frame ring, parameter table, message scheduler, command table,
-#                            watchdogs, mode logic, loop counters (unit-tested without any I/O)
+#   skytrack::payload_core — config, frame ring, parameter table and tunables, message scheduler, command
+#                            table, watchdogs, mode logic, loop counters (unit-tested without any I/O)
 #   skytrack-payload       — the program (built when the libraries it wires exist)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(yaml-cpp REQUIRED)
 
 add_library(skytrack_payload_core STATIC
   src/config.cpp src/frame_ring.cpp src/param_table.cpp src/message_scheduler.cpp src/commands.cpp
-  src/watchdogs.cpp src/mode_logic.cpp src/loop_stats.cpp)
+  src/watchdogs.cpp src/mode_logic.cpp src/loop_stats.cpp src/tunables.cpp)
 add_library(skytrack::payload_core ALIAS skytrack_payload_core)
 target_include_directories(skytrack_payload_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(skytrack_payload_core PUBLIC skytrack::shared opencv_core opencv_imgproc
+target_link_libraries(skytrack_payload_core PUBLIC skytrack::shared skytrack::gimbal skytrack::tracking
+                      opencv_core opencv_imgproc
                       PRIVATE yaml-cpp)
 skytrack_warnings(skytrack_payload_core)
+
+# The wiring: built once the libraries it wires exist (they are written in parallel).
+set(_payload_deps skytrack::protocol skytrack::transfer skytrack::config skytrack::tracking skytrack::gimbal
+    skytrack::camera skytrack::sim)
+set(_payload_have_all TRUE)
+foreach(dep IN LISTS _payload_deps)
+  if(NOT TARGET ${dep})
+    set(_payload_have_all FALSE)
+    message(STATUS "skytrack-payload: ${dep} not there yet, building the core only")
+  endif()
+endforeach()
+if(_payload_have_all)
+  find_package(CLI11 REQUIRED)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+  add_library(skytrack_payload_app STATIC src/frame_loop.cpp src/telemetry.cpp src/ground_link.cpp)
+  add_library(skytrack::payload_app ALIAS skytrack_payload_app)
+  target_include_directories(skytrack_payload_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(skytrack_payload_app PUBLIC skytrack::payload_core ${_payload_deps} opencv_imgcodecs)
+  skytrack_warnings(skytrack_payload_app)
+
+  add_executable(skytrack-payload src/main.cpp src/options.cpp)
+  target_link_libraries(skytrack-payload PRIVATE skytrack::payload_app CLI11::CLI11)
+  skytrack_warnings(skytrack-payload)
+  # g++ 12 at -O2 reports a "potential null pointer dereference" inside CLI11 2.1's own string code.
+  set_source_files_properties(src/options.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+endif()

@@ -157,12 +157,6 @@ CommandDecision CommandTable::classify(const CommandLong& c) const {
       }
       return accept(SetMessageInterval{id, us});
     }
-    case MavCmd::get_message_interval: {
-      if (!std::isfinite(p[0]) || p[0] < 0) return deny(MavResult::denied, "bad message id");
-      const auto id = static_cast<std::uint32_t>(p[0]);
-      if (!contains(caps_.streamable, id)) return deny(MavResult::unsupported, "not streamed");
-      return accept(GetMessageInterval{id});
-    }
   }
   return deny(MavResult::unsupported, "command " + std::to_string(c.command) + " not supported");
 }

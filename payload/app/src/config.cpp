@@ -2,11 +2,16 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 
+#include <skytrack/gimbal/params.hpp>
+#include <skytrack/payload/tunables.hpp>
+
 #include "endpoint_syntax.hpp"
+#include "yaml_reader.hpp"
 
 namespace skytrack::payload {
 namespace {
@@ -25,86 +30,112 @@ void check_range(std::vector<ConfigProblem>& out, const std::string& field, doub
   }
 }
 
-// Walks one YAML map: each key read is marked, the rest are reported as unknown.
-class MapReader {
- public:
-  MapReader(const YAML::Node& node, std::string prefix, std::vector<ConfigProblem>& problems)
-      : node_{node}, prefix_{std::move(prefix)}, problems_{problems} {
-    if (node_ && !node_.IsNull() && !node_.IsMap()) {
-      problems_.push_back({prefix_.empty() ? "(top level)" : prefix_.substr(0, prefix_.size() - 1),
-                           "must be a map of keys", line(node_)});
-      valid_ = false;
-    }
+
+void fill_axis_limits(const YAML::Node& node, const std::string& prefix, gimbal::AxisLimits& a,
+                      std::vector<ConfigProblem>& problems) {
+  MapReader r{node, prefix, problems};
+  r.read_double("min_rad", a.min_rad);
+  r.read_double("max_rad", a.max_rad);
+  r.read_double("max_rate_rads", a.max_rate_rads);
+  r.read_double("max_accel_rads2", a.max_accel_rads2);
+}
+
+template <class AxisConfig>
+void fill_node_axis(const YAML::Node& node, const std::string& prefix, AxisConfig& a,
+                    std::vector<ConfigProblem>& problems) {
+  MapReader r{node, prefix, problems};
+  r.read_int("node", a.node);
+  r.read_bool("invert", a.invert);
+  r.read("zero_count", a.zero_count, "an integer");
+}
+
+void fill_gimbal(const YAML::Node& node, PayloadConfig& c, std::vector<ConfigProblem>& problems) {
+  MapReader r{node, "gimbal.", problems};
+  auto& g = c.gimbal;
+  std::string backend{gimbal::to_string(g.backend)};
+  r.read_string("backend", backend);
+  if (auto b = gimbal::parse_backend(backend)) {
+    g.backend = *b;
+  } else {
+    r.problem("backend", "must be sim, faulhaber-serial or canopen (got \"" + backend + "\")");
   }
-  ~MapReader() {
-    if (!valid_ || !node_ || !node_.IsMap()) return;
-    for (const auto& kv : node_) {
-      const auto key = kv.first.as<std::string>("");
-      if (!seen_.contains(key)) {
-        problems_.push_back({prefix_ + key, "unknown key", line(kv.first)});
+  r.read_double("encoder_rad_per_count", g.encoder_rad_per_count);
+  fill_axis_limits(r.child("pan"), "gimbal.pan.", g.pan, problems);
+  fill_axis_limits(r.child("tilt"), "gimbal.tilt.", g.tilt, problems);
+  {
+    MapReader s{r.child("sim"), "gimbal.sim.", problems};
+    s.read_double("command_delay_s", g.sim.command_delay_s);
+    s.read_double("measurement_delay_s", g.sim.measurement_delay_s);
+    s.read_double("initial_pan_rad", g.sim.initial_pan_rad);
+    s.read_double("initial_tilt_rad", g.sim.initial_tilt_rad);
+  }
+  {
+    MapReader f{r.child("faulhaber"), "gimbal.faulhaber.", problems};
+    auto& x = g.faulhaber;
+    f.read_string("device", x.device);
+    f.read_int("baud", x.baud);
+    fill_node_axis(f.child("pan"), "gimbal.faulhaber.pan.", x.pan, problems);
+    fill_node_axis(f.child("tilt"), "gimbal.faulhaber.tilt.", x.tilt, problems);
+    f.read_int("reply_timeout_ms", x.reply_timeout_ms);
+    f.read_int("lost_after_timeouts", x.lost_after_timeouts);
+    f.read_int("cycle_ms", x.cycle_ms);
+    f.read_int("retry_ms", x.retry_ms);
+    f.read_int("status_every", x.status_every);
+  }
+  {
+    MapReader k{r.child("canopen"), "gimbal.canopen.", problems};
+    auto& x = g.canopen;
+    k.read_string("interface", x.interface);
+    fill_node_axis(k.child("pan"), "gimbal.canopen.pan.", x.pan, problems);
+    fill_node_axis(k.child("tilt"), "gimbal.canopen.tilt.", x.tilt, problems);
+    k.read_int("sdo_timeout_ms", x.sdo_timeout_ms);
+    k.read_int("lost_after_timeouts", x.lost_after_timeouts);
+    k.read_int("heartbeat_period_ms", x.heartbeat_period_ms);
+    k.read_int("heartbeat_timeout_ms", x.heartbeat_timeout_ms);
+    k.read_int("tpdo", x.tpdo);
+    k.read_int("cycle_ms", x.cycle_ms);
+    k.read("profile_velocity_cps", x.profile_velocity_cps, "a positive integer");
+    k.read("profile_accel_cps2", x.profile_accel_cps2, "a positive integer");
+  }
+  {
+    MapReader k{r.child("control"), "gimbal.control.", problems};
+    for (const auto& name : k.keys()) {
+      double v = std::nan("");
+      k.read_double(name, v);  // a wrong type is a problem already, and v stays NaN
+      if (std::isnan(v)) continue;
+      if (!gimbal::find_param(name)) {
+        k.problem(name, "unknown control parameter");
+      } else if (auto set = gimbal::set_param(c.control, name, v); !set) {
+        k.problem(name, std::string{gimbal::to_string(set.error())});
       }
     }
   }
-  MapReader(const MapReader&) = delete;
-  MapReader& operator=(const MapReader&) = delete;
+}
 
-  template <typename T>
-  void read(const std::string& key, T& into, const char* type_name) {
-    seen_.insert(key);
-    if (!valid_) return;
-    const YAML::Node v = node_[key];
-    if (!v) return;
-    try {
-      into = v.as<T>();
-    } catch (const YAML::Exception&) {
-      problems_.push_back({prefix_ + key, std::string{"must be "} + type_name, line(v)});
+void fill_tracker(const YAML::Node& node, PayloadConfig& c, std::vector<ConfigProblem>& problems) {
+  MapReader r{node, "tracker.", problems};
+  r.read_string("preset", c.tracker.preset);
+  if (c.tracker.preset == "paper") {
+    c.tracker.params = tracking::Params::paper();
+  } else if (c.tracker.preset == "defaults") {
+    c.tracker.params = tracking::Params::defaults();
+  } else {
+    r.problem("preset", "must be defaults or paper (got \"" + c.tracker.preset + "\")");
+  }
+  for (const auto& t : tracker_tunables()) {
+    const std::string key{t.key};
+    double v = get(c.tracker.params, t);
+    const bool integer = std::holds_alternative<int tracking::Params::*>(t.member);
+    if (integer) {
+      int iv = static_cast<int>(v);
+      r.read_int(key, iv);
+      v = iv;
+    } else {
+      r.read_double(key, v);
     }
+    set(c.tracker.params, t, v);
   }
-  void read_int(const std::string& key, int& into) { read(key, into, "an integer"); }
-  void read_double(const std::string& key, double& into) { read(key, into, "a number"); }
-  void read_bool(const std::string& key, bool& into) { read(key, into, "true or false"); }
-  void read_string(const std::string& key, std::string& into) {
-    seen_.insert(key);
-    if (!valid_) return;
-    const YAML::Node v = node_[key];
-    if (!v) return;
-    if (!v.IsScalar()) {
-      problems_.push_back({prefix_ + key, "must be a string", line(v)});
-      return;
-    }
-    into = v.as<std::string>();
-  }
-  // A sub-section kept as YAML text for the library that owns it.
-  void read_raw(const std::string& key, std::string& into) {
-    seen_.insert(key);
-    if (!valid_) return;
-    const YAML::Node v = node_[key];
-    if (!v || v.IsNull()) return;
-    if (!v.IsMap()) {
-      problems_.push_back({prefix_ + key, "must be a map of keys", line(v)});
-      return;
-    }
-    YAML::Emitter e;
-    e << v;
-    into = e.c_str();
-  }
-  [[nodiscard]] YAML::Node child(const std::string& key) {
-    seen_.insert(key);
-    return valid_ ? node_[key] : YAML::Node{};
-  }
-  [[nodiscard]] std::string prefix() const { return prefix_; }
-  [[nodiscard]] int line_of(const std::string& key) const {
-    return valid_ && node_[key] ? line(node_[key]) : 0;
-  }
-
- private:
-  static int line(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
-  YAML::Node node_;
-  std::string prefix_;
-  std::vector<ConfigProblem>& problems_;
-  std::set<std::string> seen_;
-  bool valid_ = true;
-};
+}
 
 // Lines of each field as read, so validate()'s problems can carry them too.
 using LineMap = std::vector<std::pair<std::string, int>>;
@@ -115,8 +146,8 @@ void fill(const YAML::Node& root, PayloadConfig& c, std::vector<ConfigProblem>& 
   top.read_int("system_id", c.system_id);
   top.read_int("camera_component", c.camera_component);
   top.read_int("gimbal_component", c.gimbal_component);
-  top.read_raw("gimbal", c.gimbal_yaml);
-  top.read_raw("tracker", c.tracker_yaml);
+  fill_gimbal(top.child("gimbal"), c, problems);
+  fill_tracker(top.child("tracker"), c, problems);
   const auto note = [&lines](const MapReader& r, const std::string& key) {
     lines.emplace_back(r.prefix() + key, r.line_of(key));
   };
@@ -139,7 +170,8 @@ void fill(const YAML::Node& root, PayloadConfig& c, std::vector<ConfigProblem>& 
     MapReader r{top.child("links"), "links.", problems};
     r.read_string("downlink", c.links.downlink);
     r.read_string("uplink", c.links.uplink);
-    for (const char* k : {"downlink", "uplink"}) note(r, k);
+    r.read_double("uplink_bps", c.links.uplink_bps);
+    for (const char* k : {"downlink", "uplink", "uplink_bps"}) note(r, k);
   }
   {
     MapReader r{top.child("signing"), "signing.", problems};
@@ -183,6 +215,22 @@ void fill(const YAML::Node& root, PayloadConfig& c, std::vector<ConfigProblem>& 
   }
 }
 
+// The line of a dotted path in the document, or of its deepest present parent.
+int line_of_path(const YAML::Node& root, const std::string& path) {
+  YAML::Node node = root;
+  int line = 0;
+  std::stringstream parts{path};
+  std::string part;
+  while (std::getline(parts, part, '.')) {
+    if (!node.IsMap()) break;
+    const YAML::Node next = node[part];
+    if (!next) break;
+    node = next;
+    line = MapReader::line(node);
+  }
+  return line;
+}
+
 }  // namespace
 
 std::vector<ConfigProblem> validate(const PayloadConfig& c) {
@@ -206,6 +254,7 @@ std::vector<ConfigProblem> validate(const PayloadConfig& c) {
     p.push_back({"links.downlink", *why});
   }
   if (auto why = endpoint_syntax_problem(c.links.uplink, true)) p.push_back({"links.uplink", *why});
+  check_range(p, "links.uplink_bps", c.links.uplink_bps, 300, 100e6);
   const auto& t = c.telemetry;
   check_range(p, "telemetry.heartbeat_hz", t.heartbeat_hz, 0.1, 10);
   check_range(p, "telemetry.attitude_hz", t.attitude_hz, 0, 100);
@@ -221,6 +270,20 @@ std::vector<ConfigProblem> validate(const PayloadConfig& c) {
   check_range(p, "frame_buffer.max_target_speed_px_s", c.frame_buffer.max_target_speed_px_s, 0, 10000);
   check_range(p, "frame_buffer.min_window_px", c.frame_buffer.min_window_px, 0, 4096);
   check_range(p, "stats.print_interval_s", c.stats.print_interval_s, 0, 3600);
+  for (const auto& e : c.gimbal.problems()) p.push_back({e.field, e.message});
+  if (auto bad = gimbal::validate(c.control); !bad) {
+    auto field = bad.error().field;
+    if (field.rfind("control.", 0) == 0) field = "gimbal." + field;
+    p.push_back({field, bad.error().message});
+  }
+  if (auto bad = c.tracker.params.validate()) {
+    const auto colon = bad->find(':');
+    if (colon != std::string::npos) {
+      p.push_back({"tracker." + bad->substr(0, colon), bad->substr(std::min(bad->size(), colon + 2))});
+    } else {
+      p.push_back({"tracker", *bad});
+    }
+  }
   return p;
 }
 
@@ -253,6 +316,7 @@ expected<PayloadConfig, std::vector<ConfigProblem>> parse_config(const std::stri
     for (const auto& [field, line] : lines) {
       if (field == pr.field) pr.line = line;
     }
+    if (pr.line == 0) pr.line = line_of_path(root, pr.field);
     problems.push_back(pr);
   }
   if (!problems.empty()) return unexpected(problems);

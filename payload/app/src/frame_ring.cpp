@@ -32,7 +32,7 @@ std::string_view to_string(SelectionError e) {
     case SelectionError::unknown_frame: return "unknown frame id";
     case SelectionError::outside_frame: return "selection outside the frame";
     case SelectionError::too_small: return "selection too small";
-    case SelectionError::too_large: return "selection larger than half the frame";
+    case SelectionError::too_large: return "selection too large for the frame";
     case SelectionError::zero_variance: return "template has no contrast";
   }
   return "selection error";
@@ -43,7 +43,7 @@ std::optional<SelectionError> check_template(const cv::Mat& patch, cv::Size fram
   if (patch.empty() || patch.cols < rules.min_side_px || patch.rows < rules.min_side_px) {
     return SelectionError::too_small;
   }
-  if (patch.cols > frame_size.width / 2 || patch.rows > frame_size.height / 2) {
+  if (patch.cols > rules.max_fraction * frame_size.width || patch.rows > rules.max_fraction * frame_size.height) {
     return SelectionError::too_large;
   }
   cv::Mat grey = patch;

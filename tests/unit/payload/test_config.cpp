@@ -68,8 +68,12 @@ signing: { required: false, key_file: k.key, state_file: s.state }
 telemetry: { frames_hz: 2, attitude_hz: 5, frame_jpeg_quality: 80 }
 watchdogs: { gcs_timeout_ms: 2000, setpoint_timeout_ms: 300 }
 frame_buffer: { frames: 30 }
-gimbal: { backend: sim, max_rate_dps: 60 }
-tracker: { preset: paper }
+gimbal:
+  backend: faulhaber-serial
+  tilt: { min_rad: -1.2, max_rad: 0.3 }
+  faulhaber: { device: /dev/ttyUSB1, baud: 9600, tilt: { node: 7 } }
+  control: { GMB_KP: 2.5 }
+tracker: { preset: paper, match_threshold: 0.85, rotation_copies: 72 }
 )");
   ASSERT_TRUE(c.has_value()) << describe(c.error(), "");
   EXPECT_EQ(c->system_id, 3);
@@ -84,8 +88,15 @@ tracker: { preset: paper }
   EXPECT_EQ(c->telemetry.frame_jpeg_quality, 80);
   EXPECT_EQ(c->watchdogs.setpoint_timeout_ms, 300);
   EXPECT_EQ(c->frame_buffer.frames, 30);
-  EXPECT_NE(c->gimbal_yaml.find("max_rate_dps"), std::string::npos);
-  EXPECT_NE(c->tracker_yaml.find("paper"), std::string::npos);
+  EXPECT_EQ(c->gimbal.backend, gimbal::Backend::faulhaber_serial);
+  EXPECT_DOUBLE_EQ(c->gimbal.tilt.min_rad, -1.2);
+  EXPECT_EQ(c->gimbal.faulhaber.device, "/dev/ttyUSB1");
+  EXPECT_EQ(c->gimbal.faulhaber.tilt.node, 7);
+  EXPECT_DOUBLE_EQ(c->control.kp_per_s, 2.5);
+  EXPECT_EQ(c->tracker.preset, "paper");
+  EXPECT_DOUBLE_EQ(c->tracker.params.match_threshold, 0.85);
+  EXPECT_EQ(c->tracker.params.rotation_copies, 72);
+  EXPECT_EQ(c->tracker.params.detection, tracking::Params::paper().detection);
 }
 
 TEST(PayloadConfig, UnknownKeysWrongTypesAndRangesCarryTheirLine) {
@@ -113,6 +124,26 @@ TEST(PayloadConfig, UnknownKeysWrongTypesAndRangesCarryTheirLine) {
   const auto text = describe(p, "bad.yaml");
   EXPECT_NE(text.find("bad.yaml:3: camera.fov_h_deg: must be a number"), std::string::npos) << text;
   EXPECT_NE(text.find("bad.yaml:7: bogus: unknown key"), std::string::npos) << text;
+}
+
+TEST(PayloadConfig, GimbalAndTrackerSectionsAreCheckedToo) {
+  const auto c = parse_config("gimbal:\n"
+                              "  backend: stepper\n"
+                              "  faulhaber: { baud: fast }\n"
+                              "  control: { GMB_KP: 1000, GMB_NOPE: 1 }\n"
+                              "tracker:\n"
+                              "  preset: clever\n"
+                              "  match_threshold: 7\n",
+                              "g.yaml");
+  ASSERT_FALSE(c.has_value());
+  const auto& p = c.error();
+  for (const char* f : {"gimbal.backend", "gimbal.faulhaber.baud", "gimbal.control.GMB_KP", "gimbal.control.GMB_NOPE",
+                        "tracker.preset", "tracker.match_threshold"}) {
+    EXPECT_TRUE(names(p, f)) << "not named: " << f << "\n" << describe(p, "g.yaml");
+  }
+  const auto text = describe(p, "g.yaml");
+  EXPECT_NE(text.find("g.yaml:2: gimbal.backend"), std::string::npos) << text;
+  EXPECT_NE(text.find("g.yaml:7: tracker.match_threshold"), std::string::npos) << text;
 }
 
 TEST(PayloadConfig, SyntaxErrorAndMissingFileAreNamed) {

@@ -71,7 +71,7 @@ TEST(FrameRing, BadSelectionsAreNamed) {
   EXPECT_EQ(cut_selection(ring, 5, {700, 10, 20, 20}, t0, size, {}, r).error(), SelectionError::outside_frame);
   EXPECT_EQ(cut_selection(ring, 5, {630, 10, 40, 20}, t0, size, {}, r).error(), SelectionError::outside_frame);
   EXPECT_EQ(cut_selection(ring, 5, {300, 10, 4, 20}, t0, size, {}, r).error(), SelectionError::too_small);
-  EXPECT_EQ(cut_selection(ring, 5, {0, 0, 400, 300}, t0, size, {}, r).error(), SelectionError::too_large);
+  EXPECT_EQ(cut_selection(ring, 5, {0, 0, 560, 420}, t0, size, {}, r).error(), SelectionError::too_large);
   EXPECT_EQ(cut_selection(ring, 5, {10, 10, 40, 40}, t0, size, {}, r).error(), SelectionError::zero_variance);
   EXPECT_EQ(cut_selection(ring, 5, {300, 10, -4, 20}, t0, size, {}, r).error(), SelectionError::outside_frame);
 }
@@ -79,7 +79,7 @@ TEST(FrameRing, BadSelectionsAreNamed) {
 TEST(FrameRing, CheckTemplateOnUploadedPatches) {
   const SelectionRules r;
   EXPECT_EQ(check_template(cv::Mat(32, 32, CV_8UC1, cv::Scalar(7)), {640, 480}, r), SelectionError::zero_variance);
-  EXPECT_EQ(check_template(textured(400, 300, 5), {640, 480}, r), SelectionError::too_large);
+  EXPECT_EQ(check_template(textured(600, 300, 5), {640, 480}, r), SelectionError::too_large);
   EXPECT_EQ(check_template(cv::Mat{}, {640, 480}, r), SelectionError::too_small);
   EXPECT_FALSE(check_template(textured(32, 32, 6), {640, 480}, r).has_value());
 }

@@ -27,7 +27,6 @@ enum class MavResult : std::uint8_t {
 enum class MavCmd : std::uint16_t {
   request_message = 512,
   set_message_interval = 511,
-  get_message_interval = 510,
   do_gimbal_manager_pitchyaw = 1000,
   do_gimbal_manager_configure = 1001,
   camera_track_point = 2004,
@@ -55,10 +54,9 @@ struct GimbalPitchYaw {                                                 // NaN =
 };
 struct RequestMessage { std::uint32_t message_id = 0; };
 struct SetMessageInterval { std::uint32_t message_id = 0; double interval_us = 0; };
-struct GetMessageInterval { std::uint32_t message_id = 0; };
 struct GimbalConfigure {};                                              // accepted, no arbitration here
 using CommandAction = std::variant<TrackPoint, TrackRectangle, StopTracking, GimbalPitchYaw, RequestMessage,
-                                   SetMessageInterval, GetMessageInterval, GimbalConfigure>;
+                                   SetMessageInterval, GimbalConfigure>;
 
 struct Identity {
   std::uint8_t system_id = 1;

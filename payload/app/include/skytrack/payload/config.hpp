@@ -5,10 +5,12 @@
 // Layout of config/payload*.yaml (every key optional; the defaults are the issue's):
 //   system_id: 1                      camera_component: 100     gimbal_component: 154
 //   camera:    { uri: "sim:", fov_h_deg: 0, capture_timeout_ms: 1000 }
-//   gimbal:    { backend: sim, ... }  (handed to the gimbal library as it is)
-//   tracker:   { preset: paper, ... } (handed to the tracking library as it is)
+//   gimbal:    { backend: sim, encoder_rad_per_count, pan: {min_rad, max_rad, max_rate_rads,
+//                max_accel_rads2}, tilt: {...}, sim: {...}, faulhaber: {...}, canopen: {...},
+//                control: { GMB_KP: 3.0, ... } }   (gimbal::GimbalConfig / ControlParams fields)
+//   tracker:   { preset: defaults | paper, match_threshold: 0.9, ... }  (tracking::Params fields)
 //   mode:      { template: FILE, autostart: false, generate_template_from_sim: false }
-//   links:     { downlink: "udp:127.0.0.1:14550", uplink: "udpin:0.0.0.0:14555" }
+//   links:     { downlink: "udp:127.0.0.1:14550", uplink: "udpin:0.0.0.0:14555", uplink_bps: 57600 }
 //   signing:   { required: true, key_file: FILE, state_file: FILE }
 //   telemetry: { heartbeat_hz: 1, attitude_hz: 10, tracking_status_hz: 10, tracker_status_hz: 10,
 //                frames_hz: 1, frame_jpeg_quality: 60, frame_max_width: 320 }
@@ -20,7 +22,10 @@
 #include <string>
 #include <vector>
 
+#include <skytrack/gimbal/config.hpp>
+#include <skytrack/gimbal/control_law.hpp>
 #include <skytrack/shared/expected.hpp>
+#include <skytrack/tracking/tracker.hpp>
 
 namespace skytrack::payload {
 
@@ -39,6 +44,7 @@ struct ModeSection {
 struct LinksSection {
   std::string downlink = "udp:127.0.0.1:14550";  // telemetry + sampled frames (where GCSs listen)
   std::string uplink = "udpin:0.0.0.0:14555";    // commands, setpoints, templates (or serial:DEV:BAUD)
+  double uplink_bps = 57600.0;                   // what the uplink sender keeps to (the pass-through's rate)
 };
 
 struct SigningSection {
@@ -73,6 +79,11 @@ struct StatsSection {
   double print_interval_s = 5.0;    // 0 = only at exit
 };
 
+struct TrackerSection {
+  std::string preset = "defaults";  // defaults | paper: the starting point the other keys modify
+  tracking::Params params = tracking::Params::defaults();
+};
+
 struct PayloadConfig {
   std::filesystem::path source;     // the file it came from (for messages); empty when built in code
   int system_id = 1;
@@ -86,9 +97,9 @@ struct PayloadConfig {
   WatchdogSection watchdogs;
   FrameBufferSection frame_buffer;
   StatsSection stats;
-  // Sections owned by other libraries, kept as YAML text and parsed by them (gimbal, tracker).
-  std::string gimbal_yaml;
-  std::string tracker_yaml;
+  gimbal::GimbalConfig gimbal;
+  gimbal::ControlParams control;    // gimbal.control: the control law's tunables (GMB_* parameters)
+  TrackerSection tracker;
 };
 
 // One problem found in a configuration: the dotted field name and what is wrong with it.

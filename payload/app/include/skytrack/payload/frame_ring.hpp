@@ -44,7 +44,7 @@ enum class SelectionError {
   unknown_frame,      // the id is not (or no longer) in the buffer
   outside_frame,      // the rectangle does not overlap the frame enough
   too_small,          // under min_side_px on a side after clipping
-  too_large,          // larger than half the frame on a side: not an object
+  too_large,          // larger than max_fraction of the frame on a side: not an object
   zero_variance,      // a flat patch cannot be matched by ZNCC
 };
 [[nodiscard]] std::string_view to_string(SelectionError e);
@@ -54,6 +54,7 @@ struct SelectionRules {
   double max_target_speed_px_s = 150.0;  // window growth per second of selection age
   int min_window_px = 32;                // margin around the box even for a fresh selection
   double min_stddev_grey = 2.0;          // below this the patch counts as flat
+  double max_fraction = 0.8;             // of the frame's width / height
 };
 
 struct SelectionCut {

@@ -1,0 +1,476 @@
+#include <skytrack/payload/frame_loop.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <skytrack/gimbal/params.hpp>
+
+namespace skytrack::payload {
+namespace {
+
+// Templates are initialised this long before the frame they come from, so that update() on that
+// very frame (or any later one) sees increasing time.
+constexpr double init_lead_s = 1e-3;
+
+TrackPhase to_phase(tracking::TrackState s) {
+  switch (s) {
+    case tracking::TrackState::Acquiring: return TrackPhase::acquiring;
+    case tracking::TrackState::Tracking: return TrackPhase::tracking;
+    case tracking::TrackState::Coasting: return TrackPhase::coasting;
+    case tracking::TrackState::Lost: return TrackPhase::lost;
+  }
+  return TrackPhase::idle;
+}
+
+std::string size_text(const cv::Size& s, TemplateSource src) {
+  return std::to_string(s.width) + "x" + std::to_string(s.height) + " (" + std::string{to_string(src)} + ")";
+}
+
+// The patch in the frame's pixel type, since the tracker matches like with like.
+cv::Mat like_frame(const cv::Mat& patch, const cv::Mat& frame) {
+  if (patch.channels() == frame.channels()) return patch;
+  cv::Mat out;
+  cv::cvtColor(patch, out, frame.channels() == 3 ? cv::COLOR_GRAY2BGR : cv::COLOR_BGR2GRAY);
+  return out;
+}
+
+}  // namespace
+
+SelectionOutcome to_outcome(SelectionError e) {
+  switch (e) {
+    case SelectionError::unknown_frame: return SelectionOutcome::unknown_frame;
+    case SelectionError::outside_frame: return SelectionOutcome::out_of_frame;
+    case SelectionError::too_small: return SelectionOutcome::too_small;
+    case SelectionError::too_large: return SelectionOutcome::too_large;
+    case SelectionError::zero_variance: return SelectionOutcome::zero_variance;
+  }
+  return SelectionOutcome::rejected;
+}
+
+FrameLoop::FrameLoop(FrameLoopSettings settings, camera::Camera& camera, gimbal::GimbalDriver& driver,
+                     const Clock& clock, LoopStats& stats, EventSink on_event)
+    : settings_{std::move(settings)},
+      camera_{camera},
+      driver_{driver},
+      clock_{clock},
+      stats_{stats},
+      on_event_{std::move(on_event)},
+      epoch_{clock.now()},
+      tracker_{settings_.tracker},
+      law_{settings_.control, gimbal::CameraModel{}, driver.capabilities()},
+      ring_{static_cast<std::size_t>(std::max(1, settings_.ring_frames))},
+      manual_{settings_.setpoint_timeout} {
+  const auto info = camera_.info();
+  double hfov_deg = settings_.hfov_deg > 0 ? settings_.hfov_deg : info.hfov_deg;
+  if (!(hfov_deg > 0)) hfov_deg = 60.0;
+  camera_model_ = gimbal::CameraModel{info.width_px > 0 ? info.width_px : 640,
+                                      info.height_px > 0 ? info.height_px : 480,
+                                      hfov_deg * std::numbers::pi / 180.0};
+  law_.set_camera(camera_model_);
+  frame_interval_us_.store(settings_.frames_hz > 0 ? static_cast<std::int64_t>(1e6 / settings_.frames_hz) : -1);
+}
+
+void FrameLoop::push(LoopRequest request) {
+  std::lock_guard lock{requests_mutex_};
+  // Only the newest joystick setpoint matters: a flood of them must not queue up behind a frame.
+  if (std::holds_alternative<ManualRequest>(request) && !requests_.empty() &&
+      std::holds_alternative<ManualRequest>(requests_.back())) {
+    requests_.back() = std::move(request);
+    return;
+  }
+  if (requests_.size() >= 1024) requests_.pop_front();
+  requests_.push_back(std::move(request));
+}
+
+LoopSnapshot FrameLoop::snapshot() const {
+  std::lock_guard lock{snapshot_mutex_};
+  return snapshot_;
+}
+
+cv::Point2d FrameLoop::image_shift(const gimbal::Attitude& from, const gimbal::Attitude& to) const {
+  const auto v = gimbal::image_velocity_from_rates(camera_model_, to.pan_rad - from.pan_rad, to.tilt_rad - from.tilt_rad);
+  return {v.vx_pxs, v.vy_pxs};  // a "rate" over one second is the shift
+}
+
+bool FrameLoop::step() {
+  auto frame = camera_.read();
+  const MonoTime now = clock_.now();
+  driver_.poll(now);
+
+  std::deque<LoopRequest> batch;
+  {
+    std::lock_guard lock{requests_mutex_};
+    batch.swap(requests_);
+  }
+
+  if (!frame) {
+    if (!camera_failed_) {
+      camera_failed_ = true;
+      emit(StatusDone{make_event(EventKind::camera_failed, frame.error().message())});
+    }
+    std::deque<LoopRequest> deferred;
+    for (auto& r : batch) {
+      // What needs a picture waits for the camera; the rest applies now.
+      if (std::holds_alternative<SelectRequest>(r) || std::holds_alternative<TrackCommandRequest>(r) ||
+          std::holds_alternative<TemplateRequest>(r)) {
+        deferred.push_back(std::move(r));
+      } else {
+        apply(r, nullptr);
+      }
+    }
+    if (!deferred.empty()) {
+      std::lock_guard lock{requests_mutex_};
+      for (auto it = deferred.rbegin(); it != deferred.rend(); ++it) requests_.push_front(std::move(*it));
+    }
+    command_gimbal(nullptr, driver_.attitude());
+    {
+      std::lock_guard lock{snapshot_mutex_};
+      snapshot_.camera_ok = false;
+      snapshot_.camera_error = frame.error().message();
+      snapshot_.attitude = driver_.attitude();
+      snapshot_.health = driver_.health();
+      snapshot_.control = mode_.control_source(manual_.output(now).active);
+    }
+    return false;
+  }
+  if (camera_failed_) {
+    camera_failed_ = false;
+    emit(StatusDone{make_event(EventKind::camera_back)});
+  }
+
+  // The gimbal's attitude when the frame was taken: the driver's latest measurement, moved back by
+  // its rate over the time between that measurement and the capture.
+  gimbal::Attitude att_cap = driver_.attitude();
+  if (att_cap.valid) {
+    const double back_s = seconds_between(frame->capture_time, att_cap.stamp);
+    att_cap.pan_rad -= att_cap.pan_rate_rads * back_s;
+    att_cap.tilt_rad -= att_cap.tilt_rate_rads * back_s;
+    att_cap.stamp = frame->capture_time;
+  }
+  ring_.push(BufferedFrame{frame->id, frame->capture_time, frame->image, att_cap.pan_rad, att_cap.tilt_rad});
+
+  for (auto& r : batch) apply(r, &*frame);
+
+  if (tracker_ready_ && mode_.engaged()) {
+    if (last_capture_attitude_) tracker_.add_image_shift(image_shift(*last_capture_attitude_, att_cap));
+    track(*frame, att_cap);
+  } else {
+    last_result_.reset();
+  }
+  last_capture_attitude_ = att_cap;
+  command_gimbal(&*frame, att_cap);
+  sample_frame(*frame);
+
+  if (last_capture_) {
+    const double dt = seconds_between(*last_capture_, frame->capture_time);
+    if (dt > 0) fps_smoothed_ = fps_smoothed_ > 0 ? 0.9 * fps_smoothed_ + 0.1 / dt : 1.0 / dt;
+  }
+  last_capture_ = frame->capture_time;
+  ++frames_;
+  publish(&*frame);
+  stats_.frame_done(clock_.now());
+  return true;
+}
+
+void FrameLoop::apply(LoopRequest& request, const camera::Frame* current) {
+  std::visit(
+      [&](auto& r) {
+        using T = std::decay_t<decltype(r)>;
+        if constexpr (std::is_same_v<T, SelectRequest>) {
+          apply_selection(r, *current);
+        } else if constexpr (std::is_same_v<T, TrackCommandRequest>) {
+          apply_track_command(r, *current);
+        } else if constexpr (std::is_same_v<T, TemplateRequest>) {
+          apply_template(r, current);
+        } else if constexpr (std::is_same_v<T, StopRequest>) {
+          const bool was = mode_.engaged();
+          mode_.disengage();
+          tracker_ready_ = false;
+          last_result_.reset();
+          law_.reset();
+          if (r.command) emit(CommandDone{r.reply, *r.command, MavResult::accepted});
+          if (was) emit(StatusDone{make_event(EventKind::tracking_stopped)});
+        } else if constexpr (std::is_same_v<T, ManualRequest>) {
+          manual_.setpoint(r.setpoint, r.received);
+        } else if constexpr (std::is_same_v<T, LinkStateRequest>) {
+          if (!r.up) manual_.link_lost();
+        } else if constexpr (std::is_same_v<T, ControlParamRequest>) {
+          (void)gimbal::set_param(law_.params(), r.name, r.value);
+        } else if constexpr (std::is_same_v<T, TrackerParamsRequest>) {
+          settings_.tracker = r.params;
+        }
+      },
+      request);
+}
+
+bool FrameLoop::start_on_frame(const cv::Mat& image, const cv::Rect& box, MonoTime capture, TemplateSource source) {
+  tracking::Tracker fresh{settings_.tracker};
+  auto ok = fresh.init(image, box, t_s(capture) - init_lead_s);
+  if (!ok) {
+    emit(StatusDone{make_event(EventKind::template_rejected, tracking::to_string(ok.error()))});
+    return false;
+  }
+  tracker_ = std::move(fresh);
+  tracker_ready_ = true;
+  last_result_.reset();
+  mode_.engage(source);
+  manual_.release();
+  law_.reset();
+  emit(StatusDone{make_event(EventKind::template_accepted, size_text(box.size(), source))});
+  return true;
+}
+
+void FrameLoop::apply_selection(const SelectRequest& r, const camera::Frame& current) {
+  const auto reject = [&](SelectionOutcome o, std::string_view why) {
+    emit(SelectionDone{r.reply, r.request_id, r.frame_id, o});
+    emit(StatusDone{make_event(EventKind::template_rejected, why)});
+  };
+  if ((r.frame_width > 0 && r.frame_width != current.image.cols) ||
+      (r.frame_height > 0 && r.frame_height != current.image.rows)) {
+    reject(SelectionOutcome::out_of_frame, "frame size differs from the camera's");
+    return;
+  }
+  const auto source = ring_.find(r.frame_id);
+  const gimbal::Attitude now_att = last_capture_attitude_.value_or(driver_.attitude());
+  cv::Point2d shift{0, 0};
+  if (source) {
+    gimbal::Attitude then;
+    then.pan_rad = source->pan_rad;
+    then.tilt_rad = source->tilt_rad;
+    shift = image_shift(then, now_att);
+  }
+  const auto cut = cut_selection(ring_, r.frame_id, r.box, current.capture_time, current.image.size(), shift,
+                                 settings_.selection);
+  if (!cut) {
+    reject(to_outcome(cut.error()), to_string(cut.error()));
+    return;
+  }
+  // The template comes from the frame the operator saw; the tracker then predicts across the
+  // elapsed time (its window grows with it) and is told how far the gimbal moved the scene since.
+  if (!start_on_frame(source->image, cut->box, source->capture_time, TemplateSource::selection)) {
+    emit(SelectionDone{r.reply, r.request_id, r.frame_id, SelectionOutcome::rejected});
+    return;
+  }
+  last_capture_attitude_ = gimbal::Attitude{source->pan_rad, source->tilt_rad, 0, 0, source->capture_time, true};
+  emit(SelectionDone{r.reply, r.request_id, r.frame_id, SelectionOutcome::accepted});
+}
+
+void FrameLoop::apply_track_command(const TrackCommandRequest& r, const camera::Frame& current) {
+  const double w = current.image.cols;
+  const double h = current.image.rows;
+  cv::Rect2d box;
+  if (const auto* p = std::get_if<TrackPoint>(&r.what)) {
+    const double side = p->radius > 0 ? 2.0 * p->radius * w : settings_.track_point_side_px;
+    box = {p->x * w - side / 2, p->y * h - side / 2, side, side};
+  } else {
+    const auto& q = std::get<TrackRectangle>(r.what);
+    box = {q.x0 * w, q.y0 * h, (q.x1 - q.x0) * w, (q.y1 - q.y0) * h};
+  }
+  const cv::Rect px = cv::Rect{static_cast<int>(std::lround(box.x)), static_cast<int>(std::lround(box.y)),
+                               static_cast<int>(std::lround(box.width)), static_cast<int>(std::lround(box.height))} &
+                      cv::Rect{0, 0, current.image.cols, current.image.rows};
+  if (auto bad = check_template(px.area() > 0 ? current.image(px) : cv::Mat{}, current.image.size(),
+                                settings_.selection)) {
+    emit(StatusDone{make_event(EventKind::template_rejected, to_string(*bad))});
+    emit(CommandDone{r.reply, r.command, MavResult::failed});
+    return;
+  }
+  const bool ok = start_on_frame(current.image, px, current.capture_time, TemplateSource::track_command);
+  emit(CommandDone{r.reply, r.command, ok ? MavResult::accepted : MavResult::failed});
+}
+
+void FrameLoop::apply_template(const TemplateRequest& r, const camera::Frame* current) {
+  if (current == nullptr) return;  // (deferred by step() until a frame exists)
+  if (auto bad = check_template(r.patch, current->image.size(), settings_.selection)) {
+    emit(StatusDone{make_event(EventKind::template_rejected, to_string(*bad))});
+    return;
+  }
+  if (!r.start) return;
+  tracking::Tracker fresh{settings_.tracker};
+  auto ok = fresh.init_from_template(like_frame(r.patch, current->image), t_s(current->capture_time) - init_lead_s);
+  if (!ok) {
+    emit(StatusDone{make_event(EventKind::template_rejected, tracking::to_string(ok.error()))});
+    return;
+  }
+  tracker_ = std::move(fresh);
+  tracker_ready_ = true;
+  last_result_.reset();
+  mode_.engage(r.source);
+  manual_.release();
+  law_.reset();
+  emit(StatusDone{make_event(EventKind::template_accepted, size_text(r.patch.size(), r.source))});
+}
+
+void FrameLoop::track(const camera::Frame& frame, const gimbal::Attitude& /*att_at_capture*/) {
+  auto r = tracker_.update(frame.image, t_s(frame.capture_time));
+  if (!r) {
+    // A frame the tracker cannot take (size or type changed): this target cannot be followed.
+    emit(StatusDone{make_event(EventKind::target_lost, tracking::to_string(r.error()))});
+    tracker_ready_ = false;
+    mode_.disengage();
+    last_result_.reset();
+    return;
+  }
+  last_result_ = std::move(*r);
+  if (auto ev = mode_.on_phase(to_phase(last_result_->state))) emit(StatusDone{*ev});
+}
+
+void FrameLoop::command_gimbal(const camera::Frame* frame, const gimbal::Attitude& att_cap) {
+  const MonoTime now = clock_.now();
+  manual_.poll(now);
+  const ManualOutput mo = manual_.output(now);
+  const ControlSource src = mode_.control_source(mo.active);
+  const gimbal::Attitude att_now = driver_.attitude();
+  gimbal::Setpoint sp;
+  switch (src) {
+    case ControlSource::manual: {
+      if (mo.pitch_rad || mo.yaw_rad) {
+        // Angles (MAVLink pitch = our tilt, yaw = our pan) on the axes given, rates on the others.
+        sp = gimbal::Setpoint::rates(mo.yaw_rate_rads, mo.pitch_rate_rads, now);
+        if (mo.yaw_rad) sp[gimbal::Axis::pan] = {gimbal::AxisMode::angle, *mo.yaw_rad};
+        if (mo.pitch_rad) sp[gimbal::Axis::tilt] = {gimbal::AxisMode::angle, *mo.pitch_rad};
+      } else {
+        const double full = std::max(1e-6, law_.params().manual_rate_rads);
+        sp = law_.manual(gimbal::ManualInput{std::clamp(mo.yaw_rate_rads / full, -1.0, 1.0),
+                                             std::clamp(mo.pitch_rate_rads / full, -1.0, 1.0), now},
+                         att_now, now)
+                 .setpoint;
+      }
+      break;
+    }
+    case ControlSource::tracker: {
+      if (frame != nullptr && last_result_) {
+        const auto& r = *last_result_;
+        const double unit = settings_.tracker.kalman_time_unit_s;
+        gimbal::TrackInput in;
+        in.target_px = {r.position.x, r.position.y};
+        if (unit > 0) in.velocity_pxs = gimbal::PixelVelocity{r.kalman.x(2) / unit, r.kalman.x(3) / unit};
+        in.capture_time = frame->capture_time;
+        if (att_cap.valid) in.attitude_at_capture = att_cap;
+        sp = law_.track(in, att_now, now).setpoint;
+      } else {
+        sp = law_.hold(att_now, now).setpoint;
+      }
+      break;
+    }
+    case ControlSource::hold:
+      sp = law_.hold(att_now, now).setpoint;
+      break;
+  }
+  const auto health = driver_.health();
+  if (!health.usable()) {
+    if (!gimbal_unhealthy_) {
+      gimbal_unhealthy_ = true;
+      emit(StatusDone{make_event(EventKind::gimbal_unhealthy, health.reason)});
+    }
+    return;  // a lost controller is not commanded
+  }
+  if (gimbal_unhealthy_) {
+    gimbal_unhealthy_ = false;
+    emit(StatusDone{make_event(EventKind::gimbal_healthy)});
+  }
+  if (driver_.command(sp) && frame != nullptr) {
+    const MonoTime sent = clock_.now();
+    stats_.command_sent(frame->capture_time, sent);
+    last_latency_ms_ = seconds_between(frame->capture_time, sent) * 1e3;
+  }
+  last_setpoint_ = sp;
+}
+
+void FrameLoop::sample_frame(const camera::Frame& frame) {
+  const auto interval_us = frame_interval_us_.load();
+  if (interval_us <= 0 || frame.image.empty()) return;
+  if (last_frame_sent_ &&
+      frame.capture_time - *last_frame_sent_ < std::chrono::microseconds{interval_us}) {
+    return;
+  }
+  last_frame_sent_ = frame.capture_time;
+  cv::Mat small = frame.image;
+  if (frame.image.cols > settings_.frame_max_width) {
+    const double k = static_cast<double>(settings_.frame_max_width) / frame.image.cols;
+    cv::resize(frame.image, small, cv::Size{}, k, k, cv::INTER_AREA);
+  }
+  SampledFrame out;
+  out.frame_id = static_cast<std::uint32_t>(frame.id);
+  out.capture_time_usec = to_unix_us(frame.capture_wall);
+  out.width = small.cols;
+  out.height = small.rows;
+  if (!cv::imencode(".jpg", small, out.jpeg, {cv::IMWRITE_JPEG_QUALITY, settings_.frame_jpeg_quality})) return;
+  emit(std::move(out));
+}
+
+void FrameLoop::publish(const camera::Frame* frame) {
+  const MonoTime now = clock_.now();
+  std::lock_guard lock{snapshot_mutex_};
+  auto& s = snapshot_;
+  if (frame != nullptr) {
+    s.have_frame = true;
+    s.frame_id = frame->id;
+    s.capture_wall = frame->capture_wall;
+    s.capture_time = frame->capture_time;
+    s.width = frame->image.cols;
+    s.height = frame->image.rows;
+  }
+  s.hfov_rad = camera_model_.hfov_rad;
+  s.phase = mode_.engaged() ? mode_.phase() : TrackPhase::idle;
+  s.control = mode_.control_source(manual_.output(now).active);
+  s.source = mode_.source();
+  s.camera_ok = true;
+  s.camera_error.clear();
+  if (last_result_) {
+    const auto& r = *last_result_;
+    const double unit = settings_.tracker.kalman_time_unit_s > 0 ? settings_.tracker.kalman_time_unit_s : 1.0;
+    s.found = r.found;
+    s.position = r.position;
+    s.box = r.box;
+    s.score = r.found ? r.score : std::nan("");
+    s.rotation_deg = r.rotation_deg;
+    s.scale = r.scale;
+    s.window = r.search_window;
+    s.vx_pxs = r.kalman.x(2) / unit;
+    s.vy_pxs = r.kalman.x(3) / unit;
+    s.sigma_x_px = std::sqrt(std::max(0.0, r.kalman.P(0, 0)));
+    s.sigma_y_px = std::sqrt(std::max(0.0, r.kalman.P(1, 1)));
+    s.process_ms = r.process_ms;
+  } else {
+    s.found = false;
+    s.position = {std::nan(""), std::nan("")};
+    s.box = {};
+    s.score = std::nan("");
+    s.window = {};
+    s.vx_pxs = s.vy_pxs = 0;
+    s.process_ms = 0;
+  }
+  s.fps = fps_smoothed_;
+  s.latency_ms = last_latency_ms_;
+  s.attitude = driver_.attitude();
+  s.health = driver_.health();
+}
+
+FrameLoopThread::FrameLoopThread(FrameLoop& loop)
+    : loop_{loop}, thread_{[this](std::stop_token stop) {
+        while (!stop.stop_requested()) {
+          try {
+            (void)loop_.step();
+          } catch (const std::exception& e) {
+            // OpenCV reports some bad input by throwing; the loop goes on with the next frame.
+            std::fprintf(stderr, "skytrack-payload: frame loop: %s\n", e.what());
+          }
+        }
+      }} {}
+
+FrameLoopThread::~FrameLoopThread() { stop(); }
+
+void FrameLoopThread::stop() {
+  if (thread_.joinable()) {
+    thread_.request_stop();
+    thread_.join();
+  }
+}
+
+}  // namespace skytrack::payload
