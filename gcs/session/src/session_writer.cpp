@@ -18,18 +18,11 @@ struct SessionWriter::File {
   }
 };
 
-namespace {
-constexpr std::uint8_t kMagicV2 = 0xFD;
-constexpr std::uint8_t kSignedFlag = 0x01;
-constexpr std::size_t kSignatureBytes = 13;
-}  // namespace
-
 SessionWriter::SessionWriter(std::filesystem::path folder, SessionOptions options)
     : folder_{std::move(folder)}, options_{options} {
   std::error_code ec;
   std::filesystem::create_directories(folder_ / "frames", ec);
   if (ec) fail("cannot create session folder " + folder_.string() + ": " + ec.message());
-  tlog_ = std::make_unique<File>(File{folder_ / "session.tlog"});
   csv_ = std::make_unique<File>(File{folder_ / "telemetry.csv"});
   events_ = std::make_unique<File>(File{folder_ / "events.log"});
 }
@@ -75,16 +68,35 @@ bool SessionWriter::write(File& f, const void* data, std::size_t size) {
 
 void SessionWriter::record_mavlink(std::span<const std::uint8_t> frame, WallTime t) {
   if (frame.empty()) return;
-  std::vector<std::uint8_t> rec(8 + frame.size());
-  const std::uint64_t us = to_unix_us(t);
-  for (int i = 0; i < 8; ++i) rec[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(us >> (56 - 8 * i));
-  std::memcpy(rec.data() + 8, frame.data(), frame.size());
-  // Logging rule (message_signing.md): clear the signed flag and drop the 13-byte signature.
-  if (frame.size() >= 12 + kSignatureBytes && frame[0] == kMagicV2 && (frame[2] & kSignedFlag) != 0) {
-    rec[8 + 2] = static_cast<std::uint8_t>(frame[2] & ~kSignedFlag);
-    rec.resize(rec.size() - kSignatureBytes);
+  if (tlog_broken_) {
+    ++failed_writes_;
+    return;
   }
-  if (write(*tlog_, rec.data(), rec.size())) ++tlog_records_;
+  const auto path = folder_ / "session.tlog";
+  if (!tlog_) {
+    auto w = protocol::TlogWriter::open(path, true);
+    if (!w) {
+      tlog_broken_ = true;
+      fail("cannot open " + path.string() + ": " + std::string{protocol::to_string(w.error())} + " (" +
+           std::strerror(errno) + ")");
+      return;
+    }
+    tlog_.emplace(std::move(*w));
+  }
+  // Flushed per record so a full disk shows at once, and a crash loses nothing already received.
+  auto r = tlog_->write(to_unix_us(t), frame);
+  if (r) r = tlog_->flush();
+  if (!r) {
+    if (r.error() == protocol::TlogError::not_a_frame) {
+      ++failed_writes_;
+      return;
+    }
+    tlog_broken_ = true;
+    fail("cannot write " + path.string() + ": " + std::string{protocol::to_string(r.error())} + " (" +
+         std::strerror(errno) + ")");
+    return;
+  }
+  ++tlog_records_;
 }
 
 void SessionWriter::record_image(std::uint32_t frame_id, std::span<const std::uint8_t> jpeg,
@@ -127,7 +139,8 @@ void SessionWriter::record_event(std::string_view text, WallTime t) {
 }
 
 void SessionWriter::flush() {
-  for (File* f : {tlog_.get(), csv_.get(), events_.get()}) {
+  if (tlog_) (void)tlog_->flush();
+  for (File* f : {csv_.get(), events_.get()}) {
     if (f != nullptr && f->fp != nullptr) std::fflush(f->fp);
   }
 }

@@ -1,7 +1,7 @@
 #pragma once
 // The session folder (DESIGN.md "Files a session leaves"):
 //   session.tlog   every MAVLink frame both ways: [u64 big-endian µs since 1970][frame bytes], repeated
-//                  (pymavlink/MAVProxy/QGC layout); signatures are stripped before logging
+//                  (pymavlink/MAVProxy/QGC layout, protocol::TlogWriter); signatures are stripped
 //   frames/        NNNNNNNN.jpg as received, NNNNNNNN.png with the overlay drawn
 //   telemetry.csv  one TelemetryRow per tracker status
 //   events.log     one line per event, "2026-12-14T05:40:01.123Z text"
@@ -19,6 +19,7 @@
 
 #include "skytrack/gcs/session/overlay.hpp"
 #include "skytrack/gcs/session/telemetry_row.hpp"
+#include "skytrack/protocol/tlog.hpp"
 #include "skytrack/shared/clock.hpp"
 
 namespace skytrack::gcs {
@@ -63,7 +64,9 @@ class SessionWriter {
 
   std::filesystem::path folder_;
   SessionOptions options_;
-  std::unique_ptr<File> tlog_, csv_, events_;
+  std::optional<protocol::TlogWriter> tlog_;  // protocol's writer: strips signatures, keeps the layout
+  bool tlog_broken_ = false;
+  std::unique_ptr<File> csv_, events_;
   std::optional<std::string> error_;
   bool error_reported_ = false;
   std::uint64_t failed_writes_ = 0;

@@ -1,0 +1,81 @@
+#pragma once
+// The ground station's configuration (config/gcs.yaml), every field with its unit:
+//
+//   identity: {system_id: 255, component_id: 190, payload_system: 1, camera_component: 100,
+//              gimbal_component: 154}
+//   links:    {downlink: "udpin:0.0.0.0:14550", uplink: "udp:127.0.0.1:14555",
+//              uplink_bits_per_second: 57600}
+//   signing:  {key_file: "", sign_uplink: true}
+//   commands: {ack_timeout_ms: 1000, default_timeout_s: 10}
+//   discovery_interval_ms: 1000
+//   session:  {root: sessions, write_frames: true, write_overlays: true}
+//   joystick: {enabled: true, device: "", stream_rate_hz: 20,
+//              yaw: {axis: 0, deadband: 0.05, expo: 0.0, invert: false},
+//              pitch: {axis: 1, deadband: 0.05, expo: 0.0, invert: true},
+//              buttons: {0: track, 1: stop, 2: centre, 3: select}}
+//   console:  {select_box_px: 48, jog_rate: 0.5, view: false}
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "skytrack/gcs/joystick/shaping.hpp"
+#include "skytrack/shared/expected.hpp"
+
+namespace skytrack::gcs {
+
+struct Identity {
+  std::uint8_t system_id = 255;       // ground station (DESIGN.md)
+  std::uint8_t component_id = 190;    // MAV_COMP_ID_MISSIONPLANNER
+  std::uint8_t payload_system = 1;
+  std::uint8_t camera_component = 100;
+  std::uint8_t gimbal_component = 154;
+};
+
+struct LinkSection {
+  std::string downlink = "udpin:0.0.0.0:14550";  // telemetry and sampled frames arrive here
+  std::string uplink = "udp:127.0.0.1:14555";    // commands, setpoints, templates (or serial:DEV:BAUD)
+  double uplink_bits_per_second = 57600.0;        // the pass-through's budget; our sender never exceeds it
+};
+
+struct SigningSection {
+  std::string key_file;     // 32-byte key from `skytrack-gcs keygen`; empty = no signing
+  bool sign_uplink = true;  // sign when a key is configured
+};
+
+struct CommandSection {
+  int ack_timeout_ms = 1000;       // resend (confirmation + 1) after this without COMMAND_ACK
+  double default_timeout_s = 10.0; // give up on a command after this
+};
+
+struct SessionSection {
+  std::filesystem::path root = "sessions";
+  bool write_frames = true;
+  bool write_overlays = true;
+};
+
+struct ConsoleSection {
+  int select_box_px = 48;  // initial side of the keyboard selection box
+  double jog_rate = 0.5;   // normalised rate an arrow key commands, [0, 1]
+  int jog_hold_ms = 250;   // how long one key press keeps the rate up (keys auto-repeat)
+};
+
+struct GcsConfig {
+  Identity identity;
+  LinkSection links;
+  SigningSection signing;
+  CommandSection commands;
+  int discovery_interval_ms = 1000;
+  SessionSection session;
+  JoystickConfig joystick;
+  ConsoleSection console;
+
+  // Names the first bad field ("links.uplink: ...").
+  [[nodiscard]] expected<void, std::string> validate() const;
+};
+
+// Loads and validates; paths in the file are relative to the file's folder. Errors name file and line.
+[[nodiscard]] expected<GcsConfig, std::string> load_gcs_config(const std::filesystem::path& file);
+[[nodiscard]] expected<GcsConfig, std::string> parse_gcs_config(const std::string& yaml_text,
+                                                                const std::filesystem::path& base_dir);
+
+}  // namespace skytrack::gcs

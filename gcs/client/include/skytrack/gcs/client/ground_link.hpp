@@ -1,0 +1,73 @@
+#pragma once
+// Puts a GroundStation on real links, inside the event loop (nothing here blocks):
+//   downlink  (udpin:0.0.0.0:14550)  telemetry and sampled frames in
+//   uplink    (udp:127.0.0.1:14555 or serial:DEV:BAUD)  commands, setpoints, template chunks out through a
+//             priority token bucket at the pass-through's bit rate, signed when a key is configured;
+//             the payload's acks come back on it too
+// Every frame both ways is offered to the session log (which strips signatures). A dead link is an
+// event and a counter, never an exception or a stall.
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "skytrack/gcs/client/config.hpp"
+#include "skytrack/gcs/client/ground_station.hpp"
+#include "skytrack/protocol/frame.hpp"
+#include "skytrack/protocol/parser.hpp"
+#include "skytrack/protocol/signing.hpp"
+#include "skytrack/shared/endpoint.hpp"
+#include "skytrack/shared/event_loop.hpp"
+#include "skytrack/shared/link_sender.hpp"
+
+namespace skytrack::gcs {
+
+class GroundLink {
+ public:
+  // Opens both endpoints and registers with the loop; errors name the endpoint and the reason.
+  [[nodiscard]] static expected<std::unique_ptr<GroundLink>, std::string> open(const GcsConfig& config,
+                                                                               link::EventLoop& loop,
+                                                                               GroundStation& station);
+  ~GroundLink();
+  GroundLink(const GroundLink&) = delete;
+  GroundLink& operator=(const GroundLink&) = delete;
+
+  // Every frame, as bytes, both ways (for the tlog). `outgoing` tells the direction.
+  void set_frame_tap(std::function<void(std::span<const std::uint8_t>, bool outgoing)> tap) { tap_ = std::move(tap); }
+
+  [[nodiscard]] bool signing() const { return signer_.has_value(); }
+  [[nodiscard]] const protocol::ParserStats& downlink_stats() const { return down_parser_.stats(); }
+  [[nodiscard]] const protocol::ParserStats& uplink_stats() const { return up_parser_.stats(); }
+  [[nodiscard]] std::uint64_t frames_sent() const { return frames_sent_; }
+  [[nodiscard]] std::string describe() const;
+  // The local UDP port of the downlink (useful with udpin:...:0).
+  [[nodiscard]] std::optional<std::uint16_t> downlink_port() const;
+
+ private:
+  GroundLink(const GcsConfig& config, link::EventLoop& loop, GroundStation& station);
+  void on_readable(link::Transport& t, protocol::StreamParser& parser, bool& error_reported, const char* name);
+  void send(const protocol::Message& m, link::Priority p);
+  void pump_bulk();
+  void every_tick();
+
+  GcsConfig config_;
+  link::EventLoop& loop_;
+  GroundStation& station_;
+  std::optional<link::OpenEndpoint> down_;
+  std::optional<link::OpenEndpoint> up_;
+  std::unique_ptr<link::RateLimitedSender> sender_;
+  std::optional<protocol::Signer> signer_;
+  std::unique_ptr<protocol::Encoder> encoder_;
+  protocol::StreamParser down_parser_;
+  protocol::StreamParser up_parser_;
+  link::TimerId tick_timer_{};
+  link::TimerId bulk_timer_{};
+  std::function<void(std::span<const std::uint8_t>, bool)> tap_;
+  std::uint64_t frames_sent_ = 0;
+  std::uint64_t send_refused_ = 0;
+  bool down_error_reported_ = false;
+  bool up_error_reported_ = false;
+  bool send_error_reported_ = false;
+};
+
+}  // namespace skytrack::gcs

@@ -1,0 +1,78 @@
+#pragma once
+// Everything the ground station knows about the payload, as plain values: what the console draws,
+// what the mission runner checks, what goes into telemetry.csv. Filled by GroundStation only.
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "skytrack/gcs/session/overlay.hpp"
+#include "skytrack/shared/clock.hpp"
+
+namespace skytrack::gcs {
+
+struct TrackerView {
+  std::string state = "IDLE";  // IDLE ACQUIRING TRACKING COASTING LOST
+  std::string mode = "?";      // IDLE MANUAL AUTONOMOUS OPERATOR
+  std::string template_source = "?";
+  std::uint32_t frame_id = 0;
+  std::uint64_t time_usec = 0;
+  double x_px = 0, y_px = 0;   // NaN when unknown
+  double box_w_px = 0, box_h_px = 0;
+  double score = 0, rotation_deg = 0, scale = 1;
+  PixelRect window;
+  int frame_w = 0, frame_h = 0;
+  double fps = 0, latency_ms = 0, process_ms = 0;
+  [[nodiscard]] double error_px() const;  // distance of the target from the image centre, NaN if unknown
+};
+
+struct GimbalView {
+  double pitch_deg = 0, yaw_deg = 0, roll_deg = 0;
+  double pitch_rate_degs = 0, yaw_rate_degs = 0;
+  std::uint32_t failure_flags = 0;
+};
+
+struct LinkView {
+  bool downlink_up = false;          // payload heartbeats arriving
+  bool uplink_up = false;            // the payload answers what we send up (acks, timesync, its uplink stats)
+  std::optional<double> rtt_ms;      // TIMESYNC round trip
+  std::uint64_t rx_frames = 0, rx_lost = 0, rx_bad = 0;   // MAVLink frames on our side
+  std::uint64_t images_received = 0, images_dropped = 0;  // sampled JPEG frames
+  bool signing = false;              // our uplink is signed
+  std::uint32_t payload_rx_rejected = 0;  // the payload's count of refused uplink frames (unsigned, replay…)
+  std::uint32_t payload_rx_lost = 0;
+  std::uint64_t tx_frames = 0;
+  std::uint64_t tx_dropped = 0;
+};
+
+struct UploadView {
+  bool active = false;
+  std::string state;  // transfer::to_string(UploadState): "in progress" "complete" "rejected" "timed out"
+  int chunks_total = 0, chunks_acked = 0;
+  std::uint32_t retransmissions = 0;
+  std::string detail;
+};
+
+struct ParamEntry {
+  float value = 0;
+  std::uint8_t type = 0;
+  int index = -1;
+};
+
+struct PayloadView {
+  std::optional<MonoTime> last_heartbeat;
+  bool camera_information = false;  // CAMERA_INFORMATION received (discovery complete)
+  std::uint32_t camera_flags = 0;
+  TrackerView tracker;
+  std::optional<MonoTime> last_tracker_status;
+  GimbalView gimbal;
+  LinkView link;
+  UploadView upload;
+  std::map<std::string, ParamEntry> params;
+  int param_count = 0;
+  std::deque<std::string> events;  // newest last, bounded
+};
+
+}  // namespace skytrack::gcs

@@ -1,0 +1,140 @@
+#include "skytrack/gcs/client/ground_link.hpp"
+
+#include <array>
+
+#include "skytrack/shared/udp.hpp"
+
+namespace skytrack::gcs {
+
+using namespace std::chrono_literals;
+
+namespace {
+constexpr auto kTickPeriod = 10ms;           // GroundStation housekeeping; the setpoint streamer needs <= 1/rate
+constexpr std::uint8_t kUplinkSigningLinkId = 1;
+}  // namespace
+
+GroundLink::GroundLink(const GcsConfig& config, link::EventLoop& loop, GroundStation& station)
+    : config_{config}, loop_{loop}, station_{station} {}
+
+GroundLink::~GroundLink() {
+  loop_.cancel(tick_timer_);
+  loop_.cancel(bulk_timer_);
+  if (down_) loop_.unwatch(down_->transport().fd());
+  if (up_) loop_.unwatch(up_->transport().fd());
+  station_.set_sink({});
+}
+
+expected<std::unique_ptr<GroundLink>, std::string> GroundLink::open(const GcsConfig& config, link::EventLoop& loop,
+                                                                    GroundStation& station) {
+  auto self = std::unique_ptr<GroundLink>(new GroundLink(config, loop, station));
+  auto down_spec = link::parse_endpoint(config.links.downlink);
+  if (!down_spec) return unexpected("downlink: " + down_spec.error().message);
+  auto up_spec = link::parse_endpoint(config.links.uplink);
+  if (!up_spec) return unexpected("uplink: " + up_spec.error().message);
+  auto down = link::open_endpoint(*down_spec);
+  if (!down) return unexpected("downlink " + config.links.downlink + ": " + down.error().message());
+  self->down_.emplace(std::move(*down));
+  auto up = link::open_endpoint(*up_spec);
+  if (!up) return unexpected("uplink " + config.links.uplink + ": " + up.error().message());
+  self->up_.emplace(std::move(*up));
+
+  if (!config.signing.key_file.empty() && config.signing.sign_uplink) {
+    auto key = protocol::SigningKey::load(config.signing.key_file);
+    if (!key) {
+      return unexpected("signing key " + config.signing.key_file + ": " + std::string{protocol::to_string(key.error())});
+    }
+    auto signer = protocol::Signer::create(*key, kUplinkSigningLinkId, loop.clock());
+    if (!signer) return unexpected("signer: " + std::string{protocol::to_string(signer.error())});
+    self->signer_.emplace(std::move(*signer));
+  }
+  self->encoder_ = std::make_unique<protocol::Encoder>(config.identity.system_id, config.identity.component_id,
+                                                       self->signer_ ? &*self->signer_ : nullptr);
+  link::RateLimiterConfig rl;
+  rl.bits_per_second = config.links.uplink_bits_per_second;
+  rl.bits_per_byte = self->up_->transport().is_datagram() ? 8 : 10;
+  rl.bucket_depth_bytes = protocol::max_frame_len;
+  self->sender_ = std::make_unique<link::RateLimitedSender>(loop, self->up_->transport(), rl);
+  GroundLink* raw = self.get();
+  self->sender_->set_on_error([raw](const link::LinkError& e) {
+    if (!raw->send_error_reported_) raw->station_.event("uplink send failed: " + e.message());
+    raw->send_error_reported_ = true;
+  });
+  self->sender_->set_on_bulk_space([raw] { raw->pump_bulk(); });
+
+  auto watch = [&](link::Transport& t, protocol::StreamParser& parser, bool& reported, const char* name)
+      -> expected<void, std::string> {
+    auto r = loop.watch(t.fd(), link::IoEvents::readable,
+                        [raw, &t, &parser, &reported, name](link::IoEvents) { raw->on_readable(t, parser, reported, name); });
+    if (!r) return unexpected(std::string{name} + ": " + r.error().message());
+    return {};
+  };
+  if (auto r = watch(self->down_->transport(), self->down_parser_, self->down_error_reported_, "downlink"); !r) {
+    return unexpected(r.error());
+  }
+  if (auto r = watch(self->up_->transport(), self->up_parser_, self->up_error_reported_, "uplink"); !r) {
+    return unexpected(r.error());
+  }
+  station.set_sink([raw](const protocol::Message& m, link::Priority p) { raw->send(m, p); });
+  self->tick_timer_ = loop.call_every(kTickPeriod, [raw] { raw->every_tick(); });
+  return self;
+}
+
+std::string GroundLink::describe() const {
+  return "downlink " + down_->transport().describe() + ", uplink " + up_->transport().describe() +
+         (signer_ ? " (signed)" : " (unsigned)");
+}
+
+std::optional<std::uint16_t> GroundLink::downlink_port() const {
+  if (const auto* udp = dynamic_cast<const link::UdpTransport*>(&down_->transport())) return udp->local_address().port;
+  return std::nullopt;
+}
+
+void GroundLink::on_readable(link::Transport& t, protocol::StreamParser& parser, bool& error_reported,
+                             const char* name) {
+  std::array<std::uint8_t, 65536> buf;
+  for (int i = 0; i < 64; ++i) {  // bounded: one busy link cannot starve the loop
+    auto n = t.read(buf);
+    if (!n) {
+      if (!error_reported) station_.event(std::string{name} + " read failed: " + n.error().message());
+      error_reported = true;
+      if (n.error().code == link::LinkErrc::closed) loop_.unwatch(t.fd());
+      return;
+    }
+    if (*n == 0) return;
+    error_reported = false;
+    parser.feed(std::span<const std::uint8_t>{buf.data(), *n}, [&](const protocol::Frame& f) {
+      if (tap_) tap_(f.raw_bytes(), false);
+      if (auto m = f.decode()) station_.on_message(*m, f.sysid, f.compid);
+    });
+  }
+}
+
+void GroundLink::send(const protocol::Message& m, link::Priority p) {
+  const auto frame = encoder_->encode(m);
+  auto r = sender_->send(p, frame.span());
+  if (!r) {
+    ++send_refused_;
+    return;
+  }
+  ++frames_sent_;
+  if (tap_) tap_(frame.span(), true);
+}
+
+void GroundLink::pump_bulk() {
+  while (sender_->can_accept(link::Priority::bulk, protocol::max_frame_len)) {
+    auto m = station_.next_bulk();
+    if (!m) break;
+    send(*m, link::Priority::bulk);
+  }
+}
+
+void GroundLink::every_tick() {
+  const auto& d = down_parser_.stats();
+  const auto& u = up_parser_.stats();
+  station_.note_link_counters(d.good + u.good, d.lost + u.lost, d.bad_crc + u.bad_crc, frames_sent_,
+                              send_refused_ + sender_->limiter().stats().dropped_oldest[1], signer_.has_value());
+  station_.tick();
+  pump_bulk();
+}
+
+}  // namespace skytrack::gcs

@@ -1,0 +1,477 @@
+#include "skytrack/gcs/client/ground_station.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <type_traits>
+
+namespace skytrack::gcs {
+
+namespace msg = protocol::msg;
+using namespace std::chrono_literals;
+
+namespace {
+constexpr std::size_t kMaxEvents = 200;
+constexpr std::size_t kMaxSamples = 20000;       // ~30 min of 10 Hz tracker status
+constexpr auto kLinkTimeout = 3s;                // DESIGN.md: a peer is gone after 3 s of silence
+constexpr auto kHeartbeatPeriod = 1s;
+constexpr auto kTimesyncPeriod = 1s;
+constexpr auto kSelectionGiveUp = 30s;
+constexpr auto kParamGiveUp = 10s;
+constexpr std::uint8_t kMavTypeGcs = 6;
+constexpr std::uint8_t kMavAutopilotInvalid = 8;
+constexpr std::uint8_t kMavStateActive = 4;
+constexpr float kCameraInformationId = 259;
+
+// "SKYTRACK_TRACKER_STATE_TRACKING" -> "TRACKING"
+std::string short_name(std::string_view full, std::string_view prefix) {
+  if (full.starts_with(prefix)) full.remove_prefix(prefix.size());
+  return std::string{full};
+}
+
+double rad_to_deg(double r) { return r * 180.0 / std::numbers::pi; }
+
+std::int64_t mono_ns(MonoTime t) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+}
+
+template <class... Fs>
+struct Overloaded : Fs... {
+  using Fs::operator()...;
+};
+template <class... Fs>
+Overloaded(Fs...) -> Overloaded<Fs...>;
+}  // namespace
+
+double TrackerView::error_px() const {
+  if (!std::isfinite(x_px) || !std::isfinite(y_px) || frame_w <= 0 || frame_h <= 0) return std::nan("");
+  return std::hypot(x_px - frame_w / 2.0, y_px - frame_h / 2.0);
+}
+
+std::string SelectionOutcome::describe() const {
+  if (!answered) return "no SKYTRACK_SELECTION_RESULT";
+  return short_name(protocol::to_string(static_cast<protocol::SkytrackSelectionStatus>(result)),
+                    "SKYTRACK_SELECTION_STATUS_");
+}
+
+GroundStation::GroundStation(const GcsConfig& config, const Clock& clock)
+    : config_{config},
+      clock_{clock},
+      commands_{std::chrono::milliseconds{config.commands.ack_timeout_ms}},
+      streamer_{config.joystick.stream_rate_hz} {
+  const auto start = clock_.now() - 1h;
+  last_heartbeat_sent_ = last_discovery_ = last_timesync_ = start;
+}
+
+void GroundStation::event(const std::string& text) {
+  view_.events.push_back(text);
+  while (view_.events.size() > kMaxEvents) view_.events.pop_front();
+  if (on_event_) on_event_(text);
+}
+
+void GroundStation::send(const protocol::Message& m, link::Priority p) {
+  if (sink_) sink_(m, p);
+}
+
+MonoTime GroundStation::deadline(std::optional<double> timeout_s) const {
+  const double s = timeout_s.value_or(config_.commands.default_timeout_s);
+  return clock_.now() + std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>{s});
+}
+
+bool GroundStation::payload_seen() const {
+  return view_.last_heartbeat && clock_.now() - *view_.last_heartbeat < kLinkTimeout;
+}
+
+void GroundStation::uplink_heard() { last_uplink_heard_ = clock_.now(); }
+
+void GroundStation::note_link_counters(std::uint64_t rx_frames, std::uint64_t rx_lost, std::uint64_t rx_bad,
+                                       std::uint64_t tx_frames, std::uint64_t tx_dropped, bool signing) {
+  view_.link.rx_frames = rx_frames;
+  view_.link.rx_lost = rx_lost;
+  view_.link.rx_bad = rx_bad;
+  view_.link.tx_frames = tx_frames;
+  view_.link.tx_dropped = tx_dropped;
+  view_.link.signing = signing;
+}
+
+void GroundStation::tick() {
+  const MonoTime now = clock_.now();
+  const auto& id = config_.identity;
+  if (now - last_heartbeat_sent_ >= kHeartbeatPeriod) {
+    last_heartbeat_sent_ = now;
+    msg::Heartbeat hb;
+    hb.type = kMavTypeGcs;
+    hb.autopilot = kMavAutopilotInvalid;
+    hb.system_status = kMavStateActive;
+    send(hb, link::Priority::command);
+  }
+  if (!view_.camera_information &&
+      now - last_discovery_ >= std::chrono::milliseconds{config_.discovery_interval_ms}) {
+    last_discovery_ = now;
+    msg::CommandLong c;
+    c.target_system = id.payload_system;
+    c.target_component = id.camera_component;
+    c.command = static_cast<std::uint16_t>(protocol::MavCmd::REQUEST_MESSAGE);
+    c.param1 = kCameraInformationId;
+    send(c, link::Priority::command);
+  }
+  if (now - last_timesync_ >= kTimesyncPeriod) {
+    last_timesync_ = now;
+    msg::Timesync ts;
+    ts.tc1 = 0;
+    ts.ts1 = mono_ns(now);
+    send(ts, link::Priority::command);
+  }
+  for (const auto& c : commands_.due(now)) send(c, link::Priority::command);
+  for (auto it = selections_.begin(); it != selections_.end();) {
+    auto& s = it->second;
+    if (now - s.last_sent >= std::chrono::milliseconds{config_.commands.ack_timeout_ms}) {
+      if (s.attempts * config_.commands.ack_timeout_ms >= std::chrono::milliseconds{kSelectionGiveUp}.count()) {
+        event("selection " + std::to_string(it->first) + ": no answer, given up");
+        selection_results_[it->first] = SelectionOutcome{false, 0};
+        it = selections_.erase(it);
+        continue;
+      }
+      s.last_sent = now;
+      ++s.attempts;
+      send(s.message, link::Priority::command);
+    }
+    ++it;
+  }
+  for (auto it = param_resend_.begin(); it != param_resend_.end();) {
+    auto& pending = it->second;
+    if (now - pending.since >= kParamGiveUp) {
+      event("PARAM_SET " + it->first + ": no PARAM_VALUE, given up");
+      it = param_resend_.erase(it);
+      continue;
+    }
+    if (pending.last_sent && now - *pending.last_sent < std::chrono::milliseconds{config_.commands.ack_timeout_ms}) {
+      ++it;
+      continue;
+    }
+    pending.last_sent = now;
+    msg::ParamSet ps;
+    ps.target_system = id.payload_system;
+    ps.target_component = id.camera_component;
+    protocol::wire::set_text(ps.param_id, it->first);
+    ps.param_value = pending.value;
+    ps.param_type = view_.params.contains(it->first) ? view_.params[it->first].type : 9;  // MAV_PARAM_TYPE_REAL32
+    send(ps, link::Priority::command);
+    ++it;
+  }
+  if (auto sp = streamer_.update(rates_, now)) {
+    msg::GimbalManagerSetManualControl m;
+    m.target_system = id.payload_system;
+    m.target_component = 0;  // every component of the payload system; the gimbal manager acts on it
+    m.gimbal_device_id = id.gimbal_component;
+    m.pitch = std::nanf("");
+    m.yaw = std::nanf("");
+    m.pitch_rate = static_cast<float>(sp->pitch);
+    m.yaw_rate = static_cast<float>(sp->yaw);
+    send(m, link::Priority::setpoint);
+    ++setpoints_sent_;
+  }
+  reassembler_.expire(now);
+  view_.link.images_received = reassembler_.stats().completed;
+  view_.link.images_dropped = reassembler_.stats().dropped_incomplete;
+
+  const bool down = payload_seen();
+  const bool up = last_uplink_heard_ && now - *last_uplink_heard_ < kLinkTimeout;
+  view_.link.downlink_up = down;
+  view_.link.uplink_up = up;
+  if (down != downlink_was_up_) event(down ? "downlink up (payload heartbeats)" : "downlink down (no heartbeat for 3 s)");
+  if (up != uplink_was_up_) event(up ? "uplink up (payload answers)" : "uplink down (no answer for 3 s)");
+  downlink_was_up_ = down;
+  uplink_was_up_ = up;
+
+  if (upload_) {
+    const auto& p = upload_->progress();
+    view_.upload.active = upload_->state() == transfer::UploadState::InProgress;
+    view_.upload.state = std::string{transfer::to_string(upload_->state())};
+    view_.upload.chunks_total = p.chunks_total;
+    view_.upload.chunks_acked = p.chunks_acked;
+    view_.upload.retransmissions = p.retransmissions;
+    if (upload_->state() != last_upload_state_) {
+      last_upload_state_ = upload_->state();
+      std::string text = "template upload: " + view_.upload.state;
+      if (upload_->state() == transfer::UploadState::Rejected) {
+        view_.upload.detail = short_name(
+            protocol::to_string(static_cast<protocol::SkytrackTransferStatus>(upload_->remote_status())),
+            "SKYTRACK_TRANSFER_STATUS_");
+        text += " (" + view_.upload.detail + ")";
+      }
+      event(text);
+    }
+  }
+}
+
+std::optional<protocol::Message> GroundStation::next_bulk() {
+  if (!upload_ || upload_->state() != transfer::UploadState::InProgress) return std::nullopt;
+  auto m = upload_->next(clock_.now());
+  if (!m) return std::nullopt;
+  return std::visit([](const auto& x) { return protocol::Message{x}; }, *m);
+}
+
+MonoTime GroundStation::next_bulk_wakeup() const {
+  if (!upload_ || upload_->state() != transfer::UploadState::InProgress) return clock_.now() + 1h;
+  return upload_->next_wakeup();
+}
+
+void GroundStation::on_message(const protocol::Message& message, std::uint8_t sysid, std::uint8_t compid) {
+  if (sysid != config_.identity.payload_system) return;  // another vehicle or ground station
+  const MonoTime now = clock_.now();
+  std::visit(Overloaded{
+                 [&](const msg::Heartbeat& m) { handle(m, sysid, compid); },
+                 [&](const msg::SkytrackTrackerStatus& m) { handle(m); },
+                 [&](const msg::GimbalDeviceAttitudeStatus& m) { handle(m); },
+                 [&](const msg::Timesync& m) { handle(m); },
+                 [&](const msg::ParamValue& m) { handle(m); },
+                 [&](const msg::Statustext& m) { handle(m); },
+                 [&](const msg::SkytrackLinkStats& m) { handle(m); },
+                 [&](const msg::CameraTrackingImageStatus& m) { handle(m); },
+                 [&](const msg::CameraInformation& m) {
+                   if (!view_.camera_information) event("payload discovered (CAMERA_INFORMATION)");
+                   view_.camera_information = true;
+                   view_.camera_flags = m.flags;
+                 },
+                 [&](const msg::CommandAck& m) {
+                   uplink_heard();
+                   if (auto id = commands_.on_ack(m, compid, now)) {
+                     auto name = short_name(protocol::to_string(static_cast<protocol::MavCmd>(m.command)), "MAV_CMD_");
+                     event("ACK " + name + ": " +
+                           short_name(protocol::to_string(static_cast<protocol::MavResult>(m.result)), "MAV_RESULT_"));
+                   }
+                 },
+                 [&](const msg::SkytrackSelectionResult& m) {
+                   uplink_heard();
+                   if (selections_.erase(m.request_id) > 0) {
+                     SelectionOutcome o{true, m.result};
+                     selection_results_[m.request_id] = o;
+                     event("selection " + std::to_string(m.request_id) + " (frame " + std::to_string(m.frame_id) +
+                           "): " + o.describe());
+                   }
+                 },
+                 [&](const msg::SkytrackTemplateAck& m) {
+                   uplink_heard();
+                   if (upload_) upload_->on_ack(m, now);
+                 },
+                 [&](const msg::SkytrackFrameChunk& m) {
+                   if (auto done = reassembler_.on_chunk(m, now)) {
+                     latest_frame_ = ReceivedFrame{done->header, std::move(done->jpeg), now};
+                     if (on_frame_) on_frame_(*latest_frame_);
+                   }
+                 },
+                 [](const auto&) {},
+             },
+             message);
+}
+
+void GroundStation::handle(const msg::Heartbeat& m, std::uint8_t, std::uint8_t compid) {
+  if (compid != config_.identity.camera_component && compid != config_.identity.gimbal_component) return;
+  if (compid == config_.identity.camera_component || !view_.last_heartbeat) view_.last_heartbeat = clock_.now();
+  (void)m;
+}
+
+void GroundStation::handle(const msg::SkytrackTrackerStatus& m) {
+  auto& t = view_.tracker;
+  t.state = short_name(protocol::to_string(static_cast<protocol::SkytrackTrackerState>(m.state)),
+                       "SKYTRACK_TRACKER_STATE_");
+  t.mode = short_name(protocol::to_string(static_cast<protocol::SkytrackMode>(m.mode)), "SKYTRACK_MODE_");
+  t.template_source = short_name(protocol::to_string(static_cast<protocol::SkytrackTemplateSource>(m.template_source)),
+                                 "SKYTRACK_TEMPLATE_SOURCE_");
+  t.frame_id = m.frame_id;
+  t.time_usec = m.time_usec;
+  t.x_px = m.x;
+  t.y_px = m.y;
+  t.box_w_px = m.box_width;
+  t.box_h_px = m.box_height;
+  t.score = m.score;
+  t.rotation_deg = m.rotation_deg;
+  t.scale = m.scale;
+  t.window = PixelRect{m.window_x, m.window_y, m.window_width, m.window_height};
+  t.frame_w = m.frame_width;
+  t.frame_h = m.frame_height;
+  t.fps = m.fps;
+  t.latency_ms = m.latency_ms;
+  t.process_ms = m.process_ms;
+  view_.last_tracker_status = clock_.now();
+  samples_.push_back(TrackSample{clock_.now(), t.state, t.error_px()});
+  while (samples_.size() > kMaxSamples) samples_.pop_front();
+  if (on_tracker_) on_tracker_(t);
+}
+
+void GroundStation::handle(const msg::GimbalDeviceAttitudeStatus& m) {
+  const double w = m.q[0], x = m.q[1], y = m.q[2], z = m.q[3];
+  auto& g = view_.gimbal;
+  g.roll_deg = rad_to_deg(std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)));
+  g.pitch_deg = rad_to_deg(std::asin(std::clamp(2 * (w * y - z * x), -1.0, 1.0)));
+  g.yaw_deg = rad_to_deg(std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)));
+  g.pitch_rate_degs = std::isfinite(m.angular_velocity_y) ? rad_to_deg(m.angular_velocity_y) : 0.0;
+  g.yaw_rate_degs = std::isfinite(m.angular_velocity_z) ? rad_to_deg(m.angular_velocity_z) : 0.0;
+  g.failure_flags = m.failure_flags;
+}
+
+void GroundStation::handle(const msg::Timesync& m) {
+  const MonoTime now = clock_.now();
+  if (m.tc1 == 0) {  // the payload asks: echo with our time
+    msg::Timesync reply;
+    reply.tc1 = mono_ns(now);
+    reply.ts1 = m.ts1;
+    reply.target_system = config_.identity.payload_system;
+    send(reply, link::Priority::command);
+    return;
+  }
+  const std::int64_t sent = m.ts1, at = mono_ns(now);
+  if (sent > 0 && sent <= at && at - sent < 60'000'000'000LL) {
+    view_.link.rtt_ms = static_cast<double>(at - sent) / 1e6;
+    uplink_heard();
+  }
+}
+
+void GroundStation::handle(const msg::ParamValue& m) {
+  const std::string name{protocol::wire::text(m.param_id)};
+  auto& e = view_.params[name];
+  e.value = m.param_value;
+  e.type = m.param_type;
+  e.index = m.param_index;
+  view_.param_count = m.param_count;
+  if (param_resend_.erase(name) > 0) {
+    param_results_[name] = ParamSetOutcome{true, m.param_value};
+    event("PARAM " + name + " = " + std::to_string(m.param_value));
+  }
+  uplink_heard();
+}
+
+void GroundStation::handle(const msg::Statustext& m) {
+  static constexpr const char* kSeverity[] = {"EMERG", "ALERT", "CRIT", "ERROR", "WARN", "NOTICE", "INFO", "DEBUG"};
+  event(std::string{kSeverity[std::min<int>(m.severity, 7)]} + ": " + std::string{protocol::wire::text(m.text)});
+}
+
+void GroundStation::handle(const msg::SkytrackLinkStats& m) {
+  if (m.link == static_cast<std::uint8_t>(protocol::SkytrackLinkId::UPLINK)) {
+    if (m.rx_rejected > view_.link.payload_rx_rejected) {
+      event("payload refused " + std::to_string(m.rx_rejected - view_.link.payload_rx_rejected) +
+            " uplink frame(s) (signing)");
+    }
+    view_.link.payload_rx_rejected = m.rx_rejected;
+    view_.link.payload_rx_lost = m.rx_lost;
+  }
+}
+
+void GroundStation::handle(const msg::CameraTrackingImageStatus& m) {
+  // The slow-link summary; only used when no detailed status arrives on the fast link.
+  if (view_.last_tracker_status && clock_.now() - *view_.last_tracker_status < kLinkTimeout) return;
+  constexpr std::uint8_t kActive = 1, kCoasting = 8;
+  view_.tracker.state = m.tracking_status == kActive ? "TRACKING" : m.tracking_status == kCoasting ? "COASTING" : "IDLE";
+}
+
+CommandId GroundStation::command(std::uint16_t mav_cmd, std::array<float, 7> p, std::uint8_t target_component,
+                                 std::optional<double> timeout_s) {
+  msg::CommandLong c;
+  c.target_system = config_.identity.payload_system;
+  c.target_component = target_component;
+  c.command = mav_cmd;
+  c.param1 = p[0];
+  c.param2 = p[1];
+  c.param3 = p[2];
+  c.param4 = p[3];
+  c.param5 = p[4];
+  c.param6 = p[5];
+  c.param7 = p[6];
+  const CommandId id = commands_.submit(c, clock_.now(), deadline(timeout_s));
+  for (const auto& due : commands_.due(clock_.now())) send(due, link::Priority::command);
+  return id;
+}
+
+CommandId GroundStation::track_point(double x, double y, double radius, std::optional<double> timeout_s) {
+  return command(static_cast<std::uint16_t>(protocol::MavCmd::CAMERA_TRACK_POINT),
+                 {static_cast<float>(x), static_cast<float>(y), static_cast<float>(radius), 0, 0, 0, 0},
+                 config_.identity.camera_component, timeout_s);
+}
+
+CommandId GroundStation::track_rectangle(double x1, double y1, double x2, double y2, std::optional<double> timeout_s) {
+  return command(static_cast<std::uint16_t>(protocol::MavCmd::CAMERA_TRACK_RECTANGLE),
+                 {static_cast<float>(x1), static_cast<float>(y1), static_cast<float>(x2), static_cast<float>(y2), 0, 0, 0},
+                 config_.identity.camera_component, timeout_s);
+}
+
+CommandId GroundStation::stop_tracking(std::optional<double> timeout_s) {
+  return command(static_cast<std::uint16_t>(protocol::MavCmd::CAMERA_STOP_TRACKING), {}, config_.identity.camera_component,
+                 timeout_s);
+}
+
+CommandId GroundStation::point_gimbal(double pitch_deg, double yaw_deg, std::optional<double> timeout_s) {
+  const float nan = std::nanf("");
+  return command(static_cast<std::uint16_t>(protocol::MavCmd::DO_GIMBAL_MANAGER_PITCHYAW),
+                 {static_cast<float>(pitch_deg), static_cast<float>(yaw_deg), nan, nan, 0, 0,
+                  static_cast<float>(config_.identity.gimbal_component)},
+                 config_.identity.camera_component, timeout_s);
+}
+
+std::uint16_t GroundStation::select(std::uint32_t frame_id, PixelRect box, int frame_w, int frame_h) {
+  const std::uint16_t id = next_request_id_++;
+  msg::SkytrackTrackSelection s;
+  s.target_system = config_.identity.payload_system;
+  s.target_component = config_.identity.camera_component;
+  s.request_id = id;
+  s.frame_id = frame_id;
+  s.x = static_cast<std::uint16_t>(std::max(0, box.x));
+  s.y = static_cast<std::uint16_t>(std::max(0, box.y));
+  s.width = static_cast<std::uint16_t>(std::max(0, box.w));
+  s.height = static_cast<std::uint16_t>(std::max(0, box.h));
+  s.frame_width = static_cast<std::uint16_t>(frame_w);
+  s.frame_height = static_cast<std::uint16_t>(frame_h);
+  selections_[id] = PendingSelection{s, clock_.now(), 1};
+  send(s, link::Priority::command);
+  event("selection " + std::to_string(id) + " sent: frame " + std::to_string(frame_id) + " box " +
+        std::to_string(box.x) + "," + std::to_string(box.y) + " " + std::to_string(box.w) + "x" + std::to_string(box.h));
+  return id;
+}
+
+std::optional<SelectionOutcome> GroundStation::selection_outcome(std::uint16_t request_id) const {
+  if (auto it = selection_results_.find(request_id); it != selection_results_.end()) return it->second;
+  return std::nullopt;
+}
+
+expected<void, std::string> GroundStation::upload_template(transfer::TemplateImage image, std::uint8_t flags) {
+  transfer::SenderConfig sc;
+  sc.target_system = config_.identity.payload_system;
+  sc.target_component = config_.identity.camera_component;
+  sc.flags = flags;
+  const auto w = image.width, h = image.height;
+  auto sender = transfer::make_sender(std::move(image), next_transfer_id_++, sc, clock_.now());
+  if (!sender) return unexpected(std::string{"template refused before sending: "} + std::string{transfer::to_string(sender.error())});
+  upload_.emplace(std::move(*sender));
+  last_upload_state_ = transfer::UploadState::InProgress;
+  view_.upload = UploadView{true, std::string{transfer::to_string(transfer::UploadState::InProgress)}, upload_->progress().chunks_total, 0, 0, {}};
+  event("template upload started: " + std::to_string(w) + "x" + std::to_string(h) + ", " +
+        std::to_string(view_.upload.chunks_total) + " chunks");
+  return {};
+}
+
+void GroundStation::request_parameters() {
+  msg::ParamRequestList r;
+  r.target_system = config_.identity.payload_system;
+  r.target_component = config_.identity.camera_component;
+  send(r, link::Priority::command);
+}
+
+void GroundStation::read_parameter(const std::string& name) {
+  msg::ParamRequestRead r;
+  r.target_system = config_.identity.payload_system;
+  r.target_component = config_.identity.camera_component;
+  protocol::wire::set_text(r.param_id, name);
+  r.param_index = -1;
+  send(r, link::Priority::command);
+}
+
+void GroundStation::set_parameter(const std::string& name, float value) {
+  param_results_.erase(name);
+  param_resend_[name] = PendingParam{value, clock_.now(), std::nullopt};  // sent (and resent) by tick()
+}
+
+std::optional<ParamSetOutcome> GroundStation::parameter_set_outcome(const std::string& name) const {
+  if (auto it = param_results_.find(name); it != param_results_.end()) return it->second;
+  return std::nullopt;
+}
+
+}  // namespace skytrack::gcs

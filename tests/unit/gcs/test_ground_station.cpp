@@ -1,0 +1,222 @@
+// GroundStation's protocol logic with no sockets: messages in, messages out, a FakeClock stepped by hand.
+#include <gtest/gtest.h>
+
+#include "skytrack/gcs/client/ground_station.hpp"
+
+namespace skytrack::gcs {
+namespace {
+using namespace std::chrono_literals;
+namespace msg = protocol::msg;
+
+class Station : public ::testing::Test {
+ protected:
+  Station() {
+    gs.set_sink([this](const protocol::Message& m, link::Priority p) { out.push_back({m, p}); });
+  }
+  template <class M>
+  std::vector<M> sent() const {
+    std::vector<M> v;
+    for (const auto& [m, p] : out) {
+      if (const auto* x = std::get_if<M>(&m)) v.push_back(*x);
+    }
+    return v;
+  }
+  void run_for(std::chrono::milliseconds d) {
+    for (auto t = 0ms; t < d; t += 10ms) {
+      clock.advance(10ms);
+      gs.tick();
+    }
+  }
+  void heartbeat_from_payload() {
+    msg::Heartbeat hb;
+    hb.type = 30;
+    gs.on_message(hb, 1, 100);
+  }
+  FakeClock clock;
+  GcsConfig config;
+  GroundStation gs{config, clock};
+  std::vector<std::pair<protocol::Message, link::Priority>> out;
+};
+
+TEST_F(Station, HeartbeatsAtOneHertz) {
+  run_for(5000ms);
+  const auto hb = sent<msg::Heartbeat>();
+  EXPECT_GE(hb.size(), 5u);
+  EXPECT_LE(hb.size(), 6u);
+  EXPECT_EQ(hb[0].type, 6);       // MAV_TYPE_GCS
+  EXPECT_EQ(hb[0].autopilot, 8);  // MAV_AUTOPILOT_INVALID
+}
+
+TEST_F(Station, DiscoveryIsRetriedUntilThePayloadAnswers) {
+  run_for(10000ms);
+  auto req = sent<msg::CommandLong>();
+  EXPECT_GE(req.size(), 9u) << "discovery gave up";
+  EXPECT_EQ(req[0].command, 512);
+  EXPECT_FLOAT_EQ(req[0].param1, 259.0f);
+  heartbeat_from_payload();
+  EXPECT_TRUE(gs.payload_seen());
+  gs.on_message(msg::CameraInformation{}, 1, 100);
+  out.clear();
+  run_for(5000ms);
+  EXPECT_TRUE(sent<msg::CommandLong>().empty());
+}
+
+TEST_F(Station, CommandsAreRetriedWithIncreasingConfirmationUntilAcked) {
+  const auto id = gs.stop_tracking(10.0);
+  run_for(3500ms);
+  std::vector<int> confirmations;
+  for (const auto& c : sent<msg::CommandLong>()) {
+    if (c.command == 2010) confirmations.push_back(c.confirmation);
+  }
+  ASSERT_GE(confirmations.size(), 3u);
+  EXPECT_EQ(confirmations[0], 0);
+  EXPECT_EQ(confirmations[1], 1);
+  EXPECT_EQ(confirmations[2], 2);
+  msg::CommandAck ack;
+  ack.command = 2010;
+  ack.result = 0;
+  gs.on_message(ack, 1, 100);
+  const auto o = gs.command_outcome(id);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_TRUE(o->accepted());
+  out.clear();
+  run_for(3000ms);
+  for (const auto& c : sent<msg::CommandLong>()) EXPECT_NE(c.command, 2010);
+}
+
+TEST_F(Station, CommandTimesOutAtItsDeadline) {
+  const auto id = gs.point_gimbal(-30, 10, 2.0);
+  run_for(1900ms);
+  EXPECT_FALSE(gs.command_outcome(id).has_value());
+  run_for(200ms);
+  const auto o = gs.command_outcome(id);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_FALSE(o->acked);
+  EXPECT_NE(o->describe().find("no COMMAND_ACK"), std::string::npos);
+}
+
+TEST_F(Station, AckFromAnotherComponentDoesNotCount) {
+  const auto id = gs.stop_tracking(5.0);
+  msg::CommandAck ack;
+  ack.command = 2010;
+  gs.on_message(ack, 1, 154);  // the gimbal, not the camera the command was for
+  EXPECT_FALSE(gs.command_outcome(id).has_value());
+  gs.on_message(ack, 2, 100);  // another vehicle
+  EXPECT_FALSE(gs.command_outcome(id).has_value());
+}
+
+TEST_F(Station, SelectionNamesItsFrameAndIsResentUntilAnswered) {
+  const auto id = gs.select(777, PixelRect{10, 20, 30, 40}, 640, 480);
+  run_for(2500ms);
+  const auto sel = sent<msg::SkytrackTrackSelection>();
+  ASSERT_GE(sel.size(), 3u);
+  EXPECT_EQ(sel[0].frame_id, 777u);
+  EXPECT_EQ(sel[0].x, 10);
+  EXPECT_EQ(sel[0].height, 40);
+  EXPECT_EQ(sel[0].frame_width, 640);
+  EXPECT_EQ(sel[1].request_id, sel[0].request_id) << "a resend keeps the request id";
+  msg::SkytrackSelectionResult r;
+  r.request_id = id;
+  r.frame_id = 777;
+  r.result = 1;
+  gs.on_message(r, 1, 100);
+  const auto o = gs.selection_outcome(id);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_FALSE(o->accepted());
+  EXPECT_EQ(o->describe(), "UNKNOWN_FRAME");
+}
+
+TEST_F(Station, ManualRatesStreamAndStopWithOneZero) {
+  gs.set_manual_rates({0.25, -0.5});
+  run_for(1000ms);
+  auto sp = sent<msg::GimbalManagerSetManualControl>();
+  EXPECT_GE(sp.size(), 19u);
+  EXPECT_LE(sp.size(), 21u);
+  EXPECT_FLOAT_EQ(sp.back().pitch_rate, 0.25f);
+  EXPECT_FLOAT_EQ(sp.back().yaw_rate, -0.5f);
+  EXPECT_TRUE(std::isnan(sp.back().pitch));
+  EXPECT_EQ(sp.back().gimbal_device_id, 154);
+  for (const auto& [m, p] : out) {
+    if (std::holds_alternative<msg::GimbalManagerSetManualControl>(m)) {
+      EXPECT_EQ(p, link::Priority::setpoint);
+    }
+  }
+  out.clear();
+  gs.set_manual_rates({});
+  run_for(1000ms);
+  sp = sent<msg::GimbalManagerSetManualControl>();
+  ASSERT_EQ(sp.size(), 1u);
+  EXPECT_FLOAT_EQ(sp[0].yaw_rate, 0.0f);
+}
+
+TEST_F(Station, TimesyncGivesRoundTripTime) {
+  run_for(10ms);
+  auto ts = sent<msg::Timesync>();
+  ASSERT_FALSE(ts.empty());
+  clock.advance(37ms);
+  msg::Timesync reply;
+  reply.tc1 = 123;
+  reply.ts1 = ts.back().ts1;
+  gs.on_message(reply, 1, 100);
+  ASSERT_TRUE(gs.view().link.rtt_ms.has_value());
+  EXPECT_GE(*gs.view().link.rtt_ms, 37.0);
+  EXPECT_LT(*gs.view().link.rtt_ms, 60.0);
+}
+
+TEST_F(Station, TrackerStatusFillsTheViewAndTheSamples) {
+  msg::SkytrackTrackerStatus s;
+  s.state = 2;
+  s.frame_id = 42;
+  s.x = 330;
+  s.y = 240;
+  s.frame_width = 640;
+  s.frame_height = 480;
+  s.score = 0.93f;
+  gs.on_message(s, 1, 100);
+  EXPECT_EQ(gs.view().tracker.state, "TRACKING");
+  EXPECT_DOUBLE_EQ(gs.view().tracker.error_px(), 10.0);
+  ASSERT_EQ(gs.samples().size(), 1u);
+  EXPECT_DOUBLE_EQ(gs.samples()[0].error_px, 10.0);
+}
+
+TEST_F(Station, LinkDirectionsGoUpAndDown) {
+  heartbeat_from_payload();
+  run_for(100ms);
+  EXPECT_TRUE(gs.view().link.downlink_up);
+  EXPECT_FALSE(gs.view().link.uplink_up);
+  msg::CommandAck ack;
+  gs.on_message(ack, 1, 100);
+  run_for(100ms);
+  EXPECT_TRUE(gs.view().link.uplink_up);
+  run_for(3500ms);
+  EXPECT_FALSE(gs.view().link.downlink_up);
+  EXPECT_FALSE(gs.view().link.uplink_up);
+  bool saw = false;
+  for (const auto& e : gs.view().events) saw = saw || e.find("downlink down") != std::string::npos;
+  EXPECT_TRUE(saw);
+}
+
+TEST_F(Station, ParameterSetIsConfirmedByTheEcho) {
+  gs.set_parameter("TRK_SIGMA", 0.5f);
+  run_for(2500ms);
+  const auto ps = sent<msg::ParamSet>();
+  ASSERT_GE(ps.size(), 2u) << "resent until echoed";
+  EXPECT_LE(ps.size(), 4u) << "but not every tick";
+  msg::ParamValue v;
+  protocol::wire::set_text(v.param_id, "TRK_SIGMA");
+  v.param_value = 0.5f;
+  gs.on_message(v, 1, 100);
+  const auto o = gs.parameter_set_outcome("TRK_SIGMA");
+  ASSERT_TRUE(o.has_value());
+  EXPECT_FLOAT_EQ(o->value, 0.5f);
+  EXPECT_FLOAT_EQ(gs.view().params.at("TRK_SIGMA").value, 0.5f);
+}
+
+TEST_F(Station, EmptyTemplateIsRefusedBeforeSending) {
+  transfer::TemplateImage empty;
+  auto r = gs.upload_template(empty);
+  EXPECT_FALSE(r.has_value());
+}
+
+}  // namespace
+}  // namespace skytrack::gcs
