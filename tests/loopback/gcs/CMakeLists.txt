@@ -1,3 +1,20 @@
 find_package(SDL2 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 skytrack_test(NAME loopback_gcs_joystick SOURCES test_virtual_joystick.cpp
               LIBS skytrack::gcs_joystick SDL2::SDL2 LABELS loopback)
+
+# The scripted payload peer the ground station's system tests talk to (build/bin/gcs_payload_peer).
+add_executable(gcs_payload_peer payload_peer.cpp)
+target_link_libraries(gcs_payload_peer PRIVATE skytrack::protocol skytrack::transfer skytrack::shared
+                      opencv_imgcodecs opencv_imgproc)
+skytrack_warnings(gcs_payload_peer)
+
+skytrack_test(NAME loopback_gcs_mission SOURCES test_mission_run.cpp
+              LIBS skytrack::testsupport LABELS loopback TIMEOUT 200)
+add_dependencies(loopback_gcs_mission gcs_payload_peer skytrack-gcs)
+skytrack_test(NAME loopback_gcs_console SOURCES test_console_tmux.cpp
+              LIBS skytrack::testsupport LABELS loopback TIMEOUT 200)
+add_dependencies(loopback_gcs_console gcs_payload_peer skytrack-gcs)
+skytrack_test(NAME loopback_gcs_view SOURCES test_console_view.cpp
+              LIBS skytrack::testsupport LABELS loopback TIMEOUT 200)
+add_dependencies(loopback_gcs_view gcs_payload_peer skytrack-gcs)

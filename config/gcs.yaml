@@ -1,0 +1,34 @@
+# skytrack-gcs: the ground station. Every field is optional; these are the defaults.
+# Flags override: --downlink, --uplink, --key, --no-sign, --session-root.
+identity:
+  system_id: 255          # ground station (DESIGN.md)
+  component_id: 190       # MAV_COMP_ID_MISSIONPLANNER
+  payload_system: 1       # the aircraft
+  camera_component: 100   # payload camera with tracking (HEARTBEAT type CAMERA)
+  gimbal_component: 154   # gimbal device (HEARTBEAT type GIMBAL)
+links:
+  downlink: "udpin:0.0.0.0:14550"   # telemetry + sampled frames from the payload (fast, lossy)
+  uplink: "udp:127.0.0.1:14555"     # to skytrack-link / the autopilot pass-through; or "serial:/dev/ttyUSB0:57600"
+  uplink_bits_per_second: 57600     # the pass-through's rate: our token bucket never sends faster
+signing:
+  key_file: ""            # from `skytrack-gcs keygen`; relative to this file; empty = unsigned uplink
+  sign_uplink: true       # sign the uplink whenever a key is configured
+commands:
+  ack_timeout_ms: 1000    # COMMAND_LONG resent (confirmation + 1) after this without COMMAND_ACK
+  default_timeout_s: 10   # a command gives up after this
+discovery_interval_ms: 1000   # REQUEST_MESSAGE(CAMERA_INFORMATION) until the payload answers, forever
+session:
+  root: "sessions"        # a folder per console/run session is made under it (relative to the working dir)
+  write_frames: true      # frames/NNNNNNNN.jpg as received
+  write_overlays: true    # frames/NNNNNNNN.png with track box, search window and image centre
+joystick:
+  enabled: true
+  device: ""              # substring of the SDL joystick name; empty = the first joystick
+  stream_rate_hz: 20      # GIMBAL_MANAGER_SET_MANUAL_CONTROL rate while the stick is off centre
+  yaw:   {axis: 0, deadband: 0.05, expo: 0.2, invert: false}
+  pitch: {axis: 1, deadband: 0.05, expo: 0.2, invert: true}
+  buttons: {0: track, 1: stop, 2: centre, 3: select}
+console:
+  select_box_px: 48       # initial side of the keyboard selection box, frame pixels
+  jog_rate: 0.5           # normalised gimbal rate while an arrow key is held
+  jog_hold_ms: 250        # one key press keeps the rate this long (terminal key repeat refreshes it)
