@@ -18,12 +18,13 @@ namespace {
 
 constexpr int kMaxFrames = 400;
 
-// Measured with this test's command (first 400 frames, full resolution, one thread):
-//   2026-12-14, tracking at bcf15d4: Car1 0.6025, Car4 0.2925, CarChase2 1.0000 (46 s on a loaded box)
-// Floors leave a margin below them.
+// Measured with this test's command (first 400 frames, full resolution, one thread), 2026-12-14:
+//   tracking at 43cd739 and 383082d: Car1 1.0000, Car4 0.9725, CarChase2 1.0000 (40-44 s wall, loaded box)
+//   (at bcf15d4 it was 0.6025 / 0.2925 / 1.0000).
+// The floors leave a margin of about 0.05-0.1 below that.
 const std::map<std::string, double> kFloors{
-    {"Car1", 0.50},
-    {"Car4", 0.20},
+    {"Car1", 0.90},
+    {"Car4", 0.87},
     {"CarChase2", 0.95},
 };
 
