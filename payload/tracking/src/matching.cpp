@@ -96,8 +96,9 @@ cv::Matx23d model_to_frame(cv::Point2d c, double angle_deg, double k, cv::Size s
 }
 
 void sample(const cv::Mat& grey, cv::Point2d c, double angle_deg, double k, cv::Size size, cv::Mat& out) {
-  cv::warpAffine(grey, out, cv::Mat(model_to_frame(c, angle_deg, k, size)), size,
-                 cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+  cv::Matx23d M = model_to_frame(c, angle_deg, k, size);
+  const cv::Mat header(2, 3, CV_64F, M.val);  // a header on M: no allocation per call
+  cv::warpAffine(grey, out, header, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
 }
 
 cv::Point2d to_frame(cv::Point2d c, double angle_deg, double k, cv::Point2d d) {

@@ -38,9 +38,9 @@ Params Params::paper() { return Params{}; }
 Params Params::defaults() {
   Params p;
   p.detection = DetectionRule::BestPeak;
-  p.match_threshold = 0.35;
+  p.match_threshold = 0.3;
   p.relative_decision = true;
-  p.relative_ratio = 0.7;
+  p.relative_ratio = 0.6;
   p.subpixel_peak = true;
   p.model_area_px = 1024.0;
   p.template_inner_fraction = 0.6;
