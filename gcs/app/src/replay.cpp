@@ -53,7 +53,7 @@ int replay(const ReplayOptions& o) {
     cv::Mat img = cv::imdecode(cv::Mat(1, static_cast<int>(f.jpeg.size()), CV_8UC1, const_cast<std::uint8_t*>(f.jpeg.data())),
                                cv::IMREAD_COLOR);
     if (img.empty()) return;
-    draw_overlay(img, overlay_from(gs.view().tracker));
+    draw_overlay(img, overlay_from(gs.view().tracker, img.cols, img.rows));
     char name[32];
     std::snprintf(name, sizeof name, "%08u.png", f.header.frame_id);
     cv::imwrite((*o.frames / name).string(), img);

@@ -404,11 +404,21 @@ CommandId GroundStation::point_gimbal(double pitch_deg, double yaw_deg, std::opt
   return command(static_cast<std::uint16_t>(protocol::MavCmd::DO_GIMBAL_MANAGER_PITCHYAW),
                  {static_cast<float>(pitch_deg), static_cast<float>(yaw_deg), nan, nan, 0, 0,
                   static_cast<float>(config_.identity.gimbal_component)},
-                 config_.identity.camera_component, timeout_s);
+                 config_.identity.gimbal_component, timeout_s);  // gimbal commands go to (and are acked by) the gimbal
 }
 
 std::uint16_t GroundStation::select(std::uint32_t frame_id, PixelRect box, int frame_w, int frame_h) {
   const std::uint16_t id = next_request_id_++;
+  // The box is in the pixels of the frame as shown; sampled frames may be scaled down from the camera's,
+  // whose size the tracker status reports. The payload cuts from its own full-size copy, so scale up.
+  const int cam_w = view_.tracker.frame_w, cam_h = view_.tracker.frame_h;
+  if (cam_w > 0 && cam_h > 0 && frame_w > 0 && frame_h > 0 && (cam_w != frame_w || cam_h != frame_h)) {
+    const double sx = static_cast<double>(cam_w) / frame_w, sy = static_cast<double>(cam_h) / frame_h;
+    box = PixelRect{static_cast<int>(std::lround(box.x * sx)), static_cast<int>(std::lround(box.y * sy)),
+                    static_cast<int>(std::lround(box.w * sx)), static_cast<int>(std::lround(box.h * sy))};
+    frame_w = cam_w;
+    frame_h = cam_h;
+  }
   msg::SkytrackTrackSelection s;
   s.target_system = config_.identity.payload_system;
   s.target_component = config_.identity.camera_component;

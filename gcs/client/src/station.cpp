@@ -4,15 +4,19 @@
 
 namespace skytrack::gcs {
 
-FrameOverlay overlay_from(const TrackerView& t) {
+FrameOverlay overlay_from(const TrackerView& t, int image_w, int image_h) {
   FrameOverlay o;
+  const double sx = t.frame_w > 0 && image_w > 0 ? static_cast<double>(image_w) / t.frame_w : 1.0;
+  const double sy = t.frame_h > 0 && image_h > 0 ? static_cast<double>(image_h) / t.frame_h : 1.0;
+  const auto px = [](double v) { return static_cast<int>(std::lround(v)); };
   if (t.state != "IDLE" && std::isfinite(t.x_px) && std::isfinite(t.y_px) && t.box_w_px > 0 && t.box_h_px > 0) {
-    o.track_box = PixelRect{static_cast<int>(std::lround(t.x_px - t.box_w_px / 2)),
-                            static_cast<int>(std::lround(t.y_px - t.box_h_px / 2)),
-                            static_cast<int>(std::lround(t.box_w_px)), static_cast<int>(std::lround(t.box_h_px))};
+    o.track_box = PixelRect{px((t.x_px - t.box_w_px / 2) * sx), px((t.y_px - t.box_h_px / 2) * sy),
+                            px(t.box_w_px * sx), px(t.box_h_px * sy)};
     o.rotation_deg = t.rotation_deg;
   }
-  if (t.state != "IDLE" && t.window.w > 0 && t.window.h > 0) o.search_window = t.window;
+  if (t.state != "IDLE" && t.window.w > 0 && t.window.h > 0) {
+    o.search_window = PixelRect{px(t.window.x * sx), px(t.window.y * sy), px(t.window.w * sx), px(t.window.h * sy)};
+  }
   char caption[96];
   std::snprintf(caption, sizeof caption, "%s %.2f #%u", t.state.c_str(), std::isfinite(t.score) ? t.score : 0.0,
                 t.frame_id);
@@ -65,7 +69,7 @@ expected<std::unique_ptr<Station>, std::string> Station::open(const GcsConfig& c
     raw->session_->record_telemetry(telemetry_row(raw->station_->view(), raw->clock_.wall_now()));
   });
   s->station_->set_on_frame([raw](const ReceivedFrame& f) {
-    raw->session_->record_image(f.header.frame_id, f.jpeg, overlay_from(raw->station_->view().tracker));
+    raw->session_->record_image(f.header.frame_id, f.jpeg, overlay_from(raw->station_->view().tracker, f.header.width, f.header.height));
   });
   auto link = GroundLink::open(config, *s->loop_, *s->station_);
   if (!link) return unexpected(link.error());

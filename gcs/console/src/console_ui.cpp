@@ -123,7 +123,7 @@ void Console::refresh_frame() {
   }
   if (!have_decoded_) return;
   cv::Mat canvas = decoded_.clone();
-  FrameOverlay o = overlay_from(station_.station().view().tracker);
+  FrameOverlay o = overlay_from(station_.station().view().tracker, canvas.cols, canvas.rows);
   o.selection = controller_.selection_box();
   draw_overlay(canvas, o);
   const auto [cols, rows] = screen_.frame_pane();

@@ -42,7 +42,7 @@ struct Options {
 
 class Peer {
  public:
-  explicit Peer(Options o) : o_{std::move(o)}, log_{o_.log, std::ios::app}, cam_{1, 100}, cam_up_{1, 100}, gimbal_{1, 154} {}
+  explicit Peer(Options o) : o_{std::move(o)}, log_{o_.log, std::ios::app}, cam_{1, 100}, cam_up_{1, 100}, gimbal_{1, 154}, gimbal_up_{1, 154} {}
   int run();
 
  private:
@@ -63,13 +63,14 @@ class Peer {
   void on_frame(const skytrack::protocol::Frame& f);
   void on_command(const msg::CommandLong& c);
   void periodic(Clock::time_point now);
+  // Like the payload: gimbal commands are answered by the gimbal component, the rest by the camera.
   void ack(std::uint16_t command, std::uint8_t result) {
     msg::CommandAck a;
     a.command = command;
     a.result = result;
     a.target_system = 255;
     a.target_component = 190;
-    reply(a, cam_up_);
+    reply(a, command == 1000 ? gimbal_up_ : cam_up_);
   }
   void send_param(std::size_t i) {
     msg::ParamValue v;
@@ -84,7 +85,7 @@ class Peer {
   Options o_;
   std::ofstream log_;
   std::unique_ptr<skytrack::link::UdpTransport> downlink_, uplink_;
-  skytrack::protocol::Encoder cam_, cam_up_, gimbal_;  // one sequence counter per link
+  skytrack::protocol::Encoder cam_, cam_up_, gimbal_, gimbal_up_;  // one sequence counter per link
   skytrack::protocol::StreamParser parser_;
   std::optional<skytrack::protocol::Verifier> verifier_;
   skytrack::SystemClock clock_;

@@ -220,3 +220,25 @@ TEST_F(Station, EmptyTemplateIsRefusedBeforeSending) {
 
 }  // namespace
 }  // namespace skytrack::gcs
+
+namespace skytrack::gcs {
+namespace {
+
+TEST_F(Station, SelectionOnAScaledFrameIsSentInCameraPixels) {
+  msg::SkytrackTrackerStatus s;
+  s.frame_width = 640;
+  s.frame_height = 480;
+  gs.on_message(s, 1, 100);
+  gs.select(5, PixelRect{100, 50, 20, 10}, 320, 240);  // drawn on a half-size sampled frame
+  const auto sel = sent<msg::SkytrackTrackSelection>();
+  ASSERT_EQ(sel.size(), 1u);
+  EXPECT_EQ(sel[0].x, 200);
+  EXPECT_EQ(sel[0].y, 100);
+  EXPECT_EQ(sel[0].width, 40);
+  EXPECT_EQ(sel[0].height, 20);
+  EXPECT_EQ(sel[0].frame_width, 640);
+  EXPECT_EQ(sel[0].frame_height, 480);
+}
+
+}  // namespace
+}  // namespace skytrack::gcs

@@ -15,8 +15,9 @@
 
 namespace skytrack::gcs {
 
-// The overlay for a frame from the tracker's latest status (box, window; rotation).
-[[nodiscard]] FrameOverlay overlay_from(const TrackerView& tracker);
+// The overlay for a frame from the tracker's latest status (box, window; rotation). The tracker reports in
+// the camera's pixels; sampled frames may be scaled down, so everything is scaled to image_w x image_h.
+[[nodiscard]] FrameOverlay overlay_from(const TrackerView& tracker, int image_w, int image_h);
 // telemetry.csv row from the view.
 [[nodiscard]] TelemetryRow telemetry_row(const PayloadView& view, WallTime t);
 
