@@ -247,7 +247,8 @@ skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& f
     r.search_window = frame_rect;
   } else if (params.warp_window) {
     const double k = k_frame_per_model(scale_);
-    d = search_window_warp(predicted, margin / k, angle_deg_, params.track_rotation_span_deg,
+    const double frame_side = std::max(frame.cols, frame.rows);  // bounds the window (and its buffer)
+    d = search_window_warp(predicted, std::min(margin, frame_side) / k, angle_deg_, params.track_rotation_span_deg,
                            params.track_rotation_step_deg);
     r.search_window = window & frame_rect;
   } else {
