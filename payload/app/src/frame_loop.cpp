@@ -72,6 +72,13 @@ FrameLoop::FrameLoop(FrameLoopSettings settings, camera::Camera& camera, gimbal:
                                       info.height_px > 0 ? info.height_px : 480,
                                       hfov_deg * std::numbers::pi / 180.0};
   law_.set_camera(camera_model_);
+  // The tracker is told the image shift the gimbal causes (add_image_shift), so its Kalman velocity
+  // is the target's own motion, not raw image motion: adding the gimbal rate to it again in the
+  // feed-forward would be positive feedback.
+  if (settings_.tracker.use_image_shift) law_.params().ff_raw_image = 0.0;
+  snapshot_.width = camera_model_.width_px;  // known before the first frame (CAMERA_INFORMATION)
+  snapshot_.height = camera_model_.height_px;
+  snapshot_.hfov_rad = camera_model_.hfov_rad;
   frame_interval_us_.store(settings_.frames_hz > 0 ? static_cast<std::int64_t>(1e6 / settings_.frames_hz) : -1);
 }
 
