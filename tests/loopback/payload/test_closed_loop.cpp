@@ -164,6 +164,10 @@ TEST(PayloadClosedLoop, CropOverCarChase2KeepsTheCarInView) {
                           static_cast<double>(w.window_px.width), static_cast<double>(w.window_px.height)};
     ++scored;
     if (view.contains(car)) ++kept;
+    if (std::getenv("SKYTRACK_DEBUG_LOOP") != nullptr && scored % 30 == 0) {
+      std::cout << scored << " phase " << to_string(s.phase) << " est " << s.position << " car-in-view "
+                << car - view.tl() << " window " << w.window_px << " score " << s.score << "\n";
+    }
     error_px.push_back(cv::norm(car - (view.tl() + cv::Point2d{view.width / 2, view.height / 2})));
     if (w.source_index + 1 >= gt.size()) break;
   }
