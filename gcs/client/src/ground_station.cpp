@@ -343,7 +343,13 @@ void GroundStation::handle(const msg::ParamValue& m) {
 
 void GroundStation::handle(const msg::Statustext& m) {
   static constexpr const char* kSeverity[] = {"EMERG", "ALERT", "CRIT", "ERROR", "WARN", "NOTICE", "INFO", "DEBUG"};
-  event(std::string{kSeverity[std::min<int>(m.severity, 7)]} + ": " + std::string{protocol::wire::text(m.text)});
+  // The payload says the same thing on both links; one line is enough.
+  std::string text = std::string{kSeverity[std::min<int>(m.severity, 7)]} + ": " + std::string{protocol::wire::text(m.text)};
+  const MonoTime now = clock_.now();
+  if (text == last_statustext_ && now - last_statustext_at_ < 2s) return;
+  last_statustext_ = text;
+  last_statustext_at_ = now;
+  event(text);
 }
 
 void GroundStation::handle(const msg::SkytrackLinkStats& m) {

@@ -242,3 +242,25 @@ TEST_F(Station, SelectionOnAScaledFrameIsSentInCameraPixels) {
 
 }  // namespace
 }  // namespace skytrack::gcs
+
+namespace skytrack::gcs {
+namespace {
+
+TEST_F(Station, StatustextOnBothLinksIsLoggedOnce) {
+  msg::Statustext t;
+  protocol::wire::set_text(t.text, "target locked");
+  t.severity = 6;
+  gs.on_message(t, 1, 100);
+  gs.on_message(t, 1, 100);
+  int n = 0;
+  for (const auto& e : gs.view().events) n += e == "INFO: target locked" ? 1 : 0;
+  EXPECT_EQ(n, 1);
+  clock.advance(3s);
+  gs.on_message(t, 1, 100);
+  n = 0;
+  for (const auto& e : gs.view().events) n += e == "INFO: target locked" ? 1 : 0;
+  EXPECT_EQ(n, 2);
+}
+
+}  // namespace
+}  // namespace skytrack::gcs

@@ -162,7 +162,8 @@ class GroundStation {
   MonoTime last_discovery_{};
   MonoTime last_timesync_{};
   std::optional<MonoTime> last_uplink_heard_;
-  bool discovered_announced_ = false;
+  std::string last_statustext_;
+  MonoTime last_statustext_at_{};
   bool downlink_was_up_ = false;
   bool uplink_was_up_ = false;
 };
