@@ -8,4 +8,4 @@ gimbal:
 tracker:
   preset: defaults
 signing:
-  key_file: "keys/skytrack.key"   # `skytrack-gcs keygen` writes it
+  key_file: "keys/skytrack.key"   # make it with `skytrack-gcs keygen --out keys/skytrack.key`

@@ -35,7 +35,7 @@ links:
 
 signing:
   required: true          # refuse unsigned, badly signed and replayed uplink frames (counted)
-  key_file: "keys/skytrack.key"     # from `skytrack-gcs keygen`; absent = every command refused
+  key_file: "keys/skytrack.key"     # `skytrack-gcs keygen --out keys/skytrack.key`; absent = all refused
   state_file: ""          # signing timestamps across restarts; "" = beside the key file
 
 telemetry:                # default rates; SET_MESSAGE_INTERVAL changes them at run time

@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
       key = *k;
     } else if (k.error() == skytrack::protocol::KeyError::not_found) {
       log->warn("signing.key_file {} not found{}", config.signing.key_file,
-                config.signing.required ? ": every uplink frame will be refused (make one with `skytrack-gcs keygen`)"
+                config.signing.required ? ": every uplink frame will be refused (make one with `skytrack-gcs keygen --out FILE`)"
                                         : "");
     } else {
       return fail("signing.key_file " + config.signing.key_file + ": " +
