@@ -127,12 +127,12 @@
       <field type="uint8_t" name="target_component">Component ID</field>
       <field type="uint16_t" name="request_id">Sender's id for this request, echoed in the result; a repeat with the same id is not applied twice.</field>
       <field type="uint32_t" name="frame_id">Id of the payload frame the operator drew on (SKYTRACK_FRAME_CHUNK.frame_id / SKYTRACK_TRACKER_STATUS.frame_id).</field>
-      <field type="uint16_t" name="x" units="pix">Left edge of the rectangle in that frame.</field>
-      <field type="uint16_t" name="y" units="pix">Top edge of the rectangle in that frame.</field>
+      <field type="uint16_t" name="x" units="pix">Left edge of the rectangle in that frame, in the camera's full-resolution pixels (a ground station showing a sampled-down frame scales up by frame_width / SKYTRACK_FRAME_CHUNK.width).</field>
+      <field type="uint16_t" name="y" units="pix">Top edge of the rectangle in that frame, in camera pixels.</field>
       <field type="uint16_t" name="width" units="pix">Rectangle width.</field>
       <field type="uint16_t" name="height" units="pix">Rectangle height.</field>
-      <field type="uint16_t" name="frame_width" units="pix">Width of the frame as the operator saw it (sanity check).</field>
-      <field type="uint16_t" name="frame_height" units="pix">Height of the frame as the operator saw it (sanity check).</field>
+      <field type="uint16_t" name="frame_width" units="pix">Camera frame width the rectangle refers to (SKYTRACK_TRACKER_STATUS.frame_width); 0 = not checked, any other mismatch is refused (OUT_OF_FRAME).</field>
+      <field type="uint16_t" name="frame_height" units="pix">Camera frame height the rectangle refers to; 0 = not checked.</field>
     </message>
     <message id="60201" name="SKYTRACK_SELECTION_RESULT">
       <description>Payload to operator: the answer to a SKYTRACK_TRACK_SELECTION.</description>
