@@ -208,6 +208,9 @@ int main(int argc, char** argv) {
             config.signing.required ? "required" : "optional");
 
   // --- the loop and the ground side ---
+  // The tracker compensates the gimbal's own image motion, so its velocity excludes it: the law must
+  // not add the gimbal rate to it (FrameLoop does the same; here so GMB_FF_RAW reports what is used).
+  if (config.tracker.params.use_image_shift) config.control.ff_raw_image = 0.0;
   sp::LoopStats stats;
   sp::GroundLink* ground = nullptr;
   sp::FrameLoopSettings fs;
