@@ -27,8 +27,7 @@ endfunction()
 
 # skytrack_test(NAME name SOURCES ... [LIBS ...] LABELS unit|loopback|conformance|fuzz|e2e|eval [TIMEOUT s])
 # One GoogleTest executable; every test in it becomes a CTest test carrying the labels, so
-# `ctest -L unit` runs one tier. Tests find the team's data through SKYTRACK_SHARED_DIR and
-# the built programs through SKYTRACK_BIN_DIR (both environment variables, set here).
+# `ctest -L unit` runs one tier.
 function(skytrack_test)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_LABELS)
@@ -40,10 +39,12 @@ function(skytrack_test)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   skytrack_warnings(${T_NAME})
-  set(env "SKYTRACK_SHARED_DIR=${SKYTRACK_SHARED_DIR}" "SKYTRACK_BIN_DIR=${PROJECT_BINARY_DIR}/bin"
-      "SKYTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # Tests find ../shared, build/bin and the checkout through skytrack::testsupport's compiled-in paths
+  # (overridable by environment variables of the same names). Labels are joined with an escaped ';'
+  # because gtest_discover_tests flattens list-valued PROPERTIES into separate arguments.
+  string(REPLACE ";" "\\;" labels "${T_LABELS}")
   gtest_discover_tests(${T_NAME}
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT} ENVIRONMENT "${env}"
+    PROPERTIES LABELS "${labels}" TIMEOUT ${T_TIMEOUT}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
-#include "skytrack/transfer/crc32.hpp"
+#include "skytrack/protocol/crc.hpp"
 
 namespace skytrack::transfer {
 namespace {
@@ -91,7 +91,7 @@ TemplateSender::TemplateSender(TemplateImage image, std::uint16_t transfer_id, S
     : image_{std::move(image)},
       transfer_id_{transfer_id},
       config_{config},
-      crc_{crc32(image_.bytes)},
+      crc_{protocol::crc32(image_.bytes)},
       chunks_(chunk_count_for(image_.bytes.size(), config.chunk_size)),
       started_{now},
       last_ack_{now},
@@ -346,7 +346,7 @@ std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_chunk(const msg::Sk
   ++stats_.chunks_received;
   a.last_chunk = now;
   if (a.received == a.have.size()) {
-    if (crc32(a.bytes) != a.begin.crc32) {
+    if (protocol::crc32(a.bytes) != a.begin.crc32) {
       ++stats_.crc_mismatches;
       finished_ = Finished{a.begin.transfer_id, kCrcMismatch, a.begin.chunk_count, a.sender_system, a.sender_component};
       active_.reset();

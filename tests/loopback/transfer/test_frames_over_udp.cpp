@@ -31,7 +31,7 @@ TEST(FramesOverUdp, TenPercentLossDropsIncompleteFramesAndKeepsMemoryBounded) {
        "udp:127.0.0.1:" + std::to_string(ground_port) + "@" + std::to_string(link_out), "--seed",
        std::to_string(seed), "--framing", "raw", "--loss-pct", "10"},
       dir.path()};
-  ASSERT_TRUE(link_process.wait_for_output("seed", 10s)) << link_process.stderr_text();
+  ASSERT_TRUE(link_process.wait_for_output("skytrack-link ready", 10s)) << link_process.stderr_text();
 
   SystemClock clock;
   auto loop = std::move(*link::EventLoop::create(clock));

@@ -82,7 +82,7 @@ UploadOutcome run_upload(const UploadRun& run) {
                                 "--rate-bps", std::to_string(run.rate_bps)};
   argv.insert(argv.end(), run.link_flags.begin(), run.link_flags.end());
   Process link_process{"skytrack-link-" + std::to_string(run.seed), argv, run.work_dir};
-  if (!link_process.wait_for_output("seed", 10s)) throw std::runtime_error("skytrack-link did not start: " + link_process.stderr_text());
+  if (!link_process.wait_for_output("skytrack-link ready", 10s)) throw std::runtime_error("skytrack-link did not start: " + link_process.stderr_text());
 
   auto ground = udp(ground_port, link_a);
   auto payload = udp(payload_port, std::nullopt);  // replies go back to the link's B socket

@@ -1,2 +1,2 @@
-skytrack_test(NAME unit_transfer SOURCES test_crc32.cpp test_template_upload.cpp test_frame_transfer.cpp
+skytrack_test(NAME unit_transfer SOURCES test_template_upload.cpp test_frame_transfer.cpp
               LIBS skytrack::transfer LABELS unit)
