@@ -68,6 +68,16 @@ std::optional<std::string> generate_sim_template(const sp::PayloadConfig& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Block the stop signals before any thread exists (OpenCV starts its pool as soon as an image is
+  // processed, e.g. the stored template made from the sim): every thread inherits the mask, so SIGINT and
+  // SIGTERM reach only the event loop's signalfd and the payload stops cleanly instead of dying.
+  {
+    sigset_t stop_signals;
+    sigemptyset(&stop_signals);
+    sigaddset(&stop_signals, SIGINT);
+    sigaddset(&stop_signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  }
   const auto parsed = sp::parse_options(argc, argv);
   if (!parsed.options) {
     std::fputs(parsed.output.c_str(), parsed.exit_code == 0 ? stdout : stderr);
