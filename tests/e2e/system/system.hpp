@@ -1,0 +1,206 @@
+#pragma once
+// The whole system on 127.0.0.1 for the end-to-end tests: the real skytrack-payload on the simulated
+// world, skytrack-link processes as the slow uplink (and, when asked, on the downlink too), and either a
+// scripted ground station (MavPeer, from the payload's loopback tests) or the real skytrack-gcs. Free
+// ports, a private folder, every process stopped when the fixture goes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mav_peer.hpp"
+#include "skytrack/protocol/messages.hpp"
+#include "skytrack/protocol/signing.hpp"
+#include "skytrack/test/paths.hpp"
+#include "skytrack/test/ports.hpp"
+#include "skytrack/test/process.hpp"
+#include "skytrack/transfer/frame_transfer.hpp"
+
+namespace skytrack::test {
+
+inline protocol::SigningKey e2e_key() { return protocol::SigningKey::from_passphrase("skytrack e2e"); }
+
+// One row of the payload's --truth-csv (the simulator's ground truth for a frame it delivered).
+struct Truth {
+  std::uint64_t frame_id = 0;
+  double time_s = 0;
+  double x = 0, y = 0;            // target centre, image px
+  double box_x = 0, box_y = 0, box_w = 0, box_h = 0;
+  bool visible = false;
+  bool occluded = false;
+};
+
+inline std::map<std::uint64_t, Truth> read_truth(const std::filesystem::path& csv) {
+  std::map<std::uint64_t, Truth> out;
+  std::ifstream in{csv};
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream s{line};
+    for (std::string cell; std::getline(s, cell, ',');) f.push_back(cell);
+    if (f.size() < 12) continue;  // a line being written
+    Truth t;
+    t.frame_id = std::stoull(f[0]);
+    t.time_s = std::stod(f[2]);
+    t.x = std::stod(f[3]);
+    t.y = std::stod(f[4]);
+    t.box_x = std::stod(f[5]);
+    t.box_y = std::stod(f[6]);
+    t.box_w = std::stod(f[7]);
+    t.box_h = std::stod(f[8]);
+    t.occluded = f[10] == "1";
+    t.visible = f[11] == "1";
+    out[t.frame_id] = t;
+  }
+  return out;
+}
+
+struct SystemOptions {
+  std::string world_yaml;                 // the sim world ("" = the embedded default)
+  bool autonomous = false;                // stored template (the sim's car) + autostart
+  bool uplink_through_link = true;        // skytrack-link between the ground and the payload's uplink
+  std::vector<std::string> uplink_flags;  // its faults, e.g. {"--loss-pct", "5"}
+  bool downlink_through_link = false;     // a second skytrack-link on the downlink (the 2.4 GHz link)
+  std::vector<std::string> downlink_flags;
+  std::uint32_t seed = 1;
+  std::string extra_yaml;                 // appended to the payload config
+};
+
+class System {
+ public:
+  explicit System(SystemOptions o) : options_{std::move(o)} {
+    std::cout << "seed=" << options_.seed << "\n";
+    key_path_ = dir_ / "e2e.key";
+    (void)e2e_key().save(key_path_);
+    payload_up_ = free_udp_port();
+    ground_down_ = free_udp_port();
+    std::uint16_t payload_down_target = ground_down_;
+    ground_up_target_ = payload_up_;
+    if (options_.uplink_through_link) {
+      const auto a = free_udp_port();
+      const auto b = free_udp_port();
+      start_link("link-up", a, payload_up_, b, options_.uplink_flags);
+      ground_up_target_ = a;
+    }
+    if (options_.downlink_through_link) {
+      const auto a = free_udp_port();
+      const auto b = free_udp_port();
+      start_link("link-down", a, ground_down_, b, options_.downlink_flags);
+      payload_down_target = a;
+    }
+    std::string camera = "sim:";
+    if (!options_.world_yaml.empty()) {
+      std::ofstream{dir_ / "world.yaml"} << options_.world_yaml;
+      camera = "sim:" + (dir_ / "world.yaml").string();
+    }
+    std::ofstream cfg{dir_ / "payload.yaml"};
+    cfg << "camera: { uri: \"" << camera << "\" }\n"
+        << "gimbal: { backend: sim }\n"
+        << "links:\n"
+        << "  downlink: \"udp:127.0.0.1:" << payload_down_target << "\"\n"
+        << "  uplink: \"udpin:127.0.0.1:" << payload_up_ << "\"\n"
+        << "signing: { key_file: \"" << key_path_.string() << "\", state_file: \""
+        << (dir_ / "payload.signing").string() << "\" }\n"
+        << "stats: { print_interval_s: 0 }\n";
+    if (options_.autonomous) {
+      cfg << "mode: { template: \"" << (dir_ / "template.png").string()
+          << "\", autostart: true, generate_template_from_sim: true }\n";
+    }
+    cfg << options_.extra_yaml;
+    cfg.close();
+    start_payload();
+  }
+
+  void start_payload() {
+    payload_ = std::make_unique<Process>(
+        "payload-" + std::to_string(++payload_starts_),
+        std::vector<std::string>{program("skytrack-payload").string(), "--config", (dir_ / "payload.yaml").string(),
+                                 "--truth-csv", truth_path().string()},
+        dir_.path());
+  }
+
+  // The scripted ground station: listens on the downlink, sends (signed) to the uplink entry.
+  MavPeer& peer() {
+    if (!peer_) peer_ = std::make_unique<MavPeer>(ground_down_, ground_up_target_, e2e_key());
+    return *peer_;
+  }
+  Process& payload() { return *payload_; }
+  Process& link(const std::string& name) { return *links_.at(name); }
+  [[nodiscard]] const std::filesystem::path& dir() const { return dir_.path(); }
+  [[nodiscard]] std::filesystem::path truth_path() const { return dir_ / "truth.csv"; }
+  [[nodiscard]] const std::filesystem::path& key_path() const { return key_path_; }
+  [[nodiscard]] std::uint16_t ground_down_port() const { return ground_down_; }
+  [[nodiscard]] std::uint16_t ground_up_target() const { return ground_up_target_; }
+  [[nodiscard]] std::map<std::uint64_t, Truth> truth() const { return read_truth(truth_path()); }
+
+  // Says hello (a GCS heartbeat, so the payload's udpin socket learns where to answer) until the
+  // payload's heartbeat arrives.
+  bool wait_for_payload(std::chrono::seconds timeout = std::chrono::seconds{40}) {
+    protocol::msg::Heartbeat hb{};
+    hb.type = 6;        // MAV_TYPE_GCS
+    hb.autopilot = 8;   // MAV_AUTOPILOT_INVALID
+    hb.mavlink_version = 3;
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      peer().send(hb);
+      if (peer().wait_message<protocol::msg::Heartbeat>(std::chrono::milliseconds{500},
+                                                       [](const auto& h) { return h.type == 30; }))
+        return true;
+      if (!payload_->running()) break;
+    }
+    ADD_FAILURE() << "payload did not come up:\n" << payload_->stderr_text();
+    return false;
+  }
+
+ private:
+  void start_link(const std::string& name, std::uint16_t a, std::uint16_t b_target, std::uint16_t b_local,
+                  const std::vector<std::string>& flags) {
+    std::vector<std::string> argv{program("skytrack-link").string(), "--a", "udpin:127.0.0.1:" + std::to_string(a),
+                                  "--b", "udp:127.0.0.1:" + std::to_string(b_target) + "@" + std::to_string(b_local),
+                                  "--seed", std::to_string(options_.seed)};
+    argv.insert(argv.end(), flags.begin(), flags.end());
+    links_[name] = std::make_unique<Process>(name, argv, dir_.path());
+    if (!links_[name]->wait_for_output("skytrack-link ready", std::chrono::seconds{10}))
+      ADD_FAILURE() << name << " did not start: " << links_[name]->stderr_text();
+  }
+
+  SystemOptions options_;
+  TempDir dir_{"skytrack-e2e"};
+  std::filesystem::path key_path_;
+  std::uint16_t payload_up_ = 0;
+  std::uint16_t ground_down_ = 0;
+  std::uint16_t ground_up_target_ = 0;
+  int payload_starts_ = 0;
+  std::map<std::string, std::unique_ptr<Process>> links_;
+  std::unique_ptr<Process> payload_;
+  std::unique_ptr<MavPeer> peer_;
+};
+
+// Tracker statuses seen on the downlink since `from`, in arrival order.
+inline std::vector<protocol::msg::SkytrackTrackerStatus> statuses(const MavPeer& peer, std::size_t from = 0) {
+  std::vector<protocol::msg::SkytrackTrackerStatus> out;
+  const auto& r = peer.received();
+  for (std::size_t i = from; i < r.size(); ++i) {
+    if (auto s = r[i].frame.as<protocol::msg::SkytrackTrackerStatus>()) out.push_back(*s);
+  }
+  return out;
+}
+
+inline double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size()) - 1, p * static_cast<double>(v.size())))];
+}
+
+constexpr std::uint8_t kStateTracking = 2;  // SKYTRACK_TRACKER_STATE_TRACKING
+constexpr std::uint8_t kStateCoasting = 3;
+constexpr std::uint8_t kStateLost = 4;
+
+}  // namespace skytrack::test

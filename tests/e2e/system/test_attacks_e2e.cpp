@@ -1,0 +1,171 @@
+// Issue 6's security and link-fault scenarios: signing on (the default), an attacker on the same UDP
+// path as the ground station, and a link that corrupts, duplicates and reorders.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <random>
+
+#include "counters.hpp"
+#include "skytrack/protocol/frame.hpp"
+#include "system.hpp"
+
+using namespace std::chrono_literals;
+using namespace skytrack;
+using namespace skytrack::test;
+namespace msg = skytrack::protocol::msg;
+
+namespace {
+
+msg::CommandLong stop_tracking() {
+  msg::CommandLong c{};
+  c.target_system = 1;
+  c.target_component = 100;
+  c.command = 2010;  // MAV_CMD_CAMERA_STOP_TRACKING
+  return c;
+}
+msg::CommandLong point_gimbal(float pitch_deg, float yaw_deg) {
+  msg::CommandLong c{};
+  c.target_system = 1;
+  c.target_component = 154;
+  c.command = 1000;  // MAV_CMD_DO_GIMBAL_MANAGER_PITCHYAW
+  c.param1 = pitch_deg;
+  c.param2 = yaw_deg;
+  c.param3 = NAN;
+  c.param4 = NAN;
+  return c;
+}
+msg::SkytrackTemplateBegin template_begin() {
+  msg::SkytrackTemplateBegin b{};
+  b.target_system = 1;
+  b.target_component = 100;
+  b.transfer_id = 900;
+  b.width = 16;
+  b.height = 16;
+  b.byte_count = 256;
+  b.chunk_size = 200;
+  b.chunk_count = 2;
+  b.flags = 1;
+  return b;
+}
+
+std::unique_ptr<link::UdpTransport> attacker_socket(std::uint16_t to_port) {
+  link::UdpOptions o;
+  o.bind = *link::resolve_ipv4("127.0.0.1", 0);
+  o.remote = *link::resolve_ipv4("127.0.0.1", to_port);
+  return std::move(*link::UdpTransport::open(o));
+}
+
+}  // namespace
+
+TEST(EndToEnd, AttackerFramesChangeNothingAndAreCountedByReason) {
+  SystemOptions o;
+  o.seed = 611;
+  o.autonomous = true;
+  o.uplink_flags = {"--rate-bps", "57600"};
+  System sys{o};
+  ASSERT_TRUE(sys.wait_for_payload());
+  auto& peer = sys.peer();
+  ASSERT_TRUE(peer.wait_message<msg::SkytrackTrackerStatus>(30s, [](const auto& s) { return s.state == kStateTracking; }));
+
+  SystemClock clock;
+  auto attacker = attacker_socket(sys.ground_up_target());
+  // Frames "captured off the air": signed with the real key on the operator's own stream (sysid 255,
+  // compid 190, link 1) but older than what the payload has since accepted from it.
+  auto captured_signer = std::move(*protocol::Signer::create(e2e_key(), 1, clock));
+  protocol::Encoder captured{255, 190, &captured_signer};
+  const auto old_stop = captured.encode(stop_tracking());
+  const auto old_move = captured.encode(point_gimbal(-30, 60));
+  const auto old_begin = captured.encode(template_begin());
+  peer.idle(1500ms);  // the operator keeps talking (heartbeats): its stream's timestamp moves past them
+  protocol::msg::Heartbeat hb{};
+  hb.type = 6;
+  hb.autopilot = 8;
+  peer.send(hb);
+  peer.idle(1s);
+
+  auto wrong_signer = std::move(*protocol::Signer::create(protocol::SigningKey::from_passphrase("not the key"), 1, clock));
+  protocol::Encoder wrong{255, 190, &wrong_signer};
+  protocol::Encoder plain{255, 190};
+  int tried = 0;
+  for (int round = 0; round < 5; ++round) {
+    for (const auto& f : {plain.encode(stop_tracking()), plain.encode(point_gimbal(-30, 60)), plain.encode(template_begin()),
+                          wrong.encode(stop_tracking()), wrong.encode(point_gimbal(-30, 60)), wrong.encode(template_begin())}) {
+      (void)attacker->write(f.span());
+      ++tried;
+    }
+    for (const auto* f : {&old_stop, &old_move, &old_begin}) {
+      (void)attacker->write(f->span());
+      ++tried;
+    }
+    peer.idle(300ms);
+  }
+  const auto from = peer.mark();
+  peer.idle(3s);
+  const auto after = statuses(peer, from);
+  ASSERT_FALSE(after.empty());
+  int tracking = 0;
+  for (const auto& s : after) tracking += s.state == kStateTracking;
+  EXPECT_GT(tracking, static_cast<int>(after.size() * 8 / 10)) << "an attacker's stop took effect";
+  for (const auto& r : peer.received()) {
+    if (auto ack = r.frame.as<msg::CommandAck>()) {
+      EXPECT_NE(ack->result, 0) << "an attacker's command was accepted";
+    }
+    if (auto a = r.frame.as<msg::SkytrackTemplateAck>()) {
+      EXPECT_NE(a->transfer_id, 900) << "an attacker's upload was answered";
+    }
+  }
+  sys.payload().signal(SIGINT);
+  const auto code = sys.payload().wait(15s);
+  ASSERT_TRUE(code);
+  const auto log = sys.payload().stderr_text();
+  const auto c = uplink_refusals(log);
+  ASSERT_GE(c.accepted, 0) << "exit " << *code << ", no counters in:\n" << log.substr(log.size() > 3000 ? log.size() - 3000 : 0);
+  std::cout << "attack: tried " << tried << " frames; refused unsigned " << c.unsigned_frames << ", bad signature "
+            << c.bad_signature << ", replay " << c.replay << ", too old " << c.too_old << "\n";
+  EXPECT_EQ(c.unsigned_frames, 15);
+  EXPECT_EQ(c.bad_signature, 15);
+  EXPECT_EQ(c.replay + c.too_old, 15);
+}
+
+TEST(EndToEnd, CorruptingDuplicatingLinkExecutesNoWrongCommandAndCountsBadFrames) {
+  SystemOptions o;
+  o.seed = 612;
+  o.uplink_flags = {"--rate-bps", "57600", "--corrupt-pct", "20", "--dup-pct", "10", "--reorder-pct", "10"};
+  System sys{o};
+  ASSERT_TRUE(sys.wait_for_payload());
+  auto& peer = sys.peer();
+  // Ask for one thing many times over a link that mangles a fifth of the frames: every answer must be the
+  // answer to what was really sent (REQUEST_MESSAGE of CAMERA_INFORMATION), never anything else.
+  msg::CommandLong req{};
+  req.target_system = 1;
+  req.target_component = 100;
+  req.command = 512;  // MAV_CMD_REQUEST_MESSAGE
+  req.param1 = 259;   // CAMERA_INFORMATION
+  for (int i = 0; i < 40; ++i) {
+    req.confirmation = static_cast<std::uint8_t>(i);
+    peer.send(req);
+    peer.idle(150ms);
+  }
+  peer.idle(2s);
+  int infos = 0, acks = 0;
+  for (const auto& r : peer.received()) {
+    if (auto a = r.frame.as<msg::CommandAck>()) {
+      ++acks;
+      EXPECT_EQ(a->command, 512);
+      EXPECT_EQ(a->result, 0);
+    }
+    if (r.frame.as<msg::CameraInformation>()) ++infos;
+  }
+  // Repeats of one request are answered from the command table (ACK again, information once).
+  EXPECT_GT(acks, 10);
+  EXPECT_GE(infos, 1);
+  sys.payload().signal(SIGINT);
+  ASSERT_TRUE(sys.payload().wait(15s));
+  const auto log = sys.payload().stderr_text();
+  sys.link("link-up").signal(SIGUSR1);
+  (void)sys.link("link-up").wait_for_output("corrupt", 5s);
+  std::cout << "corrupting link: " << acks << " acks (all ACCEPTED for REQUEST_MESSAGE), " << infos
+            << " CAMERA_INFORMATION for 40 requests\n";
+  // Corrupted frames fail the CRC (or signature) and are counted, never executed.
+  EXPECT_NE(log.find("bad"), std::string::npos) << log;
+}
