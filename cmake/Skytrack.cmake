@@ -25,11 +25,11 @@ function(skytrack_warnings target)
   endif()
 endfunction()
 
-# skytrack_test(NAME name SOURCES ... [LIBS ...] LABELS unit|loopback|conformance|fuzz|e2e|eval [TIMEOUT s])
+# skytrack_test(NAME name SOURCES ... [LIBS ...] LABELS unit|loopback|conformance|fuzz|e2e|eval [TIMEOUT s] [SERIAL])
 # One GoogleTest executable; every test in it becomes a CTest test carrying the labels, so
 # `ctest -L unit` runs one tier.
 function(skytrack_test)
-  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_LABELS)
     message(FATAL_ERROR "skytrack_test(${T_NAME}): give LABELS")
   endif()
@@ -43,8 +43,12 @@ function(skytrack_test)
   # (overridable by environment variables of the same names). Labels are joined with an escaped ';'
   # because gtest_discover_tests flattens list-valued PROPERTIES into separate arguments.
   string(REPLACE ";" "\\;" labels "${T_LABELS}")
+  set(serial FALSE)
+  if(T_SERIAL)
+    set(serial TRUE)  # whole-system tests: not beside other CPU-heavy tests on a 2-core machine
+  endif()
   gtest_discover_tests(${T_NAME}
-    PROPERTIES LABELS "${labels}" TIMEOUT ${T_TIMEOUT}
+    PROPERTIES LABELS "${labels}" TIMEOUT ${T_TIMEOUT} RUN_SERIAL ${serial}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
