@@ -94,6 +94,10 @@ std::vector<Ablation> ablations() {
          bool c = take(p.anchor_min_zncc, q.anchor_min_zncc);
          return take(p.anchor_weight, q.anchor_weight) || c;
        }},
+      {"no-blocks", "one ZNCC over the whole template instead of the mean over its 2x2 blocks",
+       [](Params& p, const Params& q) { return take(p.zncc_blocks, q.zncc_blocks); }},
+      {"no-weak", "no weak peak accepted at the prediction (consistent_ratio)",
+       [](Params& p, const Params& q) { return take(p.consistent_ratio, q.consistent_ratio); }},
       {"no-gate", "every detection corrects the Kalman filter (no outlier gate)",
        [](Params& p, const Params& q) {
          bool c = take(p.gate_chi2, q.gate_chi2);

@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
 
 namespace skytrack::tracking::detail {
 
@@ -38,6 +39,13 @@ bool KalmanFilter::predict(double dt) {
   x_ = A * x_;
   P_ = A * P_ * A.transpose() + process_noise(dt, config_.sigma);
   return true;
+}
+
+double KalmanFilter::mahalanobis2(const Eigen::Vector2d& z) const {
+  if (!z.allFinite()) return std::numeric_limits<double>::infinity();
+  const Eigen::Vector2d y = z - x_.head<2>();
+  const Eigen::Matrix2d S = P_.topLeftCorner<2, 2>() + config_.measurement_var * Eigen::Matrix2d::Identity();
+  return y.dot(S.inverse() * y);
 }
 
 KalmanUpdate KalmanFilter::update(const Eigen::Vector2d& z, double gate_chi2) {

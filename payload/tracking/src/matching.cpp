@@ -13,6 +13,31 @@ void zncc_map(const cv::Mat& image, const cv::Mat& templ, cv::Mat& result) {
   cv::matchTemplate(image, templ, result, cv::TM_CCOEFF_NORMED);
 }
 
+void zncc_map_blocks(const cv::Mat& image, const cv::Mat& templ, int n, cv::Mat& result, cv::Mat& scratch) {
+  n = std::clamp(n, 1, std::min(templ.cols, templ.rows) / 2);
+  if (n <= 1) {
+    zncc_map(image, templ, result);
+    return;
+  }
+  const cv::Size rsize(image.cols - templ.cols + 1, image.rows - templ.rows + 1);
+  result.create(rsize, CV_32FC1);
+  result.setTo(0.0F);
+  if (scratch.type() != CV_32FC1 || scratch.cols < rsize.width || scratch.rows < rsize.height)
+    scratch.create(std::max(rsize.height, scratch.rows), std::max(rsize.width, scratch.cols), CV_32FC1);
+  cv::Mat block_map = scratch(cv::Rect(0, 0, rsize.width, rsize.height));
+  for (int by = 0; by < n; ++by) {
+    for (int bx = 0; bx < n; ++bx) {
+      const int x0 = templ.cols * bx / n;
+      const int y0 = templ.rows * by / n;
+      const cv::Rect block(x0, y0, templ.cols * (bx + 1) / n - x0, templ.rows * (by + 1) / n - y0);
+      const cv::Mat sub = image(cv::Rect(x0, y0, rsize.width + block.width - 1, rsize.height + block.height - 1));
+      cv::matchTemplate(sub, templ(block), block_map, cv::TM_CCOEFF_NORMED);
+      result += block_map;
+    }
+  }
+  result *= 1.0 / (n * n);
+}
+
 double stddev(const cv::Mat& image) {
   cv::Scalar mean;
   cv::Scalar sd;

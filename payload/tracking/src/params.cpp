@@ -55,7 +55,9 @@ Params Params::defaults() {
   p.template_update_min_ratio = 0.85;
   p.anchor_min_zncc = 0.2;
   p.anchor_weight = 0.5;
-  p.scale_learning_rate = 0.5;
+  p.scale_learning_rate = 0.9;
+  p.zncc_blocks = 2;
+  p.consistent_ratio = 0.4;
   p.measurement_var_px2 = 1.0;
   p.initial_velocity_var = 16.0;
   p.gate_chi2 = 25.0;
@@ -80,6 +82,7 @@ std::optional<std::string> Params::validate() const {
   if (score_history < 1) return bad("score_history", "must be >= 1");
   if (!finite(min_peak_sharpness) || min_peak_sharpness < 0.0) return bad("min_peak_sharpness", "must be >= 0");
   if (min_template_px < 2) return bad("min_template_px", "must be >= 2");
+  if (zncc_blocks < 1 || zncc_blocks > 4) return bad("zncc_blocks", "must be in [1, 4]");
   if (!finite(model_area_px) || model_area_px < 0.0 || (model_area_px > 0.0 && model_area_px < 16.0))
     return bad("model_area_px", "must be 0 (off) or >= 16");
   if (!finite(template_inner_fraction) || template_inner_fraction < 0.2 || template_inner_fraction > 1.0)
@@ -112,6 +115,10 @@ std::optional<std::string> Params::validate() const {
   if (!finite(initial_velocity_var) || initial_velocity_var < 0.0) return bad("initial_velocity_var", "must be >= 0");
   if (!finite(gate_chi2) || gate_chi2 < 0.0) return bad("gate_chi2", "must be >= 0 (0 = off)");
   if (!finite(gate_bypass_ratio) || gate_bypass_ratio < 0.0) return bad("gate_bypass_ratio", "must be >= 0");
+  if (!finite(consistent_ratio) || consistent_ratio < 0.0 || consistent_ratio > 1.0)
+    return bad("consistent_ratio", "must be in [0, 1] (0 = off)");
+  if (!finite(consistent_chi2) || consistent_chi2 <= 0.0) return bad("consistent_chi2", "must be > 0");
+  if (consistent_max_run < 1) return bad("consistent_max_run", "must be >= 1");
   if (!finite(window_sigmas) || window_sigmas <= 0.0) return bad("window_sigmas", "must be > 0");
   if (!finite(window_min_margin_px) || window_min_margin_px < 0.0) return bad("window_min_margin_px", "must be >= 0");
   if (!finite(window_min_margin_rel) || window_min_margin_rel < 0.0)

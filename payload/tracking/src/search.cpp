@@ -127,9 +127,14 @@ Detection TrackerImpl::search_window_bank(const cv::Rect& window) {
 }
 
 Detection TrackerImpl::search_window_warp(cv::Point2d centre, double margin_model_px, double angle_centre_deg,
-                                          double angle_span_deg, double angle_step_deg) {
+                                          double angle_span_deg, double angle_step_deg, Detection* near,
+                                          double near_radius_model_px) {
   Detection best;
   best.score = -2.0;
+  if (near != nullptr) {
+    *near = Detection{};
+    near->score = -2.0;
+  }
   const int m = std::max(1, static_cast<int>(std::ceil(margin_model_px)));
   const cv::Size wsize(model_size_.width + 2 * m, model_size_.height + 2 * m);
   const cv::Size rsize(2 * m + 1, 2 * m + 1);
@@ -144,10 +149,10 @@ Detection TrackerImpl::search_window_warp(cv::Point2d centre, double margin_mode
       cv::Mat window = view(window_buf_, wsize, CV_8UC1);
       sample_at(centre, angle, k, wsize, window);
       cv::Mat result = view(result_buf_, rsize, CV_32FC1);
-      zncc_map(window, templ_, result);
+      zncc_map_blocks(window, templ_, params.zncc_blocks, result, block_buf_);
       if (params.anchor_weight > 0.0) {
         cv::Mat anchor_result = view(anchor_result_buf_, rsize, CV_32FC1);
-        zncc_map(window, anchor_, anchor_result);
+        zncc_map_blocks(window, anchor_, params.zncc_blocks, anchor_result, block_buf_);
         cv::addWeighted(result, 1.0 - params.anchor_weight, anchor_result, params.anchor_weight, 0.0, result);
       }
       const Peak peak = find_peak(result, params.subpixel_peak, params.min_peak_sharpness > 0.0);
@@ -159,6 +164,16 @@ Detection TrackerImpl::search_window_warp(cv::Point2d centre, double margin_mode
         best.angle_deg = wrap_deg(angle);
         best.scale = s;
         best.centre = to_frame(centre, angle, k, peak.location - cv::Point2d(m, m));
+      }
+      if (near != nullptr && ia == 0 && is == 0) {  // at the prediction: the current angle and scale only
+        const int r = std::min(m, std::max(1, static_cast<int>(std::ceil(near_radius_model_px))));
+        const cv::Rect around(m - r, m - r, 2 * r + 1, 2 * r + 1);
+        const Peak local = find_peak(result(around), params.subpixel_peak, params.min_peak_sharpness > 0.0);
+        near->centre = to_frame(centre, angle, k, local.location + cv::Point2d(around.x - m, around.y - m));
+        near->score = local.score;
+        near->sharpness = local.sharpness;
+        near->angle_deg = wrap_deg(angle);
+        near->scale = s;
       }
     }
   }
@@ -242,6 +257,14 @@ bool TrackerImpl::accept(const Detection& d, double ratio) const {
   if (params.relative_decision && !history_.empty() && d.score < ratio * history_.median()) return false;
   if (params.min_peak_sharpness > 0.0 && d.sharpness < params.min_peak_sharpness) return false;
   return true;
+}
+
+bool TrackerImpl::accept_weak(const Detection& d) const {
+  if (params.consistent_ratio <= 0.0 || history_.empty() || weak_run_ >= params.consistent_max_run) return false;
+  if (!std::isfinite(d.score) || d.score < params.match_threshold || d.score < params.consistent_ratio * history_.median())
+    return false;
+  if (params.min_peak_sharpness > 0.0 && d.sharpness < params.min_peak_sharpness) return false;
+  return kf_.mahalanobis2({d.centre.x, d.centre.y}) <= params.consistent_chi2;
 }
 
 void TrackerImpl::maybe_update_template(const Detection& d) {

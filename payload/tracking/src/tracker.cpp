@@ -144,6 +144,7 @@ skytrack::expected<void, TrackError> TrackerImpl::init(const cv::Mat& frame, con
   history_ = ScoreHistory(params.score_history);
   angle_deg_ = 0.0;
   misses_ = 0;
+  weak_run_ = 0;
   pending_shift_ = {};
   scale_hint_ = 0.0;
   t_prev_s_ = t_s;
@@ -186,6 +187,7 @@ skytrack::expected<void, TrackError> TrackerImpl::init_from_template(const cv::M
   scale_ = 1.0;
   angle_deg_ = 0.0;
   misses_ = 0;
+  weak_run_ = 0;
   pending_shift_ = {};
   scale_hint_ = 0.0;
   t_prev_s_ = t_s;
@@ -241,6 +243,7 @@ skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& f
   if (state != TrackState::Lost && !whole_frame_next_ && (window & frame_rect) == frame_rect) state = TrackState::Lost;
 
   detail::Detection d;
+  detail::Detection near;  // the best peak close to the prediction (warp search with consistent_ratio)
   const bool whole_frame = whole_frame_next_ || state == TrackState::Lost;
   if (whole_frame) {
     d = redetect_whole_frame();
@@ -248,8 +251,12 @@ skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& f
   } else if (params.warp_window) {
     const double k = k_frame_per_model(scale_);
     const double frame_side = std::max(frame.cols, frame.rows);  // bounds the window (and its buffer)
+    // Where a weak peak would still be consistent with the prediction: d² ≤ consistent_chi2 along the
+    // larger axis of the innovation covariance S = P + R.
+    const double s_max = std::max(kf_.P()(0, 0), kf_.P()(1, 1)) + params.measurement_var_px2;
     d = search_window_warp(predicted, std::min(margin, frame_side) / k, angle_deg_, params.track_rotation_span_deg,
-                           params.track_rotation_step_deg);
+                           params.track_rotation_step_deg, params.consistent_ratio > 0.0 ? &near : nullptr,
+                           std::sqrt(params.consistent_chi2 * s_max) / k);
     r.search_window = window & frame_rect;
   } else {
     r.search_window = window & frame_rect;
@@ -257,6 +264,15 @@ skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& f
   }
 
   if (d.found && !(std::isfinite(d.centre.x) && std::isfinite(d.centre.y))) d.found = false;
+  bool weak = false;
+  if (!d.found && !whole_frame) {
+    if (accept_weak(d)) {
+      d.found = weak = true;
+    } else if (near.score > -2.0 && accept_weak(near)) {
+      d = near;
+      d.found = weak = true;
+    }
+  }
   if (d.found && whole_frame) {
     kf_.reset({d.centre.x, d.centre.y});  // sec. III.D step 1: the detection is the initial state
   } else if (d.found) {
@@ -273,14 +289,17 @@ skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& f
   if (d.found) {
     whole_frame_next_ = false;
     misses_ = 0;
+    weak_run_ = weak ? weak_run_ + 1 : 0;
     state = TrackState::Tracking;
-    maybe_update_template(d);
-    history_.push(d.score);
+    if (!weak) {
+      maybe_update_template(d);
+      history_.push(d.score);
+    }
     angle_deg_ = d.angle_deg;
     scale_ = std::exp((1.0 - params.scale_learning_rate) * std::log(scale_) +
                       params.scale_learning_rate * std::log(d.scale));
   } else {
-    ++misses_;
+    ++misses_;  // weak_run_ goes on: only a strong detection ends a run of weak ones
     if (state == TrackState::Tracking) state = TrackState::Coasting;
     if ((state == TrackState::Coasting || state == TrackState::Acquiring) && !whole_frame_next_ &&
         misses_ >= params.lost_after_misses)
@@ -288,6 +307,7 @@ skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& f
   }
 
   r.found = d.found;
+  r.weak = weak;
   r.score = std::max(0.0, d.score);
   r.rotation_deg = d.found ? d.angle_deg : angle_deg_;
   r.scale = scale_;

@@ -58,10 +58,13 @@ class TrackerImpl {
 
   // Searches; each returns the best detection it accepts by its own rule (found = false otherwise).
   Detection search_window_bank(const cv::Rect& window);                        // paper: rotated templates
+  // `near` (optional): also the best peak within near_radius_model_px of the window centre, for accept_weak.
   Detection search_window_warp(cv::Point2d centre, double margin_model_px, double angle_centre_deg,
-                               double angle_span_deg, double angle_step_deg);   // warp the window
+                               double angle_span_deg, double angle_step_deg, Detection* near = nullptr,
+                               double near_radius_model_px = 0.0);   // warp the window
   Detection redetect_whole_frame();
   bool accept(const Detection& d, double ratio) const;
+  bool accept_weak(const Detection& d) const;  // Params::consistent_ratio: weak, but where it was expected
   void maybe_update_template(const Detection& d);
 
   [[nodiscard]] double k_frame_per_model(double scale) const { return scale / model_f_; }
@@ -97,11 +100,13 @@ class TrackerImpl {
   double scale_hint_ = 0.0;      // > 0 when a hint is pending
   cv::Point2d pending_shift_;
   int misses_ = 0;
+  int weak_run_ = 0;             // consecutive weak acceptances (Params::consistent_max_run)
   ScoreHistory history_;
 
   cv::Mat window_buf_;           // preallocated sample/result buffers (ROI headers are used per frame)
   cv::Mat result_buf_;
   cv::Mat anchor_result_buf_;
+  cv::Mat block_buf_;            // zncc_map_blocks' per-block map
   cv::Mat patch_buf_;
   cv::Mat coarse_frame_buf_;
   cv::Mat coarse_result_buf_;

@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <iostream>
+#include <cstdlib>
 #include <limits>
+#include <vector>
 
 #include "synthetic_scene.hpp"
 
@@ -193,6 +195,72 @@ TEST(TrackerHints, ScaleHintSetsTheBoxSize) {
   const auto r = t.update(scene.render({{160, 120}}), kFrameS);
   ASSERT_TRUE(r.has_value());
   EXPECT_GT(r->scale, 1.05);  // the hint, then the scale search pulls it back toward 1 at its learning rate
+}
+
+}  // namespace
+}  // namespace skytrack::tracking
+
+namespace skytrack::tracking {
+namespace {
+
+// Frames of an object gliding right at 1 px a frame; in frames [from, to) a blend of fresh noise covers
+// `alpha` of its box (glare, a shadow, dust on the lens): the object is there, its score is low.
+struct Degraded {
+  int from;
+  int to;
+  double alpha;
+};
+std::vector<TrackResult> run_degraded(const Params& params, const Degraded& bad, int frames = 40) {
+  SyntheticScene scene(8, {320, 240}, 32);
+  cv::RNG rng(808);
+  Tracker t(params);
+  std::vector<TrackResult> out;
+  auto at = [](int i) { return cv::Point2d(100.0 + i, 120.0); };
+  EXPECT_TRUE(t.init(scene.render({at(0)}), scene.box_at(at(0)), 0.0).has_value());
+  for (int i = 1; i < frames; ++i) {
+    cv::Mat frame = scene.render({at(i)});
+    if (i >= bad.from && i < bad.to) {
+      const cv::Rect box = scene.box_at(at(i));
+      cv::Mat noise(box.size(), CV_8UC1);
+      rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+      cv::addWeighted(frame(box), 1.0 - bad.alpha, noise, bad.alpha, 0.0, frame(box));
+    }
+    auto r = t.update(frame, i * kFrameS);
+    EXPECT_TRUE(r.has_value());
+    out.push_back(r.value_or(TrackResult{}));
+    if (std::getenv("SKYTRACK_TEST_VERBOSE"))
+      std::cout << i << " found=" << r->found << " weak=" << r->weak << " score=" << r->score
+                << " err=" << std::hypot(r->position.x - at(i).x, r->position.y - at(i).y) << "\n";
+  }
+  return out;
+}
+
+TEST(TrackerWeak, ALowPeakAtThePredictionIsAcceptedAsWeakAtMostConsistentMaxRunTimes) {
+  Params p = Params::defaults();
+  ASSERT_GT(p.consistent_ratio, 0.0);
+  const Degraded bad{20, 26, 0.45};
+  const auto with = run_degraded(p, bad);
+  p.consistent_ratio = 0.0;
+  const auto without = run_degraded(p, bad);
+  for (int i = 1; i < 40; ++i) {
+    const auto& r = with[static_cast<std::size_t>(i - 1)];
+    const auto& q = without[static_cast<std::size_t>(i - 1)];
+    SCOPED_TRACE(i);
+    if (i < bad.from) {
+      EXPECT_TRUE(r.found && !r.weak);
+    } else if (i < bad.from + p.consistent_max_run) {
+      EXPECT_FALSE(q.found);  // the relative rule alone refuses it...
+      EXPECT_TRUE(r.found);   // ...but it is where the filter expects the target
+      EXPECT_TRUE(r.weak);
+      EXPECT_NEAR(r.position.x, 100.0 + i, 2.0);
+    } else if (i < bad.to) {
+      EXPECT_FALSE(r.found);  // the run is over: coasting, as without the rule
+      EXPECT_EQ(r.state, TrackState::Coasting);
+    } else if (i > bad.to) {
+      EXPECT_TRUE(r.found && !r.weak);
+      EXPECT_NEAR(r.position.x, 100.0 + i, 1.0);
+    }
+  }
 }
 
 }  // namespace

@@ -70,6 +70,66 @@ TEST(Zncc, WritesIntoAPreallocatedBufferInPlace) {
   EXPECT_NEAR(buffer.at<float>(12, 10), 1.0f, 1e-5);
 }
 
+TEST(ZnccBlocks, IsTheMeanOfEachBlocksZnccAndOneBlockIsPlainZncc) {
+  const std::uint32_t seed = 20261215;
+  std::cout << "seed=" << seed << "\n";
+  cv::RNG rng(seed);
+  cv::Mat image(48, 56, CV_8UC1);
+  cv::Mat templ(21, 17, CV_8UC1);  // odd sides: blocks of unequal size
+  rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+  rng.fill(templ, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat plain;
+  cv::Mat one;
+  cv::Mat scratch;
+  zncc_map(image, templ, plain);
+  zncc_map_blocks(image, templ, 1, one, scratch);
+  EXPECT_EQ(cv::norm(plain, one, cv::NORM_INF), 0.0);
+  for (const int n : {2, 3}) {
+    cv::Mat blocks;
+    zncc_map_blocks(image, templ, n, blocks, scratch);
+    ASSERT_EQ(blocks.size(), plain.size());
+    double worst = 0.0;
+    for (int v = 0; v < blocks.rows; ++v)
+      for (int u = 0; u < blocks.cols; ++u) {
+        double mean = 0.0;
+        for (int by = 0; by < n; ++by)
+          for (int bx = 0; bx < n; ++bx) {
+            const int x0 = templ.cols * bx / n;
+            const int y0 = templ.rows * by / n;
+            const cv::Rect b(x0, y0, templ.cols * (bx + 1) / n - x0, templ.rows * (by + 1) / n - y0);
+            mean += zncc_at(image(cv::Rect(x0, y0, image.cols - x0, image.rows - y0)), templ(b), u, v);
+          }
+        worst = std::max(worst, std::abs(blocks.at<float>(v, u) - mean / (n * n)));
+      }
+    EXPECT_LT(worst, 1e-4) << n << "x" << n;
+  }
+}
+
+// A shadow over half the target (its left half at 35 % brightness): each 2x2 block is an affine copy
+// of the template's, so block ZNCC stays at 1, where the whole-template ZNCC falls.
+TEST(ZnccBlocks, AShadowOverHalfTheTargetLeavesTheBlockScoreAtOne) {
+  cv::RNG rng(11);
+  cv::Mat image(60, 60, CV_8UC1);
+  rng.fill(image, cv::RNG::UNIFORM, 40, 220);
+  const cv::Rect box(20, 16, 24, 20);
+  const cv::Mat templ = image(box).clone();
+  cv::Mat shadowed = image.clone();
+  cv::Mat left = shadowed(cv::Rect(box.x, box.y, box.width / 2, box.height));
+  left.convertTo(left, CV_8U, 0.35, 0.0);
+  cv::Mat whole;
+  cv::Mat blocks;
+  cv::Mat scratch;
+  zncc_map(shadowed, templ, whole);
+  zncc_map_blocks(shadowed, templ, 2, blocks, scratch);
+  const double at_whole = whole.at<float>(box.y, box.x);
+  const double at_blocks = blocks.at<float>(box.y, box.x);
+  std::cout << "at the target: whole-template ZNCC " << at_whole << ", 2x2 block ZNCC " << at_blocks << "\n";
+  EXPECT_GT(at_blocks, 0.999);
+  EXPECT_LT(at_whole, 0.9);
+  const Peak peak = find_peak(blocks, false, false);
+  EXPECT_EQ(peak.location, cv::Point2d(box.x, box.y));
+}
+
 TEST(Zncc, SameSizeIsOneForAnAffineBrightnessChangeAndZeroForFlat) {
   cv::RNG rng(3);
   cv::Mat a(20, 30, CV_8UC1);

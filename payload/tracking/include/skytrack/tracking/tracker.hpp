@@ -71,6 +71,8 @@ struct Params {
   double min_peak_sharpness = 0.0;    // peak minus the map's mean, in map standard deviations (0 = off)
   bool subpixel_peak = false;         // parabola fit through the peak and its 4 neighbours
   int min_template_px = 4;            // smallest template side accepted by init()
+  int zncc_blocks = 1;                // while tracking (warp_window), ZNCC per block of an n×n split of the
+                                      // template, averaged: robust to a shadow across part of it (1 = off)
 
   // --- Model resolution: the template is resampled to about this many pixels (0 = frame pixels) ---
   double model_area_px = 0.0;         // e.g. 1024 ⇒ a 355x255 target is matched as 38x27; cost ∝ this
@@ -109,6 +111,14 @@ struct Params {
   double initial_velocity_var = 4.0;       // P0 velocity block, (px per time unit)²
   double gate_chi2 = 0.0;             // reject a measurement whose Mahalanobis d² exceeds this (0 = off)
   double gate_bypass_ratio = 1.0;     // ...unless its score ≥ this × recent median (≥ 1 = never bypass)
+  // A weak peak where the filter expects the target: a peak the relative rule refuses is still accepted
+  // when its score ≥ consistent_ratio × recent median and its Mahalanobis d² ≤ consistent_chi2 (a shadow
+  // or glare on the target lowers the score, not the position). It corrects the filter but neither enters
+  // the score history nor updates the template; at most consistent_max_run of them until the next strong
+  // detection (an occluder at the prediction cannot hold the track). consistent_ratio = 0: off.
+  double consistent_ratio = 0.0;
+  double consistent_chi2 = 4.0;
+  int consistent_max_run = 3;
 
   // --- Search window: centred on the prediction, half-size = window_sigmas·sqrt(P) + template half-size ---
   double window_sigmas = 3.0;
@@ -151,6 +161,7 @@ struct TrackResult {
   Eigen::Vector2d innovation = Eigen::Vector2d::Zero();  // z − Hx⁻ when measured (px)
   double mahalanobis2 = 0.0;    // d² of that innovation
   bool gated_out = false;       // a detection existed but the Kalman gate rejected it
+  bool weak = false;            // accepted as a weak peak at the prediction (Params::consistent_ratio)
   double process_ms = 0.0;      // time spent in update()
 };
 

@@ -35,6 +35,8 @@ class KalmanFilter {
   void reset(const Eigen::Vector2d& position);  // velocity 0, P = P0
   // Returns false (and changes nothing) for a non-finite or negative dt.
   bool predict(double dt);
+  // d² = yᵀ S⁻¹ y of a measurement, without applying it (+inf for non-finite z).
+  [[nodiscard]] double mahalanobis2(const Eigen::Vector2d& z) const;
   // gate_chi2 ≤ 0: no gate.
   KalmanUpdate update(const Eigen::Vector2d& z, double gate_chi2 = 0.0);
   // Shift the state's position (ego-motion); refuses non-finite input.

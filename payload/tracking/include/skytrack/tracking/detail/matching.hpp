@@ -15,6 +15,11 @@ namespace skytrack::tracking::detail {
 // ZNCC (eq. 1) of `templ` at every position of `image` (both CV_8UC1) into `result` (CV_32FC1, size
 // image − templ + 1). `result` may be a header on a larger preallocated buffer: it is then written in place.
 void zncc_map(const cv::Mat& image, const cv::Mat& templ, cv::Mat& result);
+// Block ZNCC: the template cut into n×n blocks, each block's ZNCC map (eq. 1 per block, each with its own
+// mean and norm) at the block's offset, averaged. A shadow edge or glare across part of the target lowers
+// only the blocks it crosses, where one whole-template ZNCC can fall to nothing. n = 1 is zncc_map.
+// `result` must be (image − templ + 1) in size; `scratch` is a reusable buffer (no allocation once grown).
+void zncc_map_blocks(const cv::Mat& image, const cv::Mat& templ, int n, cv::Mat& result, cv::Mat& scratch);
 // ZNCC of two images of the same size (0 when either is flat).
 [[nodiscard]] double zncc_same_size(const cv::Mat& a, const cv::Mat& b);
 // Standard deviation of a CV_8UC1 image.
