@@ -241,6 +241,53 @@ std::uint64_t Verifier::local_timestamp() const {
   return std::max(signing_timestamp(clock_->wall_now()), largest_seen_);
 }
 
+expected<void, SignerError> Verifier::save_state(const std::filesystem::path& file) const {
+  std::string text;
+  for (const auto& [key, timestamp] : streams_) {
+    text += std::to_string(key >> 16) + " " + std::to_string((key >> 8) & 0xFF) + " " + std::to_string(key & 0xFF) +
+            " " + std::to_string(timestamp) + "\n";
+  }
+  if (!write_file_atomically(file, text, 0600)) return unexpected(SignerError::state_write_failed);
+  return {};
+}
+
+expected<void, SignerError> Verifier::load_state(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return {};
+  std::ifstream in{file};
+  if (!in) return unexpected(SignerError::state_unreadable);
+  std::map<std::uint32_t, std::uint64_t> loaded;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::array<std::uint64_t, 4> v{};
+    const char* p = line.data();
+    const char* const end = line.data() + line.size();
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      while (p < end && *p == ' ') ++p;
+      const auto [next, err] = std::from_chars(p, end, v[i]);
+      if (err != std::errc{}) return unexpected(SignerError::state_corrupt);
+      p = next;
+    }
+    if (p != end || v[0] > 255 || v[1] > 255 || v[2] > 255 || v[3] >= (1ULL << 48)) {
+      return unexpected(SignerError::state_corrupt);
+    }
+    loaded[static_cast<std::uint32_t>((v[0] << 16) | (v[1] << 8) | v[2])] = v[3];
+  }
+  if (in.bad()) return unexpected(SignerError::state_unreadable);
+  for (const auto& [key, timestamp] : loaded) {
+    auto it = streams_.find(key);
+    if (it == streams_.end()) {
+      if (streams_.size() >= max_streams_) continue;
+      streams_.emplace(key, timestamp);
+    } else {
+      it->second = std::max(it->second, timestamp);
+    }
+    largest_seen_ = std::max(largest_seen_, timestamp);
+  }
+  return {};
+}
+
 expected<void, Rejection> Verifier::check(const Frame& frame) {
   if (!frame.is_signed()) {
     if (policy_ == SigningPolicy::accept_unsigned) {

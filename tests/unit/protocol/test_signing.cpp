@@ -233,6 +233,48 @@ TEST_F(VerifierTest, AdoptsLaterTimestampsIntoTheLinkSigner) {
   EXPECT_EQ(local->last_timestamp(), f.signature->timestamp);
 }
 
+TEST_F(VerifierTest, ReplayStateSurvivesARestart) {
+  test::TempDir dir;
+  const auto state = dir / "uplink.streams";
+  const auto captured = decoded(signed_heartbeat(255));   // "captured off the air", then accepted
+  const auto later = decoded(signed_heartbeat(255));
+  const auto other = decoded(signed_heartbeat(42));
+  ASSERT_TRUE(verifier_.check(captured).has_value());
+  ASSERT_TRUE(verifier_.check(later).has_value());
+  ASSERT_TRUE(verifier_.check(other).has_value());
+  ASSERT_TRUE(verifier_.save_state(state).has_value());
+  struct stat st {};
+  ASSERT_EQ(::stat(state.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600U);
+
+  // A fresh verifier (the restarted process) would take the captured frame as a new stream...
+  Verifier forgetful{key_, SigningPolicy::require_signed, clock_};
+  EXPECT_TRUE(forgetful.check(captured).has_value());
+  // ...one that loads the state refuses it and the last frame, and takes the next one.
+  Verifier restarted{key_, SigningPolicy::require_signed, clock_};
+  ASSERT_TRUE(restarted.load_state(state).has_value());
+  EXPECT_EQ(restarted.stream_count(), 2U);
+  EXPECT_EQ(restarted.local_timestamp(), std::max(verifier_.local_timestamp(), later.signature->timestamp));
+  EXPECT_EQ(restarted.check(captured).error(), Rejection::replay);
+  EXPECT_EQ(restarted.check(later).error(), Rejection::replay);
+  EXPECT_EQ(restarted.check(other).error(), Rejection::replay);
+  EXPECT_TRUE(restarted.check(decoded(signed_heartbeat(255))).has_value());
+  Verifier first_start{key_, SigningPolicy::require_signed, clock_};
+  EXPECT_TRUE(first_start.load_state(dir / "absent").has_value());
+  EXPECT_EQ(first_start.stream_count(), 0U);
+}
+
+TEST_F(VerifierTest, CorruptReplayStateIsAClearError) {
+  test::TempDir dir;
+  for (const char* text : {"255 190 1\n", "255 190 1 12x\n", "300 190 1 5\n", "yesterday\n"}) {
+    std::ofstream{dir / "bad.streams"} << text;
+    Verifier v{key_, SigningPolicy::require_signed, clock_};
+    const auto r = v.load_state(dir / "bad.streams");
+    ASSERT_FALSE(r.has_value()) << text;
+    EXPECT_EQ(r.error(), SignerError::state_corrupt) << text;
+  }
+}
+
 TEST(SigningKey, SaveLoadRoundTripWithMode0600) {
   test::TempDir dir;
   const auto path = dir / "uplink.key";

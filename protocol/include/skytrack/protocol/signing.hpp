@@ -139,6 +139,13 @@ class Verifier {
   [[nodiscard]] std::uint64_t local_timestamp() const;
   [[nodiscard]] std::size_t stream_count() const { return streams_.size(); }
 
+  // The replay state (each stream's last timestamp and the largest seen), kept across restarts: a receiver
+  // that forgets it accepts, once, any frame captured less than 60 s before it restarted. One line per
+  // stream, "sysid compid link_id timestamp", written atomically with mode 0600. load_state() of a missing
+  // file loads nothing; a stream already known keeps the later of the two timestamps.
+  [[nodiscard]] expected<void, SignerError> save_state(const std::filesystem::path& file) const;
+  [[nodiscard]] expected<void, SignerError> load_state(const std::filesystem::path& file);
+
  private:
   SigningKey key_;
   SigningPolicy policy_;
