@@ -37,6 +37,7 @@ signing:
   required: true          # refuse unsigned, badly signed and replayed uplink frames (counted)
   key_file: "keys/skytrack.key"     # `skytrack-gcs keygen --out keys/skytrack.key`; absent = all refused
   state_file: ""          # signing timestamps across restarts; "" = beside the key file
+                          # (the replay state goes beside it: STATE.uplink-streams, STATE.downlink-streams)
 
 telemetry:                # default rates; SET_MESSAGE_INTERVAL changes them at run time
   heartbeat_hz: 1

@@ -20,6 +20,7 @@
 #include <skytrack/payload/config.hpp>
 #include <skytrack/payload/frame_loop.hpp>
 #include <skytrack/payload/ground_link.hpp>
+#include <skytrack/payload/replay_state.hpp>
 #include <skytrack/payload/tunables.hpp>
 #include <skytrack/shared/endpoint.hpp>
 #include <skytrack/shared/event_loop.hpp>
@@ -150,9 +151,9 @@ int main(int argc, char** argv) {
   if (!signals) return fail("signals: " + signals.error().message());
 
   std::optional<skytrack::protocol::Signer> signer;
+  std::filesystem::path state = config.signing.state_file;
+  if (state.empty()) state = config.signing.key_file + ".payload-state";
   if (key) {
-    std::filesystem::path state = config.signing.state_file;
-    if (state.empty()) state = config.signing.key_file + ".payload-state";
     auto s = skytrack::protocol::Signer::create(*key, 0, clock, state);
     if (!s) return fail("signing.state_file " + state.string() + ": " + std::string{skytrack::protocol::to_string(s.error())});
     signer.emplace(std::move(*s));
@@ -264,6 +265,14 @@ int main(int argc, char** argv) {
   sp::GroundLink ground_link{gs, loop, uplink->transport(), downlink->transport(), frames, params,
                              driver.capabilities(), key, signer ? &*signer : nullptr, log};
   ground = &ground_link;
+  std::unique_ptr<sp::ReplayState> replay_state;  // before start(): the first frame is checked against it
+  if (key) {
+    auto r = sp::ReplayState::open(state, {{"uplink", ground_link.verifier(sp::LinkId::uplink)},
+                                           {"downlink", ground_link.verifier(sp::LinkId::downlink)}},
+                                   loop);
+    if (!r) return fail("signing replay state " + r.error());
+    replay_state = std::move(*r);
+  }
   if (auto ok = ground_link.start(); !ok) return fail("links: " + ok.error().message());
 
   if (!stored_template.empty() && config.mode.autostart) {
@@ -293,5 +302,12 @@ int main(int argc, char** argv) {
                wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0);
   std::fprintf(stderr, "skytrack-payload: links: %s\n", ground_link.describe_counters().c_str());
   if (signer) (void)signer->save_state();
+  if (replay_state) {
+    replay_state->save();
+    if (replay_state->failed_saves() > 0) {
+      log->warn("the signing replay state could not be saved {} time(s) beside {}", replay_state->failed_saves(),
+                state.string());
+    }
+  }
   return 0;
 }

@@ -50,7 +50,8 @@ struct LinksSection {
 struct SigningSection {
   bool required = true;             // refuse unsigned / badly signed / replayed uplink frames
   std::string key_file;             // from `skytrack-gcs keygen`; empty or missing = refuse everything
-  std::string state_file;           // last signing timestamps, kept across restarts
+  std::string state_file;           // last signing timestamps, kept across restarts (+ .uplink-streams,
+                                    // .downlink-streams: the replay state of what we receive)
 };
 
 struct TelemetrySection {

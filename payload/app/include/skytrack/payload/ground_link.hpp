@@ -82,6 +82,8 @@ class GroundLink {
 
   [[nodiscard]] const LinkCounters& counters(LinkId link) const { return counters_[index(link)]; }
   [[nodiscard]] bool ground_station_up() const { return watchdog_.up(); }
+  // The signature checker of a link (nullptr without a key), for keeping its replay state across restarts.
+  [[nodiscard]] protocol::Verifier* verifier(LinkId link) { return verifiers_[index(link)].get(); }
   [[nodiscard]] std::string describe_counters() const;
 
  private:
