@@ -61,7 +61,8 @@ std::string control_param_name_of(double gimbal::ControlParams::*member) {
 GroundLink::GroundLink(GroundLinkSettings settings, link::EventLoop& loop, link::Transport& uplink,
                        link::Transport& downlink, FrameLoop& frames, ParamTable& params,
                        const gimbal::Capabilities& caps, std::optional<protocol::SigningKey> key,
-                       protocol::Signer* uplink_signer, std::shared_ptr<spdlog::logger> log)
+                       protocol::Signer* uplink_signer, protocol::Signer* downlink_signer,
+                       std::shared_ptr<spdlog::logger> log)
     : settings_{std::move(settings)},
       loop_{loop},
       transports_{&uplink, &downlink},
@@ -72,6 +73,7 @@ GroundLink::GroundLink(GroundLinkSettings settings, link::EventLoop& loop, link:
       boot_{loop.now()},
       have_key_{key.has_value()},
       uplink_signer_{uplink_signer},
+      downlink_signer_{downlink_signer},
       scheduler_{stream_defaults(settings_.telemetry)},
       commands_{settings_.identity, capabilities(settings_.telemetry)},
       watchdog_{std::chrono::milliseconds{settings_.watchdogs.gcs_timeout_ms}},
@@ -82,9 +84,10 @@ GroundLink::GroundLink(GroundLinkSettings settings, link::EventLoop& loop, link:
   if (key) {
     for (auto& v : verifiers_) v = std::make_unique<protocol::Verifier>(*key, policy, loop_.clock());
     verifiers_[index(LinkId::uplink)]->adopt_into(uplink_signer_);
+    verifiers_[index(LinkId::downlink)]->adopt_into(downlink_signer_);
   }
   for (std::size_t l = 0; l < 2; ++l) {
-    protocol::Signer* signer = l == index(LinkId::uplink) ? uplink_signer_ : nullptr;
+    protocol::Signer* signer = l == index(LinkId::uplink) ? uplink_signer_ : downlink_signer_;
     encoders_[l][0] = std::make_unique<protocol::Encoder>(settings_.identity.system_id,
                                                           settings_.identity.camera_component, signer);
     encoders_[l][1] = std::make_unique<protocol::Encoder>(settings_.identity.system_id,

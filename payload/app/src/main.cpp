@@ -153,10 +153,17 @@ int main(int argc, char** argv) {
   std::optional<skytrack::protocol::Signer> signer;
   std::filesystem::path state = config.signing.state_file;
   if (state.empty()) state = config.signing.key_file + ".payload-state";
+  // With a key both links are signed, each with its own link id and timestamp stream: link 0 the
+  // pass-through (timestamps in `state`), link 1 the downlink (timestamps in <state>.downlink).
+  std::optional<skytrack::protocol::Signer> downlink_signer;
   if (key) {
     auto s = skytrack::protocol::Signer::create(*key, 0, clock, state);
     if (!s) return fail("signing.state_file " + state.string() + ": " + std::string{skytrack::protocol::to_string(s.error())});
     signer.emplace(std::move(*s));
+    const std::filesystem::path down_state = state.string() + ".downlink";
+    auto d = skytrack::protocol::Signer::create(*key, 1, clock, down_state);
+    if (!d) return fail("signing state " + down_state.string() + ": " + std::string{skytrack::protocol::to_string(d.error())});
+    downlink_signer.emplace(std::move(*d));
   }
 
   // --- gimbal ---
@@ -263,7 +270,8 @@ int main(int argc, char** argv) {
   gs.template_store_path = config.mode.template_file;
   gs.selection = fs.selection;
   sp::GroundLink ground_link{gs, loop, uplink->transport(), downlink->transport(), frames, params,
-                             driver.capabilities(), key, signer ? &*signer : nullptr, log};
+                             driver.capabilities(), key, signer ? &*signer : nullptr,
+                             downlink_signer ? &*downlink_signer : nullptr, log};
   ground = &ground_link;
   std::unique_ptr<sp::ReplayState> replay_state;  // before start(): the first frame is checked against it
   if (key) {
@@ -302,6 +310,7 @@ int main(int argc, char** argv) {
                wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0);
   std::fprintf(stderr, "skytrack-payload: links: %s\n", ground_link.describe_counters().c_str());
   if (signer) (void)signer->save_state();
+  if (downlink_signer) (void)downlink_signer->save_state();
   if (replay_state) {
     replay_state->save();
     if (replay_state->failed_saves() > 0) {

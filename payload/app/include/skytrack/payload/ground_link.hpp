@@ -66,11 +66,13 @@ struct GroundLinkSettings {
 class GroundLink {
  public:
   // `key` absent: unsigned frames pass only when signing is not required. `uplink_signer` signs what
-  // goes up the pass-through (nullptr = unsigned). All references must outlive the GroundLink.
+  // goes back through the pass-through, `downlink_signer` the telemetry and frames (nullptr = unsigned;
+  // each link has its own signer, so its own link id and timestamp stream). All references must
+  // outlive the GroundLink.
   GroundLink(GroundLinkSettings settings, link::EventLoop& loop, link::Transport& uplink,
              link::Transport& downlink, FrameLoop& frames, ParamTable& params, const gimbal::Capabilities& caps,
              std::optional<protocol::SigningKey> key, protocol::Signer* uplink_signer,
-             std::shared_ptr<spdlog::logger> log);
+             protocol::Signer* downlink_signer, std::shared_ptr<spdlog::logger> log);
   ~GroundLink();
   GroundLink(const GroundLink&) = delete;
   GroundLink& operator=(const GroundLink&) = delete;
@@ -131,6 +133,7 @@ class GroundLink {
   std::array<std::unique_ptr<protocol::Verifier>, 2> verifiers_;
   bool have_key_ = false;
   protocol::Signer* uplink_signer_;
+  protocol::Signer* downlink_signer_;
   // Encoders per link and component (sequence numbers are per sender and link).
   std::array<std::array<std::unique_ptr<protocol::Encoder>, 2>, 2> encoders_;
   std::unique_ptr<link::RateLimitedSender> uplink_sender_;
