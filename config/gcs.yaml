@@ -1,5 +1,6 @@
 # skytrack-gcs: the ground station. Every field is optional; these are the defaults.
-# Flags override: --downlink, --uplink, --key, --no-sign, --session-root.
+# Flags override: --downlink, --uplink, --key, --no-sign, --accept-unsigned, --session-root,
+# and for the console --graphics.
 identity:
   system_id: 255          # ground station (DESIGN.md)
   component_id: 190       # MAV_COMP_ID_MISSIONPLANNER
@@ -11,8 +12,14 @@ links:
   uplink: "udp:127.0.0.1:14555"     # to skytrack-link / the autopilot pass-through; or "serial:/dev/ttyUSB0:57600"
   uplink_bits_per_second: 57600     # the pass-through's rate: our token bucket never sends faster
 signing:
-  key_file: ""            # from `skytrack-gcs keygen`; relative to this file; empty = unsigned uplink
+  key_file: ""            # from `skytrack-gcs keygen`; relative to this file; empty = unsigned uplink and
+                          # nothing received is verified
   sign_uplink: true       # sign the uplink whenever a key is configured
+  downlink_require_signed: true  # with a key, what the payload sends (telemetry, frames, acks) is verified:
+                          # bad signatures and replays are always refused and counted; true also refuses
+                          # unsigned frames (skytrack-payload signs both links once it has the key);
+                          # false accepts them, counted and shown as "DOWNLINK UNSIGNED" (a camera that
+                          # does not sign)
 commands:
   ack_timeout_ms: 1000    # COMMAND_LONG resent (confirmation + 1) after this without COMMAND_ACK
   default_timeout_s: 10   # a command gives up after this
@@ -32,3 +39,7 @@ console:
   select_box_px: 48       # initial side of the keyboard selection box, frame pixels
   jog_rate: 0.5           # normalised gimbal rate while an arrow key is held
   jog_hold_ms: 250        # one key press keeps the rate this long (terminal key repeat refreshes it)
+  graphics: auto          # the frame: auto = a sixel image where the terminal has sixels (its environment
+                          # as libchafa's terminal database reads it: mlterm, foot, WezTerm, ...; else its
+                          # answer to Primary Device Attributes: xterm -ti vt340), libchafa symbols otherwise
+                          # and always inside tmux/screen; symbols; sixel (forced)

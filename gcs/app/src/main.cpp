@@ -20,8 +20,9 @@ using skytrack::gcs::GcsConfig;
 
 struct Overrides {
   std::string config_file;
-  std::string downlink, uplink, key_file, session_root, session_dir;
+  std::string downlink, uplink, key_file, session_root, session_dir, graphics;
   bool no_sign = false;
+  bool accept_unsigned = false;
 };
 
 skytrack::expected<GcsConfig, std::string> build_config(const Overrides& o) {
@@ -37,6 +38,12 @@ skytrack::expected<GcsConfig, std::string> build_config(const Overrides& o) {
   if (!o.uplink.empty()) c.links.uplink = o.uplink;
   if (!o.key_file.empty()) c.signing.key_file = o.key_file;
   if (o.no_sign) c.signing.sign_uplink = false;
+  if (o.accept_unsigned) c.signing.downlink_require_signed = false;
+  if (!o.graphics.empty()) {
+    const auto g = skytrack::gcs::console_graphics_from_string(o.graphics);
+    if (!g) return skytrack::unexpected("--graphics: unknown mode '" + o.graphics + "' (auto, symbols, sixel)");
+    c.console.graphics = *g;
+  }
   if (!o.session_root.empty()) c.session.root = o.session_root;
   if (auto v = c.validate(); !v) return skytrack::unexpected(v.error());
   return c;
@@ -68,8 +75,10 @@ int main(int argc, char** argv) {
   app.add_option("-c,--config", o.config_file, "ground station config (default: config/gcs.yaml when present)");
   app.add_option("--downlink", o.downlink, "telemetry/frames endpoint, e.g. udpin:0.0.0.0:14550");
   app.add_option("--uplink", o.uplink, "command endpoint, e.g. udp:127.0.0.1:14555 or serial:/dev/ttyUSB0:57600");
-  app.add_option("--key", o.key_file, "signing key file (from keygen); signs the uplink");
+  app.add_option("--key", o.key_file, "signing key file (from keygen); signs the uplink, verifies what comes back");
   app.add_flag("--no-sign", o.no_sign, "do not sign the uplink even when a key is configured");
+  app.add_flag("--accept-unsigned", o.accept_unsigned,
+               "with a key, accept unsigned frames from the payload (counted, shown as 'downlink unsigned')");
   app.add_option("--session-root", o.session_root, "folder under which session folders are made");
   app.add_option("--session", o.session_dir, "exact session folder to write (default: a new one under the root)");
 
@@ -78,6 +87,8 @@ int main(int argc, char** argv) {
   bool no_joystick = false;
   console->add_flag("--view", console_options.view, "also open an OpenCV window: drag a box with the mouse to select");
   console->add_flag("--no-joystick", no_joystick, "do not read a joystick");
+  console->add_option("--graphics", o.graphics,
+                      "frame drawing: auto (sixels where the terminal has them), symbols, sixel (config: console.graphics)");
 
   auto* run = app.add_subcommand("run", "run a mission file with no terminal; exit 0 only if every step succeeded");
   std::string mission_file;

@@ -57,6 +57,22 @@ void read_axis(const YAML::Node& n, AxisShaping& a, const std::string& where) {
 
 }  // namespace
 
+std::string_view to_string(ConsoleGraphics g) {
+  switch (g) {
+    case ConsoleGraphics::auto_detect: return "auto";
+    case ConsoleGraphics::symbols: return "symbols";
+    case ConsoleGraphics::sixel: return "sixel";
+  }
+  return "?";
+}
+
+std::optional<ConsoleGraphics> console_graphics_from_string(std::string_view s) {
+  for (auto g : {ConsoleGraphics::auto_detect, ConsoleGraphics::symbols, ConsoleGraphics::sixel}) {
+    if (s == to_string(g)) return g;
+  }
+  return std::nullopt;
+}
+
 expected<void, std::string> GcsConfig::validate() const {
   if (auto r = link::parse_endpoint(links.downlink); !r) return unexpected("links.downlink: " + r.error().message);
   if (auto r = link::parse_endpoint(links.uplink); !r) return unexpected("links.uplink: " + r.error().message);
@@ -92,9 +108,10 @@ expected<GcsConfig, std::string> parse_gcs_config(const std::string& text, const
     read(links, "uplink", c.links.uplink, "links");
     read(links, "uplink_bits_per_second", c.links.uplink_bits_per_second, "links");
     const auto signing = root["signing"];
-    known_keys(signing, "signing", {"key_file", "sign_uplink"});
+    known_keys(signing, "signing", {"key_file", "sign_uplink", "downlink_require_signed"});
     read(signing, "key_file", c.signing.key_file, "signing");
     read(signing, "sign_uplink", c.signing.sign_uplink, "signing");
+    read(signing, "downlink_require_signed", c.signing.downlink_require_signed, "signing");
     if (!c.signing.key_file.empty() && std::filesystem::path{c.signing.key_file}.is_relative()) {
       c.signing.key_file = (base_dir / c.signing.key_file).string();
     }
@@ -136,10 +153,18 @@ expected<GcsConfig, std::string> parse_gcs_config(const std::string& text, const
       }
     }
     const auto con = root["console"];
-    known_keys(con, "console", {"select_box_px", "jog_rate", "jog_hold_ms"});
+    known_keys(con, "console", {"select_box_px", "jog_rate", "jog_hold_ms", "graphics"});
     read(con, "select_box_px", c.console.select_box_px, "console");
     read(con, "jog_rate", c.console.jog_rate, "console");
     read(con, "jog_hold_ms", c.console.jog_hold_ms, "console");
+    if (con && con["graphics"]) {
+      const auto g = console_graphics_from_string(con["graphics"].Scalar());
+      if (!g) {
+        throw Bad{line_of(con["graphics"]),
+                  "console.graphics: unknown mode '" + con["graphics"].Scalar() + "' (auto, symbols, sixel)"};
+      }
+      c.console.graphics = *g;
+    }
   } catch (const Bad& b) {
     return unexpected("line " + std::to_string(b.line) + ": " + b.message);
   } catch (const YAML::Exception& e) {

@@ -38,15 +38,22 @@ expected<std::unique_ptr<GroundLink>, std::string> GroundLink::open(const GcsCon
   if (!up) return unexpected("uplink " + config.links.uplink + ": " + up.error().message());
   self->up_.emplace(std::move(*up));
 
-  if (!config.signing.key_file.empty() && config.signing.sign_uplink) {
-    auto key = protocol::SigningKey::load(config.signing.key_file);
-    if (!key) {
-      return unexpected("signing key " + config.signing.key_file + ": " + std::string{protocol::to_string(key.error())});
+  std::optional<protocol::SigningKey> key;
+  if (!config.signing.key_file.empty()) {
+    auto loaded = protocol::SigningKey::load(config.signing.key_file);
+    if (!loaded) {
+      return unexpected("signing key " + config.signing.key_file + ": " + std::string{protocol::to_string(loaded.error())});
     }
+    key = *loaded;
+  }
+  if (key && config.signing.sign_uplink) {
     auto signer = protocol::Signer::create(*key, kUplinkSigningLinkId, loop.clock());
     if (!signer) return unexpected("signer: " + std::string{protocol::to_string(signer.error())});
     self->signer_.emplace(std::move(*signer));
   }
+  // The key checks what we receive even when we do not sign (--no-sign).
+  self->check_ = std::make_unique<ReceiveCheck>(key, config.signing.downlink_require_signed, loop.clock(),
+                                                self->signer_ ? &*self->signer_ : nullptr);
   self->encoder_ = std::make_unique<protocol::Encoder>(config.identity.system_id, config.identity.component_id,
                                                        self->signer_ ? &*self->signer_ : nullptr);
   link::RateLimiterConfig rl;
@@ -61,17 +68,22 @@ expected<std::unique_ptr<GroundLink>, std::string> GroundLink::open(const GcsCon
   });
   self->sender_->set_on_bulk_space([raw] { raw->pump_bulk(); });
 
-  auto watch = [&](link::Transport& t, protocol::StreamParser& parser, bool& reported, const char* name)
-      -> expected<void, std::string> {
-    auto r = loop.watch(t.fd(), link::IoEvents::readable,
-                        [raw, &t, &parser, &reported, name](link::IoEvents) { raw->on_readable(t, parser, reported, name); });
+  auto watch = [&](link::Transport& t, protocol::StreamParser& parser, ReceivePath path, bool& reported,
+                   const char* name) -> expected<void, std::string> {
+    auto r = loop.watch(t.fd(), link::IoEvents::readable, [raw, &t, &parser, path, &reported, name](link::IoEvents) {
+      raw->on_readable(t, parser, path, reported, name);
+    });
     if (!r) return unexpected(std::string{name} + ": " + r.error().message());
     return {};
   };
-  if (auto r = watch(self->down_->transport(), self->down_parser_, self->down_error_reported_, "downlink"); !r) {
+  if (auto r = watch(self->down_->transport(), self->down_parser_, ReceivePath::downlink, self->down_error_reported_,
+                     "downlink");
+      !r) {
     return unexpected(r.error());
   }
-  if (auto r = watch(self->up_->transport(), self->up_parser_, self->up_error_reported_, "uplink"); !r) {
+  if (auto r = watch(self->up_->transport(), self->up_parser_, ReceivePath::uplink_return, self->up_error_reported_,
+                     "uplink");
+      !r) {
     return unexpected(r.error());
   }
   station.set_sink([raw](const protocol::Message& m, link::Priority p) { raw->send(m, p); });
@@ -80,8 +92,13 @@ expected<std::unique_ptr<GroundLink>, std::string> GroundLink::open(const GcsCon
 }
 
 std::string GroundLink::describe() const {
+  std::string rx = "received frames not verified (no key)";
+  if (check_->verifying()) {
+    rx = check_->require_signed() ? "received frames verified, unsigned refused"
+                                  : "received frames verified, unsigned accepted";
+  }
   return "downlink " + down_->transport().describe() + ", uplink " + up_->transport().describe() +
-         (signer_ ? " (signed)" : " (unsigned)");
+         (signer_ ? " (signed)" : " (unsigned)") + "; " + rx;
 }
 
 std::optional<std::uint16_t> GroundLink::downlink_port() const {
@@ -89,8 +106,8 @@ std::optional<std::uint16_t> GroundLink::downlink_port() const {
   return std::nullopt;
 }
 
-void GroundLink::on_readable(link::Transport& t, protocol::StreamParser& parser, bool& error_reported,
-                             const char* name) {
+void GroundLink::on_readable(link::Transport& t, protocol::StreamParser& parser, ReceivePath path,
+                             bool& error_reported, const char* name) {
   std::array<std::uint8_t, 65536> buf;
   for (int i = 0; i < 64; ++i) {  // bounded: one busy link cannot starve the loop
     auto n = t.read(buf);
@@ -103,6 +120,7 @@ void GroundLink::on_readable(link::Transport& t, protocol::StreamParser& parser,
     if (*n == 0) return;
     error_reported = false;
     parser.feed(std::span<const std::uint8_t>{buf.data(), *n}, [&](const protocol::Frame& f) {
+      if (!check_->check(path, f)) return;  // counted by the check; shown through note_rx_signing
       if (tap_) tap_(f.raw_bytes(), false);
       if (auto m = f.decode()) station_.on_message(*m, f.sysid, f.compid);
     });
@@ -133,6 +151,7 @@ void GroundLink::every_tick() {
   const auto& u = up_parser_.stats();
   station_.note_link_counters(d.good + u.good, d.lost + u.lost, d.bad_crc + u.bad_crc, frames_sent_,
                               send_refused_ + sender_->limiter().stats().dropped_oldest[1], signer_.has_value());
+  station_.note_rx_signing(check_->verifying(), check_->require_signed(), check_->stats());
   station_.tick();
   pump_bulk();
 }

@@ -1,6 +1,7 @@
 #include "skytrack/gcs/client/ground_station.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <type_traits>
 
@@ -91,6 +92,40 @@ void GroundStation::note_link_counters(std::uint64_t rx_frames, std::uint64_t rx
   view_.link.tx_frames = tx_frames;
   view_.link.tx_dropped = tx_dropped;
   view_.link.signing = signing;
+}
+
+namespace {
+// 1, 10, 100, ...: counts worth telling the operator about (a flood of forged frames is one line a decade).
+bool worth_an_event(std::uint64_t before, std::uint64_t now) {
+  for (std::uint64_t mark = 1; mark <= now && mark <= std::numeric_limits<std::uint64_t>::max() / 10; mark *= 10) {
+    if (before < mark) return true;
+  }
+  return false;
+}
+}  // namespace
+
+void GroundStation::note_rx_signing(bool verified, bool require_signed, const protocol::VerifierStats& stats) {
+  auto& l = view_.link;
+  const protocol::VerifierStats before = l.rx_signing;
+  l.rx_verified = verified;
+  l.rx_require_signed = require_signed;
+  l.rx_signing = stats;
+  const std::pair<protocol::Rejection, std::pair<std::uint64_t, std::uint64_t>> reasons[] = {
+      {protocol::Rejection::unsigned_frame, {before.unsigned_frame, stats.unsigned_frame}},
+      {protocol::Rejection::bad_signature, {before.bad_signature, stats.bad_signature}},
+      {protocol::Rejection::replay, {before.replay, stats.replay}},
+      {protocol::Rejection::too_old, {before.too_old, stats.too_old}},
+      {protocol::Rejection::too_many_streams, {before.too_many_streams, stats.too_many_streams}},
+  };
+  for (const auto& [reason, counts] : reasons) {
+    if (worth_an_event(counts.first, counts.second)) {
+      event("refused " + std::to_string(counts.second) + " frame(s) from the payload side: " +
+            std::string{protocol::to_string(reason)});
+    }
+  }
+  if (verified && before.accepted_unsigned == 0 && stats.accepted_unsigned > 0) {
+    event("downlink unsigned: accepting unsigned frames from the payload (signing.downlink_require_signed: false)");
+  }
 }
 
 void GroundStation::tick() {

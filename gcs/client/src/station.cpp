@@ -46,6 +46,13 @@ TelemetryRow telemetry_row(const PayloadView& v, WallTime t) {
   r.payload_fps = k.fps;
   r.latency_ms = k.latency_ms;
   r.rtt_ms = v.link.rtt_ms.value_or(std::nan(""));
+  const auto& sg = v.link.rx_signing;
+  r.rx_signed = sg.accepted_signed;
+  r.rx_unsigned = sg.accepted_unsigned;
+  r.rx_refused_unsigned = sg.unsigned_frame;
+  r.rx_refused_bad_signature = sg.bad_signature;
+  r.rx_refused_replay = sg.replay;
+  r.rx_refused_too_old = sg.too_old + sg.too_many_streams;
   return r;
 }
 

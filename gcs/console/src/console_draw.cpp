@@ -20,6 +20,27 @@ std::string fmt(fmt::format_string<A...> f, A&&... a) {
 }
 }  // namespace
 
+std::vector<std::string> rx_signing_lines(const LinkView& l) {
+  if (!l.rx_verified) return {" rx not verified (no key)"};
+  const auto& s = l.rx_signing;
+  std::vector<std::string> out{" rx verified " + std::to_string(s.accepted_signed) + " signed " +
+                               std::to_string(s.accepted_unsigned) + " unsig"};
+  if (s.rejected() > 0) {
+    std::string why;
+    const std::pair<const char*, std::uint64_t> reasons[] = {{"badsig", s.bad_signature},
+                                                              {"replay", s.replay},
+                                                              {"unsig", s.unsigned_frame},
+                                                              {"old", s.too_old + s.too_many_streams}};
+    for (const auto& [name, n] : reasons) {
+      if (n > 0) why += std::string{" "} + name + " " + std::to_string(n);
+    }
+    out.push_back(" rx refused " + std::to_string(s.rejected()));
+    out.push_back(" " + why);
+  }
+  if (!l.rx_require_signed && s.accepted_unsigned > 0) out.emplace_back(" DOWNLINK UNSIGNED");
+  return out;
+}
+
 Screen::Screen() {
   std::setlocale(LC_ALL, "");
   unicode_ = std::strcmp(nl_langinfo(CODESET), "UTF-8") == 0;
@@ -111,6 +132,7 @@ void Screen::draw_status(const DrawInput& in, int top, int left, int width, int 
   line(" frames " + std::to_string(l.images_received) + " received, " + std::to_string(l.images_dropped) + " lost");
   line(std::string{" signing "} + (l.signing ? "ON" : "OFF") + "  payload rejected " +
        std::to_string(l.payload_rx_rejected));
+  for (const auto& text : rx_signing_lines(l)) line(text, text.find("UNSIGNED") != std::string::npos);
   line(" tx " + std::to_string(l.tx_frames) + " dropped " + std::to_string(l.tx_dropped) + " setpoints " +
        std::to_string(in.setpoints_sent));
   const auto& t = v.tracker;

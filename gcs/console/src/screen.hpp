@@ -7,6 +7,7 @@
 //  ├ events (newest last) ────────────────────────┴──────────────────────────────┤
 //  └ prompt / help line ─────────────────────────────────────────────────────────┘
 #include <string>
+#include <vector>
 
 #include "skytrack/gcs/client/payload_view.hpp"
 #include "skytrack/gcs/console/controller.hpp"
@@ -24,6 +25,9 @@ struct DrawInput {
   std::string message;    // last operator message (bad input, refused action)
   std::uint64_t setpoints_sent = 0;
 };
+
+// The status lines about what we receive from the payload: verified or not, counts, refusals by reason.
+[[nodiscard]] std::vector<std::string> rx_signing_lines(const LinkView& link);
 
 class Screen {
  public:

@@ -18,3 +18,6 @@ add_dependencies(loopback_gcs_console gcs_payload_peer skytrack-gcs)
 skytrack_test(NAME loopback_gcs_view SOURCES test_console_view.cpp
               LIBS skytrack::testsupport LABELS loopback TIMEOUT 200)
 add_dependencies(loopback_gcs_view gcs_payload_peer skytrack-gcs)
+skytrack_test(NAME loopback_gcs_signing SOURCES test_downlink_signing.cpp
+              LIBS skytrack::testsupport skytrack::protocol skytrack::shared LABELS loopback TIMEOUT 200)
+add_dependencies(loopback_gcs_signing gcs_payload_peer skytrack-gcs)

@@ -1,7 +1,9 @@
 #pragma once
 // What the ground station's loopback tests share: the scripted payload peer on free UDP ports, the
-// skytrack-gcs command line pointed at it, and reading the peer's log of what it received.
+// skytrack-gcs command line pointed at it, reading the peer's log of what it received, and a tmux
+// terminal to run the console in.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <sstream>
@@ -38,6 +40,8 @@ class PeerHarness {
   [[nodiscard]] std::filesystem::path log() const { return dir_ / "peer.log"; }
   [[nodiscard]] std::string peer_log() const { return slurp(log()); }
   [[nodiscard]] const skytrack::test::TempDir& dir() const { return dir_; }
+  // Where the ground station listens for telemetry (what the peer sends to).
+  [[nodiscard]] std::uint16_t downlink_port() const { return down_; }
   // The skytrack-gcs arguments that point it at this peer, with its session in <dir>/session.
   [[nodiscard]] std::vector<std::string> gcs_args() const {
     return {skytrack::test::program("skytrack-gcs").string(), "--config",
@@ -59,6 +63,63 @@ class PeerHarness {
   skytrack::test::TempDir dir_{"skytrack-gcs-loopback"};
   std::uint16_t down_, up_;
   std::unique_ptr<skytrack::test::Process> peer_;
+};
+
+// A 100x30 terminal: tmux on a private socket; keys with send-keys, the screen with capture-pane.
+class Tmux {
+ public:
+  explicit Tmux(const std::vector<std::string>& command, std::vector<std::string> env = {})
+      : socket_{"skytrack-gcs-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter_++)} {
+    std::vector<std::string> argv{"/usr/bin/tmux", "-L", socket_, "new-session", "-d", "-x", "100", "-y", "30"};
+    for (const auto& e : env) {
+      argv.push_back("-e");
+      argv.push_back(e);
+    }
+    std::string cmd;
+    for (const auto& a : command) cmd += "'" + a + "' ";
+    argv.push_back(cmd + "; sleep 30");  // keep the pane (and its last screen) after an exit
+    auto r = skytrack::test::run(argv, std::chrono::seconds{20});
+    started_ = r.exit_code == 0;
+    EXPECT_TRUE(started_) << r.err;
+  }
+  ~Tmux() { (void)skytrack::test::run({"/usr/bin/tmux", "-L", socket_, "kill-server"}, std::chrono::seconds{20}); }
+  Tmux(const Tmux&) = delete;
+  Tmux& operator=(const Tmux&) = delete;
+  [[nodiscard]] std::string screen() const {
+    return skytrack::test::run({"/usr/bin/tmux", "-L", socket_, "capture-pane", "-p", "-t", "0"},
+                               std::chrono::seconds{20})
+        .out;
+  }
+  void keys(const std::vector<std::string>& keys) const {
+    std::vector<std::string> argv{"/usr/bin/tmux", "-L", socket_, "send-keys", "-t", "0"};
+    argv.insert(argv.end(), keys.begin(), keys.end());
+    (void)skytrack::test::run(argv, std::chrono::seconds{20});
+  }
+  bool wait_for(const std::string& needle, std::chrono::milliseconds timeout) const {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      if (screen().find(needle) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds{100});
+    }
+    return false;
+  }
+  // Waits until the program in the pane has exited (the pane runs the trailing `sleep`).
+  bool wait_exit(std::chrono::milliseconds timeout) const {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      const auto r = skytrack::test::run(
+          {"/usr/bin/tmux", "-L", socket_, "display-message", "-p", "-t", "0", "#{pane_current_command}"},
+          std::chrono::seconds{20});
+      if (r.out.rfind("sleep", 0) == 0) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds{100});
+    }
+    return false;
+  }
+
+ private:
+  static inline int counter_ = 0;
+  std::string socket_;
+  bool started_ = false;
 };
 
 }  // namespace skytrack::gcs::test

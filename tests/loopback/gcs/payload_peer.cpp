@@ -7,7 +7,9 @@
 //   --uplink-port P     receive commands on 127.0.0.1:P (replies go back to the sender)
 //   --mode normal|silent|deaf   silent: sends nothing, answers nothing; deaf: heartbeats only
 //   --drop-commands N   ignore the first N COMMAND_LONGs (the ground must retry)
-//   --key FILE          refuse unsigned uplink frames (counted in SKYTRACK_LINK_STATS)
+//   --key FILE          refuse unsigned uplink frames (counted in SKYTRACK_LINK_STATS), and sign what it
+//                       sends, as the payload does: link id 0 on the uplink, 1 on the downlink
+//   --sign-downlink no  with --key, send the downlink unsigned all the same (a camera that does not sign)
 //   --start-delay-ms D  start talking only after D ms (a late payload)
 #include <chrono>
 #include <cmath>
@@ -36,7 +38,7 @@ namespace {
 
 struct Options {
   std::uint16_t downlink_port = 14550, uplink_port = 14555;
-  std::string mode = "normal", log = "/dev/stdout", key;
+  std::string mode = "normal", log = "/dev/stdout", key, sign_downlink = "yes";
   int drop_commands = 0, start_delay_ms = 0;
 };
 
@@ -87,8 +89,9 @@ class Peer {
   std::unique_ptr<skytrack::link::UdpTransport> downlink_, uplink_;
   skytrack::protocol::Encoder cam_, cam_up_, gimbal_, gimbal_up_;  // one sequence counter per link
   skytrack::protocol::StreamParser parser_;
-  std::optional<skytrack::protocol::Verifier> verifier_;
   skytrack::SystemClock clock_;
+  std::optional<skytrack::protocol::Verifier> verifier_;
+  std::optional<skytrack::protocol::Signer> up_signer_, down_signer_;
   skytrack::transfer::TemplateReceiver templates_;
   std::uint8_t state_ = 0;  // SKYTRACK_TRACKER_STATE
   Clock::time_point acquire_until_{};
@@ -298,6 +301,14 @@ int Peer::run() {
       return 2;
     }
     verifier_.emplace(*key, skytrack::protocol::SigningPolicy::require_signed, clock_);
+    up_signer_.emplace(std::move(*skytrack::protocol::Signer::create(*key, 0, clock_)));
+    cam_up_.set_signer(&*up_signer_);
+    gimbal_up_.set_signer(&*up_signer_);
+    if (o_.sign_downlink != "no") {
+      down_signer_.emplace(std::move(*skytrack::protocol::Signer::create(*key, 1, clock_)));
+      cam_.set_signer(&*down_signer_);
+      gimbal_.set_signer(&*down_signer_);
+    }
   }
   note("READY");
   std::this_thread::sleep_for(std::chrono::milliseconds{o_.start_delay_ms});
@@ -326,6 +337,7 @@ int main(int argc, char** argv) {
     else if (k == "--mode") o.mode = v;
     else if (k == "--log") o.log = v;
     else if (k == "--key") o.key = v;
+    else if (k == "--sign-downlink") o.sign_downlink = v;
     else if (k == "--drop-commands") o.drop_commands = std::stoi(v);
     else if (k == "--start-delay-ms") o.start_delay_ms = std::stoi(v);
     else {

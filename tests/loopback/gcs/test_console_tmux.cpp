@@ -1,7 +1,5 @@
 // The console in a real terminal: tmux on a private socket at 100x30, keys sent with send-keys, the
 // screen read with capture-pane (polled, never a fixed sleep), against the scripted payload peer.
-#include <unistd.h>
-
 #include <regex>
 
 #include "gcs_harness.hpp"
@@ -9,46 +7,6 @@
 namespace skytrack::gcs::test {
 namespace {
 using namespace std::chrono_literals;
-
-class Tmux {
- public:
-  explicit Tmux(const std::vector<std::string>& command, std::vector<std::string> env = {})
-      : socket_{"skytrack-gcs-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter_++)} {
-    std::vector<std::string> argv{"/usr/bin/tmux", "-L", socket_, "new-session", "-d", "-x", "100", "-y", "30"};
-    for (const auto& e : env) {
-      argv.push_back("-e");
-      argv.push_back(e);
-    }
-    std::string cmd;
-    for (const auto& a : command) cmd += "'" + a + "' ";
-    argv.push_back(cmd + "; sleep 30");  // keep the pane (and its last screen) after an exit
-    auto r = skytrack::test::run(argv, 20s);
-    started_ = r.exit_code == 0;
-    EXPECT_TRUE(started_) << r.err;
-  }
-  ~Tmux() { (void)skytrack::test::run({"/usr/bin/tmux", "-L", socket_, "kill-server"}, 20s); }
-  [[nodiscard]] std::string screen() const {
-    return skytrack::test::run({"/usr/bin/tmux", "-L", socket_, "capture-pane", "-p", "-t", "0"}, 20s).out;
-  }
-  void keys(const std::vector<std::string>& keys) const {
-    std::vector<std::string> argv{"/usr/bin/tmux", "-L", socket_, "send-keys", "-t", "0"};
-    argv.insert(argv.end(), keys.begin(), keys.end());
-    (void)skytrack::test::run(argv, 20s);
-  }
-  bool wait_for(const std::string& needle, std::chrono::milliseconds timeout) const {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-      if (screen().find(needle) != std::string::npos) return true;
-      std::this_thread::sleep_for(100ms);
-    }
-    return false;
-  }
-
- private:
-  static inline int counter_ = 0;
-  std::string socket_;
-  bool started_ = false;
-};
 
 std::optional<std::uint32_t> shown_frame(const std::string& screen) {
   static const std::regex re{R"(frame #(\d+) \d+x\d+)"};

@@ -6,5 +6,5 @@ skytrack_test(NAME unit_gcs_session SOURCES test_session_writer.cpp
               LIBS skytrack::gcs_session skytrack::testsupport opencv_imgcodecs LABELS unit)
 skytrack_test(NAME unit_gcs_console SOURCES test_console_keys.cpp
               LIBS skytrack::gcs_console LABELS unit)
-skytrack_test(NAME unit_gcs_client SOURCES test_ground_station.cpp test_gcs_config.cpp
+skytrack_test(NAME unit_gcs_client SOURCES test_ground_station.cpp test_gcs_config.cpp test_receive_check.cpp
               LIBS skytrack::gcs_client skytrack::testsupport LABELS unit)

@@ -40,6 +40,24 @@ TEST(GcsConfig, ErrorsNameTheLineAndField) {
   EXPECT_NE(c.error().find("commands.ack_timeout_ms"), std::string::npos) << c.error();
 }
 
+TEST(GcsConfig, DownlinkSigningPolicyAndConsoleGraphicsAreRead) {
+  auto c = parse_gcs_config("", ".");
+  ASSERT_TRUE(c.has_value()) << c.error();
+  EXPECT_TRUE(c->signing.downlink_require_signed);
+  EXPECT_EQ(c->console.graphics, ConsoleGraphics::auto_detect);
+  c = parse_gcs_config("signing: {downlink_require_signed: false}\nconsole: {graphics: sixel}\n", ".");
+  ASSERT_TRUE(c.has_value()) << c.error();
+  EXPECT_FALSE(c->signing.downlink_require_signed);
+  EXPECT_EQ(c->console.graphics, ConsoleGraphics::sixel);
+  c = parse_gcs_config("console:\n  graphics: kitty\n", ".");
+  ASSERT_FALSE(c.has_value());
+  EXPECT_NE(c.error().find("line 2: console.graphics: unknown mode 'kitty' (auto, symbols, sixel)"), std::string::npos)
+      << c.error();
+  c = parse_gcs_config("signing: {downlink_require_signed: maybe}\n", ".");
+  ASSERT_FALSE(c.has_value());
+  EXPECT_NE(c.error().find("signing.downlink_require_signed"), std::string::npos) << c.error();
+}
+
 TEST(GcsConfig, KeyFileIsRelativeToTheConfigFile) {
   auto c = parse_gcs_config("signing: {key_file: k.key}\n", "/etc/skytrack");
   ASSERT_TRUE(c.has_value()) << c.error();

@@ -5,7 +5,7 @@
 //              gimbal_component: 154}
 //   links:    {downlink: "udpin:0.0.0.0:14550", uplink: "udp:127.0.0.1:14555",
 //              uplink_bits_per_second: 57600}
-//   signing:  {key_file: "", sign_uplink: true}
+//   signing:  {key_file: "", sign_uplink: true, downlink_require_signed: true}
 //   commands: {ack_timeout_ms: 1000, default_timeout_s: 10}
 //   discovery_interval_ms: 1000
 //   session:  {root: sessions, write_frames: true, write_overlays: true}
@@ -13,10 +13,12 @@
 //              yaw: {axis: 0, deadband: 0.05, expo: 0.0, invert: false},
 //              pitch: {axis: 1, deadband: 0.05, expo: 0.0, invert: true},
 //              buttons: {0: track, 1: stop, 2: centre, 3: select}}
-//   console:  {select_box_px: 48, jog_rate: 0.5, view: false}
+//   console:  {select_box_px: 48, jog_rate: 0.5, jog_hold_ms: 250, graphics: auto}
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "skytrack/gcs/joystick/shaping.hpp"
 #include "skytrack/shared/expected.hpp"
@@ -38,8 +40,12 @@ struct LinkSection {
 };
 
 struct SigningSection {
-  std::string key_file;     // 32-byte key from `skytrack-gcs keygen`; empty = no signing
+  std::string key_file;     // 32-byte key from `skytrack-gcs keygen`; empty = no signing, nothing verified
   bool sign_uplink = true;  // sign when a key is configured
+  // With a key, what the payload sends is verified (bad signatures and replays are always refused).
+  // true: unsigned frames are refused too (the payload signs everything once it has a key); false: they
+  // are accepted, counted and shown as "downlink unsigned" (a camera that does not sign).
+  bool downlink_require_signed = true;
 };
 
 struct CommandSection {
@@ -53,10 +59,19 @@ struct SessionSection {
   bool write_overlays = true;
 };
 
+// How the console draws the frame: libchafa symbols in coloured cells (every terminal), or a sixel
+// image (DEC terminal graphics: xterm -ti vt340, mlterm, foot, WezTerm, ...). auto_detect: sixels when
+// the terminal says it has them (its environment as chafa's term database reads it, else its answer to
+// Primary Device Attributes), symbols otherwise and always inside tmux/screen.
+enum class ConsoleGraphics : std::uint8_t { auto_detect, symbols, sixel };
+[[nodiscard]] std::string_view to_string(ConsoleGraphics g);  // "auto" "symbols" "sixel"
+[[nodiscard]] std::optional<ConsoleGraphics> console_graphics_from_string(std::string_view s);
+
 struct ConsoleSection {
   int select_box_px = 48;  // initial side of the keyboard selection box
   double jog_rate = 0.5;   // normalised rate an arrow key commands, [0, 1]
   int jog_hold_ms = 250;   // how long one key press keeps the rate up (keys auto-repeat)
+  ConsoleGraphics graphics = ConsoleGraphics::auto_detect;
 };
 
 struct GcsConfig {

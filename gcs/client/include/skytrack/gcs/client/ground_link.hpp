@@ -4,8 +4,10 @@
 //   uplink    (udp:127.0.0.1:14555 or serial:DEV:BAUD)  commands, setpoints, template chunks out through a
 //             priority token bucket at the pass-through's bit rate, signed when a key is configured;
 //             the payload's acks come back on it too
-// Every frame both ways is offered to the session log (which strips signatures). A dead link is an
-// event and a counter, never an exception or a stall.
+// With a key loaded, every received frame passes ReceiveCheck first (signature, replay, unsigned policy);
+// a refused frame is counted and goes no further: not decoded, not shown, not recorded. Every frame sent
+// and every accepted frame received is offered to the session log (which strips signatures). A dead
+// link is an event and a counter, never an exception or a stall.
 #include <functional>
 #include <memory>
 #include <optional>
@@ -13,6 +15,7 @@
 
 #include "skytrack/gcs/client/config.hpp"
 #include "skytrack/gcs/client/ground_station.hpp"
+#include "skytrack/gcs/client/receive_check.hpp"
 #include "skytrack/protocol/frame.hpp"
 #include "skytrack/protocol/parser.hpp"
 #include "skytrack/protocol/signing.hpp"
@@ -36,6 +39,7 @@ class GroundLink {
   void set_frame_tap(std::function<void(std::span<const std::uint8_t>, bool outgoing)> tap) { tap_ = std::move(tap); }
 
   [[nodiscard]] bool signing() const { return signer_.has_value(); }
+  [[nodiscard]] const ReceiveCheck& receive_check() const { return *check_; }
   [[nodiscard]] const protocol::ParserStats& downlink_stats() const { return down_parser_.stats(); }
   [[nodiscard]] const protocol::ParserStats& uplink_stats() const { return up_parser_.stats(); }
   [[nodiscard]] std::uint64_t frames_sent() const { return frames_sent_; }
@@ -45,7 +49,8 @@ class GroundLink {
 
  private:
   GroundLink(const GcsConfig& config, link::EventLoop& loop, GroundStation& station);
-  void on_readable(link::Transport& t, protocol::StreamParser& parser, bool& error_reported, const char* name);
+  void on_readable(link::Transport& t, protocol::StreamParser& parser, ReceivePath path, bool& error_reported,
+                   const char* name);
   void send(const protocol::Message& m, link::Priority p);
   void pump_bulk();
   void every_tick();
@@ -57,6 +62,7 @@ class GroundLink {
   std::optional<link::OpenEndpoint> up_;
   std::unique_ptr<link::RateLimitedSender> sender_;
   std::optional<protocol::Signer> signer_;
+  std::unique_ptr<ReceiveCheck> check_;
   std::unique_ptr<protocol::Encoder> encoder_;
   protocol::StreamParser down_parser_;
   protocol::StreamParser up_parser_;

@@ -73,6 +73,9 @@ class GroundStation {
   // Link-side counters the view shows.
   void note_link_counters(std::uint64_t rx_frames, std::uint64_t rx_lost, std::uint64_t rx_bad,
                           std::uint64_t tx_frames, std::uint64_t tx_dropped, bool signing);
+  // The receive-side signing counters (ReceiveCheck). New refusals become events (the first of each
+  // reason, then at 10, 100, 1000, ...), and so does the first unsigned frame accepted with a key.
+  void note_rx_signing(bool verified, bool require_signed, const protocol::VerifierStats& stats);
 
   // --- operator / mission actions ---
   CommandId command(std::uint16_t mav_cmd, std::array<float, 7> params, std::uint8_t target_component,

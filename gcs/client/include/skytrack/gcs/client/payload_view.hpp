@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "skytrack/gcs/session/overlay.hpp"
+#include "skytrack/protocol/signing.hpp"
 #include "skytrack/shared/clock.hpp"
 
 namespace skytrack::gcs {
@@ -41,6 +42,9 @@ struct LinkView {
   std::uint64_t rx_frames = 0, rx_lost = 0, rx_bad = 0;   // MAVLink frames on our side
   std::uint64_t images_received = 0, images_dropped = 0;  // sampled JPEG frames
   bool signing = false;              // our uplink is signed
+  bool rx_verified = false;          // a key is loaded: what the payload sends is verified (ReceiveCheck)
+  bool rx_require_signed = true;     // ... and unsigned frames are refused
+  protocol::VerifierStats rx_signing;  // accepted/refused frames from the payload, both receive paths
   std::uint32_t payload_rx_rejected = 0;  // the payload's count of refused uplink frames (unsigned, replay…)
   std::uint32_t payload_rx_lost = 0;
   std::uint64_t tx_frames = 0;

@@ -17,6 +17,10 @@ struct TelemetryRow {
   double gimbal_pitch_deg = 0.0, gimbal_yaw_deg = 0.0;
   double gimbal_pitch_rate_degs = 0.0, gimbal_yaw_rate_degs = 0.0;
   double payload_fps = 0.0, latency_ms = 0.0, rtt_ms = 0.0;
+  // Frames from the payload so far, as the signing check saw them (all 0 with no key, and in a replay).
+  std::uint64_t rx_signed = 0, rx_unsigned = 0;  // accepted
+  std::uint64_t rx_refused_unsigned = 0, rx_refused_bad_signature = 0, rx_refused_replay = 0,
+                rx_refused_too_old = 0;  // too old also counts a full stream table
 
   [[nodiscard]] static std::string csv_header();
   [[nodiscard]] std::string to_csv() const;
