@@ -10,3 +10,20 @@ foreach(t skytrack-payload skytrack-link skytrack-gcs skytrack-sim-snapshot)
     add_dependencies(e2e_system ${t})
   endif()
 endforeach()
+
+# The operator's ground station in the test process (the real gcs library; SDL's virtual joystick exists
+# only in the process that attaches it) against the real payload and link processes.
+find_package(SDL2 REQUIRED)
+skytrack_test(NAME e2e_operator
+  SOURCES test_manual_control_e2e.cpp test_restart_e2e.cpp
+  LIBS skytrack::gcs_client skytrack::gcs_joystick skytrack::protocol skytrack::transfer skytrack::testsupport
+       SDL2::SDL2
+  LABELS e2e TIMEOUT 400 SERIAL)
+# mav_peer.hpp (system.hpp) and the payload's replay-state save period (a constant in a header).
+target_include_directories(e2e_operator PRIVATE ${PROJECT_SOURCE_DIR}/tests/loopback/payload
+                           ${PROJECT_SOURCE_DIR}/payload/app/include)
+foreach(t skytrack-payload skytrack-link)
+  if(TARGET ${t})
+    add_dependencies(e2e_operator ${t})
+  endif()
+endforeach()

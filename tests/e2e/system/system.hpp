@@ -71,6 +71,7 @@ struct SystemOptions {
   std::vector<std::string> downlink_flags;
   std::uint32_t seed = 1;
   std::string extra_yaml;                 // appended to the payload config
+  std::string gimbal_yaml = "{ backend: sim }";  // the payload config's gimbal section
 };
 
 class System {
@@ -102,7 +103,7 @@ class System {
     }
     std::ofstream cfg{dir_ / "payload.yaml"};
     cfg << "camera: { uri: \"" << camera << "\" }\n"
-        << "gimbal: { backend: sim }\n"
+        << "gimbal: " << options_.gimbal_yaml << "\n"
         << "links:\n"
         << "  downlink: \"udp:127.0.0.1:" << payload_down_target << "\"\n"
         << "  uplink: \"udpin:127.0.0.1:" << payload_up_ << "\"\n"
@@ -138,6 +139,7 @@ class System {
   [[nodiscard]] const std::filesystem::path& key_path() const { return key_path_; }
   [[nodiscard]] std::uint16_t ground_down_port() const { return ground_down_; }
   [[nodiscard]] std::uint16_t ground_up_target() const { return ground_up_target_; }
+  [[nodiscard]] std::uint16_t payload_uplink_port() const { return payload_up_; }
   [[nodiscard]] std::map<std::uint64_t, Truth> truth() const { return read_truth(truth_path()); }
 
   // Says hello (a GCS heartbeat, so the payload's udpin socket learns where to answer) until the

@@ -1,0 +1,306 @@
+// Issue 6, end-to-end test 5: manual control. The operator's ground station is the test process itself (the
+// real gcs library, see operator_station.hpp) reading an SDL2 virtual joystick through gcs::SdlJoystick and
+// gcs::StickInterpreter, exactly as the console wires them (poll -> interpret -> GroundStation's setpoint
+// streamer -> signed uplink); the real skytrack-payload (simulated camera and gimbal) behind a real
+// skytrack-link pass-through. What the gimbal does is read from the payload's GIMBAL_DEVICE_ATTITUDE_STATUS.
+#include <SDL.h>
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <sstream>
+#include <thread>
+
+#include "counters.hpp"
+#include "operator_station.hpp"
+#include "skytrack/gcs/joystick/sdl_joystick.hpp"
+
+using namespace std::chrono_literals;
+using namespace skytrack;
+using namespace skytrack::test;
+namespace msg = skytrack::protocol::msg;
+
+namespace {
+
+// The configuration under test; every bound below is derived from these.
+constexpr int kSetpointTimeoutMs = 500;   // payload watchdogs.setpoint_timeout_ms
+constexpr int kGcsTimeoutMs = 10000;      // payload watchdogs.gcs_timeout_ms: beyond the freeze's bound, so only
+                                          // the setpoint watchdog can stop the gimbal there
+constexpr double kManRate = 0.5;          // GMB_MAN_RATE, rad/s at full deflection
+constexpr double kMaxAccel = 8.0;         // GMB_MAX_ACC, rad/s^2 (the sim axes allow 10)
+constexpr double kSimCommandDelayS = 0.02;
+constexpr double kSimMeasurementDelayS = 0.01;
+constexpr double kAttitudeHz = 50;
+constexpr int kLinkLatencyMs = 30;        // skytrack-link on the uplink
+constexpr double kDeadband = 0.05;        // the ground station's stick deadband (both axes)
+constexpr std::int16_t kHalf = 16384;     // half deflection, raw SDL units
+constexpr double kStoppedRads = 1e-3;     // |rate| below this on both axes = stopped
+
+double shaped(std::int16_t raw) {  // QGC-style deadband rescale, what the ground station sends (|x| >= deadband)
+  const double x = raw / 32767.0;
+  return (std::abs(x) - kDeadband) / (1 - kDeadband) * (x < 0 ? -1 : 1);
+}
+
+// Setpoints (GIMBAL_MANAGER_SET_MANUAL_CONTROL) that left the ground station since wire index `from`.
+struct SentSetpoint {
+  MonoTime at;
+  double pitch_rate, yaw_rate;
+};
+std::vector<SentSetpoint> setpoints(const std::vector<WireFrame>& wire, std::size_t from) {
+  std::vector<SentSetpoint> out;
+  for (std::size_t i = from; i < wire.size(); ++i) {
+    if (!wire[i].outgoing) continue;
+    if (auto m = wire[i].frame.as<msg::GimbalManagerSetManualControl>()) out.push_back({wire[i].at, m->pitch_rate, m->yaw_rate});
+  }
+  return out;
+}
+
+// What the ground station sent after the stick let go (setpoints since then): the streamer may still send
+// the old deflection once (its timer can run before the next joystick read), then exactly one zero, then
+// nothing. Returns the zero; fails the test otherwise.
+std::optional<SentSetpoint> one_zero_then_silence(const std::vector<SentSetpoint>& sent, const char* what) {
+  std::size_t zeros = 0, first_zero = sent.size();
+  for (std::size_t i = 0; i < sent.size(); ++i) {
+    if (sent[i].pitch_rate == 0.0 && sent[i].yaw_rate == 0.0) {
+      ++zeros;
+      if (first_zero == sent.size()) first_zero = i;
+    }
+  }
+  EXPECT_EQ(zeros, 1U) << what << " sends one zero";
+  EXPECT_EQ(first_zero + 1, sent.size()) << what << ": nothing after the zero";
+  EXPECT_LE(first_zero, 1U) << what << ": at most one stale deflection before the zero";
+  if (zeros != 1) return std::nullopt;
+  return sent[first_zero];
+}
+
+// The first sample at or after `from` (payload time) from which on the gimbal stays stopped until `until`.
+std::optional<MonoTime> stopped_from(const std::vector<AttitudeSample>& s, const PayloadTime& pt, MonoTime from,
+                                     MonoTime until) {
+  std::optional<MonoTime> first;
+  for (const auto& a : s) {
+    const MonoTime t = pt.at(a.boot_ms);
+    if (t < from || t > until) continue;
+    const bool still = std::abs(a.pan_rate) < kStoppedRads && std::abs(a.tilt_rate) < kStoppedRads;
+    if (!still) first.reset();
+    else if (!first) first = t;
+  }
+  return first;
+}
+
+struct Rates {
+  double pan = NAN, tilt = NAN;            // mean of the reported rates
+  double pan_slope = NAN, tilt_slope = NAN;  // least-squares slope of the reported angles over payload time
+  std::size_t n = 0;
+};
+Rates rates_between(const std::vector<AttitudeSample>& s, const PayloadTime& pt, MonoTime from, MonoTime until) {
+  Rates r;
+  double sp = 0, st = 0, sx = 0, sxx = 0, sxp = 0, sxt = 0, sap = 0, sat = 0;
+  for (const auto& a : s) {
+    const MonoTime t = pt.at(a.boot_ms);
+    if (t < from || t > until) continue;
+    const double x = seconds_between(from, t);
+    ++r.n;
+    sp += a.pan_rate;
+    st += a.tilt_rate;
+    sx += x;
+    sxx += x * x;
+    sap += a.pan;
+    sat += a.tilt;
+    sxp += x * a.pan;
+    sxt += x * a.tilt;
+  }
+  if (r.n < 3) return r;
+  const double n = static_cast<double>(r.n);
+  r.pan = sp / n;
+  r.tilt = st / n;
+  const double den = n * sxx - sx * sx;
+  r.pan_slope = (n * sxp - sx * sap) / den;
+  r.tilt_slope = (n * sxt - sx * sat) / den;
+  return r;
+}
+
+class VirtualStick {
+ public:
+  VirtualStick() {
+    SDL_VirtualJoystickDesc desc{};
+    desc.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
+    desc.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
+    desc.naxes = 2;
+    desc.nbuttons = 4;
+    desc.name = "skytrack virtual pad";
+    index_ = SDL_JoystickAttachVirtualEx(&desc);
+    if (index_ < 0) throw std::runtime_error(std::string{"SDL_JoystickAttachVirtualEx: "} + SDL_GetError());
+    handle_ = SDL_JoystickOpen(index_);
+    if (handle_ == nullptr) throw std::runtime_error(std::string{"SDL_JoystickOpen: "} + SDL_GetError());
+  }
+  ~VirtualStick() { unplug(); }
+  VirtualStick(const VirtualStick&) = delete;
+  VirtualStick& operator=(const VirtualStick&) = delete;
+  void set(std::int16_t x, std::int16_t y) {
+    SDL_JoystickSetVirtualAxis(handle_, 0, x);
+    SDL_JoystickSetVirtualAxis(handle_, 1, y);
+  }
+  bool unplug() {
+    if (handle_ == nullptr) return true;
+    SDL_JoystickClose(handle_);
+    handle_ = nullptr;
+    return SDL_JoystickDetachVirtual(index_) == 0;
+  }
+
+ private:
+  int index_ = -1;
+  SDL_Joystick* handle_ = nullptr;
+};
+
+}  // namespace
+
+TEST(EndToEnd, ManualControlVirtualJoystickMovesTheGimbalAndEveryWayOfLettingGoStopsIt) {
+  SystemOptions o;
+  o.seed = 605;
+  o.uplink_flags = {"--rate-bps", "57600", "--latency-ms", std::to_string(kLinkLatencyMs)};
+  std::ostringstream gimbal;
+  gimbal << "{ backend: sim, sim: { command_delay_s: " << kSimCommandDelayS << ", measurement_delay_s: "
+         << kSimMeasurementDelayS << " }, control: { GMB_MAN_RATE: " << kManRate << ", GMB_MAX_ACC: " << kMaxAccel
+         << " } }";
+  o.gimbal_yaml = gimbal.str();
+  std::ostringstream extra;
+  // Attitude often (time resolution); little else, so a frozen ground station's socket holds what arrives.
+  extra << "watchdogs: { gcs_timeout_ms: " << kGcsTimeoutMs << ", setpoint_timeout_ms: " << kSetpointTimeoutMs << " }\n"
+        << "telemetry: { attitude_hz: " << kAttitudeHz
+        << ", tracker_status_hz: 2, tracking_status_hz: 1, manager_status_hz: 1, frames_hz: 0 }\n";
+  o.extra_yaml = extra.str();
+  System sys{o};
+
+  // The ground station, its joystick reader and the virtual stick (SDL's joystick subsystem, no display).
+  auto cfg = operator_config(sys);
+  cfg.joystick.device = "skytrack virtual";
+  cfg.joystick.yaw = {0, kDeadband, 0.0, false};
+  cfg.joystick.pitch = {1, kDeadband, 0.0, true};  // stick forward (negative y) = pitch up
+  OperatorStation op{cfg};
+  auto reader = gcs::SdlJoystick::open(cfg.joystick.device);
+  ASSERT_TRUE(reader.has_value()) << reader.error();
+  VirtualStick stick;
+  gcs::StickInterpreter interpreter{cfg.joystick};
+  bool polling = true;
+  const auto console_turn = [&] {  // what the console does between loop turns
+    if (!polling) return;
+    const auto out = interpreter.interpret((*reader)->poll());
+    op.gs().set_manual_rates(out.rates);
+  };
+
+  ASSERT_TRUE(op.run_until([&] { return op.gs().view().camera_information && attitudes(op.wire()).size() > 20; }, 40s,
+                           console_turn))
+      << "the payload was not discovered:\n" << sys.payload().stderr_text();
+  double fps = 0;
+  ASSERT_TRUE(op.run_until([&] { return (fps = op.gs().view().tracker.fps) > 0; }, 10s, console_turn));
+  const PayloadTime pt{attitudes(op.wire())};
+
+  // The bounds, from the configuration: after the payload decides to stop, the gimbal's rate is zero within
+  // one frame (the loop commands once per frame), the slew from the commanded rate down (the law's rate
+  // slew limit), the sim's command and measurement delays and one attitude period.
+  const double rate = shaped(kHalf) * kManRate;  // rad/s per axis at half deflection
+  const double react_ms = (1.0 / fps + rate / kMaxAccel + kSimCommandDelayS + kSimMeasurementDelayS + 1.0 / kAttitudeHz) * 1e3;
+  const double margin_ms = 3 * (react_ms + kLinkLatencyMs);  // generous: shared, loaded machine
+  std::cout << "manual: camera " << fps << " fps, expected rate " << rate << " rad/s per axis, payload reaction "
+            << react_ms << " ms + link " << kLinkLatencyMs << " ms, watchdog " << kSetpointTimeoutMs
+            << " ms, margin " << margin_ms << " ms\n";
+
+  // --- 1. deflect: half right, half back (pitch down) ---
+  std::size_t mark = op.wire().size();
+  stick.set(kHalf, kHalf);
+  const MonoTime deflect = op.now();
+  op.run_for(1500ms, console_turn);
+  const MonoTime release = op.now();
+  {
+    const auto r = rates_between(attitudes(op.wire(), mark), pt, deflect + 600ms, release);
+    std::cout << "manual: deflected right+down: pan " << r.pan << " rad/s (slope " << r.pan_slope << "), tilt "
+              << r.tilt << " rad/s (slope " << r.tilt_slope << "), expected +/-" << rate << ", " << r.n << " samples\n";
+    ASSERT_GT(r.n, 20U);
+    EXPECT_NEAR(r.pan, rate, 0.02 * rate) << "stick right = pan right at the shaped rate";
+    EXPECT_NEAR(r.tilt, -rate, 0.02 * rate) << "stick back = pitch down at the shaped rate";
+    EXPECT_NEAR(r.pan_slope, rate, 0.1 * rate) << "the reported angle moves at the reported rate";
+    EXPECT_NEAR(r.tilt_slope, -rate, 0.1 * rate);
+    const auto sent = setpoints(op.wire(), mark);
+    ASSERT_FALSE(sent.empty());
+    EXPECT_NEAR(sent.back().yaw_rate, shaped(kHalf), 1e-6);
+    EXPECT_NEAR(sent.back().pitch_rate, -shaped(kHalf), 1e-6);
+  }
+
+  // --- 2. release: the stick back to centre; one zero setpoint goes out, the gimbal stops ---
+  mark = op.wire().size();
+  stick.set(0, 0);
+  op.run_for(1500ms, console_turn);
+  {
+    ASSERT_TRUE(one_zero_then_silence(setpoints(op.wire(), mark), "release"));
+    const auto stop = stopped_from(attitudes(op.wire(), mark), pt, release, op.now());
+    ASSERT_TRUE(stop) << "the gimbal did not stop after release";
+    std::cout << "manual: release -> gimbal stopped in " << ms_between(release, *stop) << " ms (watchdog "
+              << kSetpointTimeoutMs << " ms)\n";
+    EXPECT_LT(ms_between(release, *stop), kSetpointTimeoutMs) << "release stops it within the watchdog time";
+  }
+
+  // --- 3. freeze mid-deflection: half left, half forward, then the ground station stops (no joystick
+  // polling, no streamer, nothing sent: the whole console hangs), the payload's setpoint watchdog stops it ---
+  mark = op.wire().size();
+  stick.set(-kHalf, -kHalf);
+  const MonoTime deflect2 = op.now();
+  op.run_for(1000ms, console_turn);
+  const auto before_freeze = setpoints(op.wire(), mark);
+  ASSERT_FALSE(before_freeze.empty());
+  const MonoTime last_sent = before_freeze.back().at;
+  EXPECT_NEAR(before_freeze.back().yaw_rate, -shaped(kHalf), 1e-6);
+  EXPECT_NEAR(before_freeze.back().pitch_rate, shaped(kHalf), 1e-6);
+  const MonoTime freeze = op.now();
+  std::this_thread::sleep_for(std::chrono::milliseconds{kSetpointTimeoutMs} +
+                              std::chrono::milliseconds{static_cast<int>(margin_ms)} + 500ms);
+  const MonoTime thaw = op.now();
+  op.station().spin(0ms);  // read what queued up in the downlink socket (no joystick turn)
+  op.run_for(30ms);        // (the streamer resumes here: that is the thawed console, after the measurement)
+  {
+    const auto r = rates_between(attitudes(op.wire(), mark), pt, deflect2 + 600ms, freeze);
+    std::cout << "manual: deflected left+up: pan " << r.pan << " rad/s, tilt " << r.tilt << " rad/s\n";
+    EXPECT_NEAR(r.pan, -rate, 0.02 * rate) << "stick left = pan left";
+    EXPECT_NEAR(r.tilt, rate, 0.02 * rate) << "stick forward = pitch up";
+    const auto during = attitudes(op.wire(), mark);
+    const auto stop = stopped_from(during, pt, last_sent, thaw);
+    ASSERT_TRUE(stop) << "the payload's watchdog did not stop the gimbal while no setpoints came";
+    const double t = ms_between(last_sent, *stop);
+    std::cout << "manual: frozen mid-deflection -> gimbal stopped " << t << " ms after the last setpoint left "
+              << "(watchdog " << kSetpointTimeoutMs << " ms, bound " << kSetpointTimeoutMs + margin_ms << " ms)\n";
+    EXPECT_GE(t, kSetpointTimeoutMs) << "it kept the last rate until the watchdog fired";
+    EXPECT_LE(t, kSetpointTimeoutMs + margin_ms) << "the watchdog stops it within its time plus latency";
+  }
+
+  // --- 4. unplug while deflected: the ground station sends one zero at once ---
+  stick.set(kHalf, kHalf);
+  op.run_for(800ms, console_turn);
+  mark = op.wire().size();
+  ASSERT_NE(setpoints(op.wire(), 0).back().yaw_rate, 0.0);
+  ASSERT_TRUE(stick.unplug()) << SDL_GetError();
+  const MonoTime unplugged = op.now();
+  op.run_for(1500ms, console_turn);
+  {
+    const auto zero = one_zero_then_silence(setpoints(op.wire(), mark), "unplug");
+    ASSERT_TRUE(zero);
+    MonoTime last_nonzero{};
+    for (const auto& sp : setpoints(op.wire(), 0)) {
+      if (sp.at < zero->at) last_nonzero = sp.at;
+    }
+    const auto stop = stopped_from(attitudes(op.wire(), mark), pt, unplugged, op.now());
+    ASSERT_TRUE(stop) << "the gimbal did not stop after unplug";
+    const double t = ms_between(unplugged, *stop);
+    std::cout << "manual: unplug (SDL_JoystickDetachVirtual) -> zero sent " << ms_between(unplugged, zero->at)
+              << " ms later, gimbal stopped in " << t << " ms\n";
+    // Stopped by the zero, before the watchdog could have fired on the last non-zero setpoint.
+    EXPECT_LT(ms_between(last_nonzero, *stop), kSetpointTimeoutMs);
+    EXPECT_FALSE((*reader)->poll().connected);
+  }
+
+  sys.payload().signal(SIGINT);
+  ASSERT_TRUE(sys.payload().wait(15s));
+  const auto c = uplink_refusals(sys.payload().stderr_text());
+  std::cout << "manual: payload uplink accepted " << c.accepted << " frames, refused unsigned " << c.unsigned_frames
+            << ", bad signature " << c.bad_signature << ", replay " << c.replay << "; " << op.gs().setpoints_sent()
+            << " setpoints sent\n";
+  EXPECT_GT(c.accepted, 0);
+  EXPECT_EQ(c.unsigned_frames + c.bad_signature + c.replay, 0) << "the operator's own frames were refused";
+}
