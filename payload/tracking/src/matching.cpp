@@ -13,29 +13,96 @@ void zncc_map(const cv::Mat& image, const cv::Mat& templ, cv::Mat& result) {
   cv::matchTemplate(image, templ, result, cv::TM_CCOEFF_NORMED);
 }
 
-void zncc_map_blocks(const cv::Mat& image, const cv::Mat& templ, int n, cv::Mat& result, cv::Mat& scratch) {
-  n = std::clamp(n, 1, std::min(templ.cols, templ.rows) / 2);
-  if (n <= 1) {
-    zncc_map(image, templ, result);
-    return;
+void BlockZncc::configure(cv::Size window, cv::Size templ, int n) {
+  n = std::clamp(n, 1, std::max(1, std::min(templ.width, templ.height) / 2));
+  if (window == window_ && templ == templ_ && n == n_) return;
+  window_ = window;
+  templ_ = templ;
+  n_ = n;
+  dft_ = {cv::getOptimalDFTSize(window.width), cv::getOptimalDFTSize(window.height)};
+  rects_.clear();
+  for (int by = 0; by < n; ++by)
+    for (int bx = 0; bx < n; ++bx) {
+      const int x0 = templ.width * bx / n;
+      const int y0 = templ.height * by / n;
+      rects_.emplace_back(x0, y0, templ.width * (bx + 1) / n - x0, templ.height * (by + 1) / n - y0);
+    }
+  for (Slot& slot : slots_) slot.valid = false;
+  padded_.create(dft_, CV_32FC1);
+}
+
+void BlockZncc::set_template(int slot_index, const cv::Mat& templ, std::uint64_t version) {
+  Slot& slot = slots_[std::clamp(slot_index, 0, kSlots - 1)];
+  if (slot.valid && slot.version == version) return;
+  slot.spectra.resize(rects_.size());
+  slot.blocks.resize(rects_.size());
+  for (std::size_t b = 0; b < rects_.size(); ++b) {
+    const cv::Rect& r = rects_[b];
+    cv::Scalar mean;
+    cv::Scalar sd;
+    cv::meanStdDev(templ(r), mean, sd);
+    slot.blocks[b] = {r, sd[0] * std::sqrt(static_cast<double>(r.area()))};
+    padded_.setTo(0.0F);
+    cv::Mat at_origin = padded_(cv::Rect(0, 0, r.width, r.height));
+    templ(r).convertTo(at_origin, CV_32F, 1.0, -mean[0]);
+    cv::dft(padded_, slot.spectra[b], 0, r.height);
   }
-  const cv::Size rsize(image.cols - templ.cols + 1, image.rows - templ.rows + 1);
+  slot.version = version;
+  slot.valid = true;
+}
+
+void BlockZncc::set_window(const cv::Mat& window) {
+  padded_.setTo(0.0F);
+  cv::Mat inside = padded_(cv::Rect(0, 0, window.cols, window.rows));
+  window.convertTo(inside, CV_32F);
+  cv::dft(padded_, window_spec_, 0, window.rows);
+  cv::integral(window, sum_, sqsum_, CV_64F, CV_64F);
+}
+
+void BlockZncc::map(int slot_index, cv::Mat& result) {
+  const Slot& slot = slots_[std::clamp(slot_index, 0, kSlots - 1)];
+  const cv::Size rsize(window_.width - templ_.width + 1, window_.height - templ_.height + 1);
   result.create(rsize, CV_32FC1);
   result.setTo(0.0F);
-  if (scratch.type() != CV_32FC1 || scratch.cols < rsize.width || scratch.rows < rsize.height)
-    scratch.create(std::max(rsize.height, scratch.rows), std::max(rsize.width, scratch.cols), CV_32FC1);
-  cv::Mat block_map = scratch(cv::Rect(0, 0, rsize.width, rsize.height));
-  for (int by = 0; by < n; ++by) {
-    for (int bx = 0; bx < n; ++bx) {
-      const int x0 = templ.cols * bx / n;
-      const int y0 = templ.rows * by / n;
-      const cv::Rect block(x0, y0, templ.cols * (bx + 1) / n - x0, templ.rows * (by + 1) / n - y0);
-      const cv::Mat sub = image(cv::Rect(x0, y0, rsize.width + block.width - 1, rsize.height + block.height - 1));
-      cv::matchTemplate(sub, templ(block), block_map, cv::TM_CCOEFF_NORMED);
-      result += block_map;
+  if (!slot.valid) return;
+  const float scale = 1.0F / static_cast<float>(slot.blocks.size());
+  for (std::size_t b = 0; b < slot.blocks.size(); ++b) {
+    const Block& block = slot.blocks[b];
+    if (block.norm <= 1e-9) continue;  // a flat block scores 0 everywhere, as matchTemplate's
+    // corr(p) = Σ_q W(p + q) (T(q) − μ) over the block at the origin: read at p + block offset.
+    cv::mulSpectrums(window_spec_, slot.spectra[b], product_, 0, true);
+    cv::dft(product_, corr_, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT,
+            block.rect.y + rsize.height);
+    const double area = block.rect.area();
+    for (int y = 0; y < rsize.height; ++y) {
+      const int wy = y + block.rect.y;
+      const float* c = corr_.ptr<float>(wy) + block.rect.x;
+      const double* s0 = sum_.ptr<double>(wy);
+      const double* s1 = sum_.ptr<double>(wy + block.rect.height);
+      const double* q0 = sqsum_.ptr<double>(wy);
+      const double* q1 = sqsum_.ptr<double>(wy + block.rect.height);
+      float* out = result.ptr<float>(y);
+      for (int x = 0; x < rsize.width; ++x) {
+        const int x0 = x + block.rect.x;
+        const int x1 = x0 + block.rect.width;
+        const double s = s1[x1] - s1[x0] - s0[x1] + s0[x0];
+        const double q = q1[x1] - q1[x0] - q0[x1] + q0[x0];
+        const double var = q - s * s / area;  // Σ (W − μ_W)² over the block at p
+        if (var > 1e-6 * area) {
+          const double z = c[x] / (std::sqrt(var) * block.norm);
+          out[x] += scale * static_cast<float>(std::clamp(z, -1.0, 1.0));
+        }
+      }
     }
   }
-  result *= 1.0 / (n * n);
+}
+
+void zncc_map_blocks(const cv::Mat& image, const cv::Mat& templ, int n, cv::Mat& result) {
+  BlockZncc z;
+  z.configure(image.size(), templ.size(), n);
+  z.set_template(0, templ, 1);
+  z.set_window(image);
+  z.map(0, result);
 }
 
 double stddev(const cv::Mat& image) {

@@ -138,6 +138,11 @@ Detection TrackerImpl::search_window_warp(cv::Point2d centre, double margin_mode
   const int m = std::max(1, static_cast<int>(std::ceil(margin_model_px)));
   const cv::Size wsize(model_size_.width + 2 * m, model_size_.height + 2 * m);
   const cv::Size rsize(2 * m + 1, 2 * m + 1);
+  // ZNCC through BlockZncc (n = 1: plain ZNCC): the templates' spectra are made once, not per window, and
+  // each window's once for both templates (bench_tracking BM_WindowScore*: several times matchTemplate's speed).
+  blocks_.configure(wsize, model_size_, params.zncc_blocks);
+  blocks_.set_template(0, templ_, templ_version_);
+  if (params.anchor_weight > 0.0) blocks_.set_template(1, anchor_, anchor_version_);
   const int n_angles = static_cast<int>(std::floor(angle_span_deg / angle_step_deg + 1e-9));
   const int half_scales = params.scale_count / 2;
   double best_adjusted = -1e9;
@@ -149,10 +154,11 @@ Detection TrackerImpl::search_window_warp(cv::Point2d centre, double margin_mode
       cv::Mat window = view(window_buf_, wsize, CV_8UC1);
       sample_at(centre, angle, k, wsize, window);
       cv::Mat result = view(result_buf_, rsize, CV_32FC1);
-      zncc_map_blocks(window, templ_, params.zncc_blocks, result, block_buf_);
+      blocks_.set_window(window);
+      blocks_.map(0, result);
       if (params.anchor_weight > 0.0) {
         cv::Mat anchor_result = view(anchor_result_buf_, rsize, CV_32FC1);
-        zncc_map_blocks(window, anchor_, params.zncc_blocks, anchor_result, block_buf_);
+        blocks_.map(1, anchor_result);
         cv::addWeighted(result, 1.0 - params.anchor_weight, anchor_result, params.anchor_weight, 0.0, result);
       }
       const Peak peak = find_peak(result, params.subpixel_peak, params.min_peak_sharpness > 0.0);
@@ -280,6 +286,7 @@ void TrackerImpl::maybe_update_template(const Detection& d) {
     return;
   }
   candidate.copyTo(templ_);
+  ++templ_version_;
 }
 
 }  // namespace skytrack::tracking::detail

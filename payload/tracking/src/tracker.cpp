@@ -68,6 +68,8 @@ skytrack::expected<void, TrackError> TrackerImpl::set_template(const cv::Mat& mo
   if (detail::stddev(model_template) < 1e-3) return skytrack::unexpected(TrackError::ZeroVarianceTemplate);
   model_template.copyTo(templ_);
   model_template.copyTo(anchor_);
+  ++templ_version_;
+  ++anchor_version_;
   model_template.convertTo(templ_acc_, CV_32F);
   return {};
 }

@@ -1,6 +1,7 @@
 #pragma once
 // The tracker's implementation (private): state, buffers, and the search steps.
 #include <skytrack/tracking/detail/kalman.hpp>
+#include <skytrack/tracking/detail/matching.hpp>
 #include <skytrack/tracking/tracker.hpp>
 
 #include <opencv2/core.hpp>
@@ -106,7 +107,9 @@ class TrackerImpl {
   cv::Mat window_buf_;           // preallocated sample/result buffers (ROI headers are used per frame)
   cv::Mat result_buf_;
   cv::Mat anchor_result_buf_;
-  cv::Mat block_buf_;            // zncc_map_blocks' per-block map
+  BlockZncc blocks_;             // the warp search's ZNCC (Params::zncc_blocks), spectra shared across windows
+  std::uint64_t templ_version_ = 0;   // bumped whenever templ_ / anchor_ change (BlockZncc's cache key)
+  std::uint64_t anchor_version_ = 0;
   cv::Mat patch_buf_;
   cv::Mat coarse_frame_buf_;
   cv::Mat coarse_result_buf_;

@@ -42,6 +42,43 @@ void BM_ZnccKernel(benchmark::State& state) {
 }
 BENCHMARK(BM_ZnccKernel)->Args({32, 46})->Args({100, 100})->Args({640, 480})->Unit(benchmark::kMillisecond);
 
+// The warp-window search's inner step at the default preset's sizes (model template 38x27, a window of
+// one target side of margin each way): the running template and the anchor scored over one window.
+// Whole: two cv::matchTemplate calls. Blocks/2: 2x2 block ZNCC through BlockZncc (the templates' spectra
+// made once, as while tracking; the window's once per window, then one inverse DFT per block).
+void BM_WindowScoreWhole(benchmark::State& state) {
+  const cv::Mat window = ground({114, 103}, 4);
+  const cv::Mat t0 = ground({38, 27}, 5);
+  const cv::Mat t1 = ground({38, 27}, 6);
+  cv::Mat r0(103 - 26, 114 - 37, CV_32FC1);
+  cv::Mat r1(103 - 26, 114 - 37, CV_32FC1);
+  for (auto _ : state) {
+    skytrack::tracking::detail::zncc_map(window, t0, r0);
+    skytrack::tracking::detail::zncc_map(window, t1, r1);
+    benchmark::DoNotOptimize(r1.data);
+  }
+}
+BENCHMARK(BM_WindowScoreWhole)->Unit(benchmark::kMicrosecond);
+
+void BM_WindowScoreBlocks(benchmark::State& state) {
+  const cv::Mat window = ground({114, 103}, 4);
+  const cv::Mat t0 = ground({38, 27}, 5);
+  const cv::Mat t1 = ground({38, 27}, 6);
+  cv::Mat r0(103 - 26, 114 - 37, CV_32FC1);
+  cv::Mat r1(103 - 26, 114 - 37, CV_32FC1);
+  skytrack::tracking::detail::BlockZncc z;
+  z.configure(window.size(), t0.size(), static_cast<int>(state.range(0)));
+  z.set_template(0, t0, 1);
+  z.set_template(1, t1, 1);
+  for (auto _ : state) {
+    z.set_window(window);
+    z.map(0, r0);
+    z.map(1, r1);
+    benchmark::DoNotOptimize(r1.data);
+  }
+}
+BENCHMARK(BM_WindowScoreBlocks)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
 // A 640x480 frame with the stored 22x36 template somewhere in it, turned by 130°: every update() right
 // after init_from_template() is a whole-frame search with all 36 rotations.
 struct RedetectScene {

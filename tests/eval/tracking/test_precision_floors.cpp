@@ -1,8 +1,9 @@
 // A regression floor for the default preset ("skytrack", Params::defaults()) on the real sequences in
 // ../shared/data/sequences: skytrack-eval runs it single-threaded and its precision at 20 px (in
 // original-resolution pixels) on each sequence must not fall below the floor set from measurements.
-// A floor, not a goal: the goal figures are in the eval report. To stay within a few minutes on two
-// shared cores, only the first kMaxFrames frames of each sequence are evaluated.
+// A floor, not a goal: the goal figures are in the eval report. Every frame of each sequence is evaluated
+// (the default preset runs at a few ms a frame; decoding the JPEGs costs about as much).
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -16,16 +17,15 @@ using namespace std::chrono_literals;
 
 namespace {
 
-constexpr int kMaxFrames = 400;
+constexpr int kMaxFrames = 0;  // all
 
-// Measured with this test's command (first 400 frames, full resolution, one thread), 2026-12-14:
-//   tracking at 43cd739 and 383082d: Car1 1.0000, Car4 0.9725, CarChase2 1.0000 (40-44 s wall, loaded box)
-//   (at bcf15d4 it was 0.6025 / 0.2925 / 1.0000).
-// The floors leave a margin of about 0.05-0.1 below that.
+// Measured with this test's command (all frames, full resolution, one thread), 2026-12-15, with 2x2 block
+// ZNCC and weak peaks at the prediction: Car1 1.0000, Car4 1.0000, CarChase2 1.0000 (also CSRT's figures).
+// Before them (2026-12-14): 1.0000 / 0.9954 / 0.9983. The floors catch the loss of a few dozen frames.
 const std::map<std::string, double> kFloors{
-    {"Car1", 0.90},
-    {"Car4", 0.87},
-    {"CarChase2", 0.95},
+    {"Car1", 0.98},
+    {"Car4", 0.98},
+    {"CarChase2", 0.98},
 };
 
 std::vector<std::string> split(const std::string& line) {

@@ -70,7 +70,7 @@ TEST(Zncc, WritesIntoAPreallocatedBufferInPlace) {
   EXPECT_NEAR(buffer.at<float>(12, 10), 1.0f, 1e-5);
 }
 
-TEST(ZnccBlocks, IsTheMeanOfEachBlocksZnccAndOneBlockIsPlainZncc) {
+TEST(ZnccBlocks, IsTheMeanOfEachBlocksZnccAndOneBlockIsPlainZncc) {  // through BlockZncc
   const std::uint32_t seed = 20261215;
   std::cout << "seed=" << seed << "\n";
   cv::RNG rng(seed);
@@ -80,13 +80,12 @@ TEST(ZnccBlocks, IsTheMeanOfEachBlocksZnccAndOneBlockIsPlainZncc) {
   rng.fill(templ, cv::RNG::UNIFORM, 0, 256);
   cv::Mat plain;
   cv::Mat one;
-  cv::Mat scratch;
   zncc_map(image, templ, plain);
-  zncc_map_blocks(image, templ, 1, one, scratch);
-  EXPECT_EQ(cv::norm(plain, one, cv::NORM_INF), 0.0);
+  zncc_map_blocks(image, templ, 1, one);
+  EXPECT_LT(cv::norm(plain, one, cv::NORM_INF), 1e-4);
   for (const int n : {2, 3}) {
     cv::Mat blocks;
-    zncc_map_blocks(image, templ, n, blocks, scratch);
+    zncc_map_blocks(image, templ, n, blocks);
     ASSERT_EQ(blocks.size(), plain.size());
     double worst = 0.0;
     for (int v = 0; v < blocks.rows; ++v)
@@ -105,6 +104,38 @@ TEST(ZnccBlocks, IsTheMeanOfEachBlocksZnccAndOneBlockIsPlainZncc) {
   }
 }
 
+// One BlockZncc over many windows and two templates, sizes changing in between: every map is the one a
+// fresh computation gives (the cached spectra follow the template versions and the sizes).
+TEST(ZnccBlocks, ReuseAcrossWindowsTemplatesAndSizesGivesFreshResults) {
+  cv::RNG rng(5);
+  BlockZncc z;
+  for (const auto& [wsize, tsize] : {std::pair{cv::Size(60, 50), cv::Size(20, 14)},
+                                     std::pair{cv::Size(60, 50), cv::Size(20, 14)},
+                                     std::pair{cv::Size(71, 45), cv::Size(20, 14)},
+                                     std::pair{cv::Size(71, 45), cv::Size(13, 22)}}) {
+    cv::Mat t0(tsize, CV_8UC1);
+    cv::Mat t1(tsize, CV_8UC1);
+    rng.fill(t0, cv::RNG::UNIFORM, 0, 256);
+    rng.fill(t1, cv::RNG::UNIFORM, 0, 256);
+    static std::uint64_t version = 0;
+    z.configure(wsize, tsize, 2);
+    z.set_template(0, t0, ++version);
+    z.set_template(1, t1, ++version);
+    for (int w = 0; w < 3; ++w) {
+      cv::Mat window(wsize, CV_8UC1);
+      rng.fill(window, cv::RNG::UNIFORM, 0, 256);
+      z.set_window(window);
+      for (const auto& [slot, t] : {std::pair{0, &t0}, std::pair{1, &t1}}) {
+        cv::Mat reused;
+        cv::Mat fresh;
+        z.map(slot, reused);
+        zncc_map_blocks(window, *t, 2, fresh);
+        EXPECT_LT(cv::norm(reused, fresh, cv::NORM_INF), 1e-5) << wsize << " " << tsize << " slot " << slot;
+      }
+    }
+  }
+}
+
 // A shadow over half the target (its left half at 35 % brightness): each 2x2 block is an affine copy
 // of the template's, so block ZNCC stays at 1, where the whole-template ZNCC falls.
 TEST(ZnccBlocks, AShadowOverHalfTheTargetLeavesTheBlockScoreAtOne) {
@@ -118,9 +149,8 @@ TEST(ZnccBlocks, AShadowOverHalfTheTargetLeavesTheBlockScoreAtOne) {
   left.convertTo(left, CV_8U, 0.35, 0.0);
   cv::Mat whole;
   cv::Mat blocks;
-  cv::Mat scratch;
   zncc_map(shadowed, templ, whole);
-  zncc_map_blocks(shadowed, templ, 2, blocks, scratch);
+  zncc_map_blocks(shadowed, templ, 2, blocks);
   const double at_whole = whole.at<float>(box.y, box.x);
   const double at_blocks = blocks.at<float>(box.y, box.x);
   std::cout << "at the target: whole-template ZNCC " << at_whole << ", 2x2 block ZNCC " << at_blocks << "\n";

@@ -71,8 +71,9 @@ struct Params {
   double min_peak_sharpness = 0.0;    // peak minus the map's mean, in map standard deviations (0 = off)
   bool subpixel_peak = false;         // parabola fit through the peak and its 4 neighbours
   int min_template_px = 4;            // smallest template side accepted by init()
-  int zncc_blocks = 1;                // while tracking (warp_window), ZNCC per block of an n×n split of the
-                                      // template, averaged: robust to a shadow across part of it (1 = off)
+  int zncc_blocks = 1;                // the warp-window search scores each block of an n×n split of the
+                                      // template by its own ZNCC, averaged: robust to a shadow across part of
+                                      // it (1 = one ZNCC over the whole template)
 
   // --- Model resolution: the template is resampled to about this many pixels (0 = frame pixels) ---
   double model_area_px = 0.0;         // e.g. 1024 ⇒ a 355x255 target is matched as 38x27; cost ∝ this

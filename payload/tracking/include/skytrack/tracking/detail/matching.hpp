@@ -8,6 +8,7 @@
 // per model pixel. α > 0 turns the picture counter-clockwise on screen (y down), as cv::getRotationMatrix2D.
 #include <opencv2/core.hpp>
 
+#include <cstdint>
 #include <vector>
 
 namespace skytrack::tracking::detail {
@@ -17,9 +18,54 @@ namespace skytrack::tracking::detail {
 void zncc_map(const cv::Mat& image, const cv::Mat& templ, cv::Mat& result);
 // Block ZNCC: the template cut into n×n blocks, each block's ZNCC map (eq. 1 per block, each with its own
 // mean and norm) at the block's offset, averaged. A shadow edge or glare across part of the target lowers
-// only the blocks it crosses, where one whole-template ZNCC can fall to nothing. n = 1 is zncc_map.
-// `result` must be (image − templ + 1) in size; `scratch` is a reusable buffer (no allocation once grown).
-void zncc_map_blocks(const cv::Mat& image, const cv::Mat& templ, int n, cv::Mat& result, cv::Mat& scratch);
+// only the blocks it crosses, where one whole-template ZNCC can fall to nothing.
+//
+// BlockZncc does it for a few templates of one size over many windows of one size (the warp-window search:
+// the running template and the anchor over each angle and scale), sharing the work through the DFT: each
+// template block's spectrum is made once per template, each window's spectrum and integral images once
+// per window, then one inverse DFT per block. cv::matchTemplate would redo all three for every block.
+// No allocation once the sizes have been seen. n = 1 is plain ZNCC (zncc_map) through the same path.
+class BlockZncc {
+ public:
+  static constexpr int kSlots = 2;
+  // Sizes of what follows; a change of any of them drops the templates' spectra.
+  void configure(cv::Size window, cv::Size templ, int n);
+  // Template `slot` (CV_8UC1, the configured size). `version` says when it changed: the spectra are
+  // recomputed only when it differs from the last call's for that slot (or after configure()).
+  void set_template(int slot, const cv::Mat& templ, std::uint64_t version);
+  // The window (CV_8UC1, the configured size): its spectrum and integral images.
+  void set_window(const cv::Mat& window);
+  // The block ZNCC map of template `slot` over the window: (window − templ + 1), CV_32FC1; may be a
+  // header on a larger buffer.
+  void map(int slot, cv::Mat& result);
+
+ private:
+  struct Block {
+    cv::Rect rect;      // in the template
+    double norm = 0.0;  // sqrt(Σ (T − μ)²) over the block; 0 = flat block (scores 0)
+  };
+  cv::Size window_;
+  cv::Size templ_;
+  cv::Size dft_;
+  int n_ = 0;
+  std::vector<cv::Rect> rects_;
+  struct Slot {
+    std::vector<cv::Mat> spectra;  // per block: DFT of (T − μ) on the block, zero elsewhere (at the origin)
+    std::vector<Block> blocks;
+    std::uint64_t version = 0;
+    bool valid = false;
+  };
+  Slot slots_[kSlots];
+  cv::Mat padded_;       // CV_32FC1, dft_
+  cv::Mat window_spec_;  // DFT of the padded window
+  cv::Mat product_;
+  cv::Mat corr_;
+  cv::Mat sum_;          // integral images of the window (CV_64F)
+  cv::Mat sqsum_;
+};
+
+// The same for one template and one image (tests, callers without reuse).
+void zncc_map_blocks(const cv::Mat& image, const cv::Mat& templ, int n, cv::Mat& result);
 // ZNCC of two images of the same size (0 when either is flat).
 [[nodiscard]] double zncc_same_size(const cv::Mat& a, const cv::Mat& b);
 // Standard deviation of a CV_8UC1 image.
