@@ -51,7 +51,8 @@ telemetry:                # default rates; SET_MESSAGE_INTERVAL changes them at 
 
 watchdogs:
   gcs_timeout_ms: 3000    # no ground-station heartbeat this long: joystick zeroed, tracking goes on
-  setpoint_timeout_ms: 500  # a joystick setpoint older than this means zero rate
+  setpoint_timeout_ms: 500  # a joystick setpoint older than this means zero rate (the gimbal parameter
+                            # GMB_MAN_TOUT, settable in flight, is a second such limit: the shorter wins)
 
 frame_buffer:
   frames: 90              # recent full-resolution frames kept for selections by frame id

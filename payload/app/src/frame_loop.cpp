@@ -342,9 +342,12 @@ void FrameLoop::command_gimbal(const camera::Frame* frame, const gimbal::Attitud
         if (mo.yaw_rad) sp[gimbal::Axis::pan] = {gimbal::AxisMode::angle, *mo.yaw_rad};
         if (mo.pitch_rad) sp[gimbal::Axis::tilt] = {gimbal::AxisMode::angle, *mo.pitch_rad};
       } else {
+        // Stamped with the setpoint's arrival, so both watchdogs bite: watchdogs.setpoint_timeout_ms (config)
+        // and the law's GMB_MAN_TOUT (a parameter the operator can set in flight); the shorter one wins.
         const double full = std::max(1e-6, law_.params().manual_rate_rads);
         sp = law_.manual(gimbal::ManualInput{std::clamp(mo.yaw_rate_rads / full, -1.0, 1.0),
-                                             std::clamp(mo.pitch_rate_rads / full, -1.0, 1.0), now},
+                                             std::clamp(mo.pitch_rate_rads / full, -1.0, 1.0),
+                                             manual_.last_setpoint_at().value_or(now)},
                          att_now, now)
                  .setpoint;
       }

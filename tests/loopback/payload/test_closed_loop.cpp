@@ -186,3 +186,38 @@ TEST(PayloadClosedLoop, CropOverCarChase2KeepsTheCarInView) {
 
 }  // namespace
 }  // namespace skytrack::payload
+
+namespace skytrack::payload {
+namespace {
+
+// Two joystick watchdogs guard the gimbal: watchdogs.setpoint_timeout_ms (config, 500 ms here) and the
+// gimbal law's GMB_MAN_TOUT (a parameter, settable in flight). The shorter one wins: with GMB_MAN_TOUT at
+// 0.2 s a frozen stick stops the gimbal after 0.2 s, not 0.5 s. (Simulated time: FakeClock.)
+TEST(PayloadManualWatchdog, TheGimbalParameterShortensTheConfiguredSetpointTimeout) {
+  camera::CameraOptions o;
+  Rig rig{"sim:", o};
+  ASSERT_TRUE(rig.loop);
+  rig.loop->push(ControlParamRequest{"GMB_MAN_TOUT", 0.2});
+  ManualSetpoint sp;
+  sp.yaw_rate_rads = 0.3;
+  sp.pitch_rate_rads = 0.0;
+  rig.loop->push(ManualRequest{sp, rig.clock.now()});
+  const MonoTime sent = rig.clock.now();
+  double stopped_after_s = -1.0;
+  bool moved = false;
+  for (int i = 0; i < 40 && stopped_after_s < 0.0; ++i) {
+    ASSERT_TRUE(rig.step());
+    const auto& out = rig.loop->last_setpoint();
+    const double pan_rate = out[gimbal::Axis::pan].value;
+    if (pan_rate > 0.1) moved = true;
+    if (moved && out[gimbal::Axis::pan].mode == gimbal::AxisMode::rate && pan_rate == 0.0)
+      stopped_after_s = seconds_between(sent, out.stamp);
+  }
+  ASSERT_TRUE(moved) << "the setpoint never moved the gimbal";
+  std::cout << "frozen stick: zero rate commanded " << stopped_after_s << " s after the last setpoint\n";
+  EXPECT_GT(stopped_after_s, 0.2);
+  EXPECT_LT(stopped_after_s, 0.2 + 2.0 * rig.frame_period_s() + 0.011);  // the frame it expired in (+ the rig's 10 ms)
+}
+
+}  // namespace
+}  // namespace skytrack::payload

@@ -61,6 +61,8 @@ class ManualControl {
   void release();                    // forget everything (tracking took over)
   [[nodiscard]] ManualOutput output(MonoTime now) const;
   [[nodiscard]] int timeouts() const { return timeouts_; }
+  // When the last setpoint arrived (the gimbal law's own watchdog, GMB_MAN_TOUT, ages it too).
+  [[nodiscard]] std::optional<MonoTime> last_setpoint_at() const { return last_at_; }
   // Counts a timeout once per stale setpoint; call each frame (or tick).
   void poll(MonoTime now);
 
