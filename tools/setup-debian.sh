@@ -15,7 +15,7 @@ packages=(
   libfmt-dev libexpected-dev nlohmann-json3-dev libasio-dev libsdl2-dev libncurses-dev libchafa-dev libglib2.0-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # tests: real parts and their nearest stand-ins
-  nodejs tmux socat can-utils xvfb xdotool x11-apps imagemagick opencv-doc
+  nodejs tmux socat can-utils xvfb xdotool x11-apps imagemagick opencv-doc xterm
   qemu-system-x86 busybox-static cpio valgrind
 )
 

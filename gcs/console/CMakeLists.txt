@@ -5,8 +5,8 @@ find_package(fmt REQUIRED)
 pkg_check_modules(CHAFA REQUIRED IMPORTED_TARGET chafa)
 pkg_check_modules(NCURSESW REQUIRED IMPORTED_TARGET ncursesw)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs highgui)
-add_library(skytrack_gcs_console STATIC src/controller.cpp src/frame_renderer.cpp src/console_ui.cpp
-            src/console_draw.cpp src/view_window.cpp)
+add_library(skytrack_gcs_console STATIC src/controller.cpp src/frame_renderer.cpp src/terminal_graphics.cpp
+            src/console_ui.cpp src/console_draw.cpp src/view_window.cpp)
 add_library(skytrack::gcs_console ALIAS skytrack_gcs_console)
 target_include_directories(skytrack_gcs_console PUBLIC include PRIVATE src)
 target_link_libraries(skytrack_gcs_console

@@ -1,6 +1,10 @@
 #include <langinfo.h>
 #include <ncurses.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <clocale>
 #include <cmath>
 #include <cstring>
@@ -41,7 +45,7 @@ std::vector<std::string> rx_signing_lines(const LinkView& l) {
   return out;
 }
 
-Screen::Screen() {
+Screen::Screen(bool sixel) : sixel_{sixel} {
   std::setlocale(LC_ALL, "");
   unicode_ = std::strcmp(nl_langinfo(CODESET), "UTF-8") == 0;
   initscr();
@@ -52,6 +56,11 @@ Screen::Screen() {
   nodelay(stdscr, TRUE);
   set_escdelay(25);
   curs_set(0);
+  if (sixel_) {
+    // ncurses must not shift cells sideways or scroll lines: the image under them would move wrongly.
+    idlok(stdscr, FALSE);
+    idcok(stdscr, FALSE);
+  }
   if (has_colors()) {
     start_color();
     use_default_colors();
@@ -71,8 +80,43 @@ Screen::Screen() {
 Screen::~Screen() { endwin(); }
 
 int Screen::pair(int fg, int bg) const {
-  if (palette_ == 0 || fg < 0 || bg < 0) return 0;
+  // libchafa leaves a colour unset (-1) where the cell does not show it (the foreground of a space):
+  // the other one stands in, so the cell keeps the colour it does show.
+  if (fg < 0) fg = bg;
+  if (bg < 0) bg = fg;
+  if (palette_ == 0 || fg < 0) return 0;
   return 1 + (fg % palette_) * palette_ + (bg % palette_);
+}
+
+CellPixels Screen::cell_pixels() const {
+  winsize ws{};
+  CellPixels c;
+  if (::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 && ws.ws_row > 0 && ws.ws_xpixel >= ws.ws_col &&
+      ws.ws_ypixel >= ws.ws_row) {
+    c.width = ws.ws_xpixel / ws.ws_col;
+    c.height = ws.ws_ypixel / ws.ws_row;
+  }
+  return c;
+}
+
+void Screen::write_sixel(const SixelImage& image, int top, int left) {
+  std::string out = "\0337\033[" + std::to_string(top + 1) + ";" + std::to_string(left + 1) + "H";
+  out += image.data;
+  out += "\0338";
+  std::size_t done = 0;
+  while (done < out.size()) {
+    const ssize_t n = ::write(STDOUT_FILENO, out.data() + done, out.size() - done);
+    if (n > 0) {
+      done += static_cast<std::size_t>(n);
+    } else if (n < 0 && errno == EINTR) {
+      continue;
+    } else if (n < 0 && errno == EAGAIN) {
+      pollfd p{STDOUT_FILENO, POLLOUT, 0};
+      if (::poll(&p, 1, 1000) <= 0) return;  // a terminal that stopped reading: give this image up
+    } else {
+      return;
+    }
+  }
 }
 
 std::pair<int, int> Screen::frame_pane() const {
@@ -182,14 +226,17 @@ void Screen::draw(const DrawInput& in) {
   mvaddnstr(0, 0, title.c_str(), COLS);
   attroff(A_REVERSE);
   const auto [pane_cols, pane_rows] = frame_pane();
-  if (in.frame != nullptr && in.frame->rows > 0) {
+  const bool have_sixel = sixel_ && in.sixel != nullptr && !in.sixel->data.empty();
+  if (have_sixel) {
+    // The pane stays blank for ncurses; the image goes on top after refresh().
+  } else if (in.frame != nullptr && in.frame->rows > 0) {
     draw_frame(*in.frame, 1, 0);
   } else {
     mvaddstr(2 + pane_rows / 2 - 1, std::max(0, pane_cols / 2 - 9), "waiting for frames");
   }
   if (in.shown) {
     mvaddnstr(1 + pane_rows, 0, ("frame #" + std::to_string(in.shown->frame_id) + " " + std::to_string(in.shown->width) +
-                                 "x" + std::to_string(in.shown->height))
+                                 "x" + std::to_string(in.shown->height) + (have_sixel ? " [sixel]" : ""))
                                     .c_str(),
               pane_cols);
   }
@@ -207,7 +254,20 @@ void Screen::draw(const DrawInput& in) {
   attron(A_BOLD);
   mvaddnstr(LINES - 1, 0, bottom.c_str(), COLS);
   attroff(A_BOLD);
+  const bool put_sixel = have_sixel && (sixel_shown_ != in.sixel_generation || sixel_at_cols_ != COLS ||
+                                        sixel_at_lines_ != LINES);
+  if (put_sixel && (sixel_rows_ > in.sixel->rows || sixel_cols_ > in.sixel->cols)) {
+    wredrawln(stdscr, 1, sixel_rows_);  // the new image covers less: blank the old one's lines first
+  }
   refresh();
+  if (put_sixel) {
+    write_sixel(*in.sixel, 1, 0);
+    sixel_shown_ = in.sixel_generation;
+    sixel_rows_ = in.sixel->rows;
+    sixel_cols_ = in.sixel->cols;
+    sixel_at_cols_ = COLS;
+    sixel_at_lines_ = LINES;
+  }
 }
 
 }  // namespace skytrack::gcs

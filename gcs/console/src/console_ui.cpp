@@ -1,9 +1,12 @@
+#include <unistd.h>
+
 #include <csignal>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "screen.hpp"
 #include "skytrack/gcs/console/console.hpp"
+#include "skytrack/gcs/console/terminal_graphics.hpp"
 #include "skytrack/gcs/joystick/sdl_joystick.hpp"
 #include "skytrack/gcs/mission/runner.hpp"
 #include "view_window.hpp"
@@ -11,6 +14,8 @@
 namespace skytrack::gcs {
 
 namespace {
+
+using namespace std::chrono_literals;
 
 template <class... Fs>
 struct Overloaded : Fs... {
@@ -33,6 +38,10 @@ class Console {
       : station_{station},
         config_{config},
         options_{options},
+        // Before ncurses takes the terminal: the answer to a device-attributes query must not reach it.
+        graphics_{choose_graphics(config.console.graphics, process_environment(),
+                                  [] { return query_da1(STDIN_FILENO, STDOUT_FILENO, 300ms); })},
+        screen_{graphics_.sixel},
         controller_{config.console.select_box_px, config.console.jog_rate,
                     std::chrono::milliseconds{config.console.jog_hold_ms}},
         interpreter_{config.joystick},
@@ -49,6 +58,7 @@ class Console {
   Station& station_;
   GcsConfig config_;
   ConsoleOptions options_;
+  GraphicsChoice graphics_;
   Screen screen_;
   ConsoleController controller_;
   StickInterpreter interpreter_;
@@ -66,6 +76,20 @@ class Console {
   CellGrid grid_;
   std::uint32_t decoded_id_ = 0;
   bool have_decoded_ = false;
+
+  // Sixel mode: the image is rendered (and so sent to the terminal) only when what it shows changes —
+  // a new frame, the operator's selection box, the pane or cell size. The tracker overlay drawn in is
+  // the one of the moment the frame arrived; the status pane has the live numbers.
+  struct SixelKey {
+    std::uint32_t frame_id = 0;
+    std::optional<PixelRect> selection;
+    int cols = 0, rows = 0;
+    CellPixels cell;
+    friend bool operator==(const SixelKey&, const SixelKey&) = default;
+  };
+  std::optional<SixelKey> sixel_key_;
+  SixelImage sixel_;
+  std::uint64_t sixel_generation_ = 0;
 };
 
 void Console::apply(const ConsoleAction& a) {
@@ -122,12 +146,21 @@ void Console::refresh_frame() {
     }
   }
   if (!have_decoded_) return;
+  const auto [cols, rows] = screen_.frame_pane();
+  const SixelKey key{decoded_id_, controller_.selection_box(), cols, rows, screen_.cell_pixels()};
+  const bool sixel_due = graphics_.sixel && key != sixel_key_;
+  if (graphics_.sixel && !sixel_due && !view_) return;
   cv::Mat canvas = decoded_.clone();
   FrameOverlay o = overlay_from(station_.station().view().tracker, canvas.cols, canvas.rows);
   o.selection = controller_.selection_box();
   draw_overlay(canvas, o);
-  const auto [cols, rows] = screen_.frame_pane();
-  grid_ = renderer_.render(canvas, cols, rows);
+  if (sixel_due) {
+    sixel_ = renderer_.render_sixel(canvas, cols, rows, key.cell);
+    sixel_key_ = key;
+    ++sixel_generation_;
+  } else if (!graphics_.sixel) {
+    grid_ = renderer_.render(canvas, cols, rows);
+  }
   if (view_) view_->show(canvas, *shown_);
 }
 
@@ -136,6 +169,10 @@ void Console::draw() {
   in.view = &station_.station().view();
   in.controller = &controller_;
   in.frame = &grid_;
+  if (graphics_.sixel) {
+    in.sixel = &sixel_;
+    in.sixel_generation = sixel_generation_;
+  }
   in.shown = shown_;
   in.joystick = joystick_line(joystick_ != nullptr, stick_, stick_rates_);
   in.session = station_.session().folder().filename().string();
@@ -146,6 +183,7 @@ void Console::draw() {
 
 int Console::run() {
   auto signals = link::SignalWatcher::create(station_.loop(), {SIGINT, SIGTERM}, [this](int) { quit_ = true; });
+  station_.station().event("console graphics: " + graphics_.reason);
   if (options_.joystick && config_.joystick.enabled) {
     auto j = SdlJoystick::open(config_.joystick.device);
     if (j) {

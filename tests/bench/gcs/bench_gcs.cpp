@@ -1,6 +1,9 @@
 // The ground station's figures:
 //  - BM_FrameToCells: what one console redraw of a new frame costs at 100x30 (frame pane 62x21 cells):
 //    JPEG decode + overlay + libchafa symbol matching (16 colours, Unicode blocks, and ASCII).
+//  - BM_FrameToSixel: the same redraw in sixel mode (frame pane 61x21 cells of 10x20 px, as the console
+//    has it at 100x30): JPEG decode + overlay + libchafa's sixel encoder, and the bytes that go to the
+//    terminal per image (written once per new frame, not per redraw).
 //  - BM_SetpointStream: the joystick streamer driven by the event loop on the real clock for 2 s at
 //    20 Hz, as in the console: achieved rate and interval jitter (stddev, worst) of the setpoints.
 //  - BM_KeyToSelection: from the Enter key in selection mode to the SKYTRACK_TRACK_SELECTION frame
@@ -50,6 +53,29 @@ void BM_FrameToCells(benchmark::State& state) {
   state.SetLabel(unicode ? "640x480 -> 62x21 cells, 16 colours, Unicode blocks" : "ASCII symbols");
 }
 BENCHMARK(BM_FrameToCells)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+void BM_FrameToSixel(benchmark::State& state) {
+  const auto jpeg = test_jpeg();
+  FrameRenderer r{CellColours::indexed16, true};
+  FrameOverlay o;
+  o.track_box = PixelRect{300, 220, 36, 22};
+  o.search_window = PixelRect{260, 190, 120, 90};
+  o.caption = "TRACKING 0.95 #1234";
+  std::size_t bytes = 0;
+  int w = 0, h = 0;
+  for (auto _ : state) {
+    cv::Mat img = cv::imdecode(jpeg, cv::IMREAD_COLOR);
+    draw_overlay(img, o);
+    auto six = r.render_sixel(img, 61, 21, CellPixels{10, 20});
+    bytes = six.data.size();
+    w = six.width_px;
+    h = six.height_px;
+    benchmark::DoNotOptimize(six.data.data());
+  }
+  state.counters["bytes_per_image"] = static_cast<double>(bytes);
+  state.SetLabel("640x480 -> " + std::to_string(w) + "x" + std::to_string(h) + " px sixel");
+}
+BENCHMARK(BM_FrameToSixel)->Unit(benchmark::kMillisecond);
 
 void BM_SetpointStream(benchmark::State& state) {
   SystemClock clock;

@@ -21,3 +21,9 @@ add_dependencies(loopback_gcs_view gcs_payload_peer skytrack-gcs)
 skytrack_test(NAME loopback_gcs_signing SOURCES test_downlink_signing.cpp
               LIBS skytrack::testsupport skytrack::protocol skytrack::shared LABELS loopback TIMEOUT 200)
 add_dependencies(loopback_gcs_signing gcs_payload_peer skytrack-gcs)
+skytrack_test(NAME loopback_gcs_sixel SOURCES test_console_sixel.cpp
+              LIBS skytrack::testsupport util LABELS loopback TIMEOUT 200)
+add_dependencies(loopback_gcs_sixel gcs_payload_peer skytrack-gcs)
+skytrack_test(NAME loopback_gcs_xterm SOURCES test_console_xterm.cpp
+              LIBS skytrack::testsupport opencv_imgcodecs LABELS loopback TIMEOUT 200)
+add_dependencies(loopback_gcs_xterm gcs_payload_peer skytrack-gcs)

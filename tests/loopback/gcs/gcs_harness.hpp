@@ -24,6 +24,14 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
+// How many received frames a session folder holds (frames/*.jpg).
+inline std::size_t jpegs_in(const std::filesystem::path& frames_folder) {
+  std::size_t n = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(frames_folder, ec)) n += e.path().extension() == ".jpg";
+  return n;
+}
+
 class PeerHarness {
  public:
   explicit PeerHarness(std::vector<std::string> peer_args = {}) : down_{skytrack::test::free_udp_port()},
