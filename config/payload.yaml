@@ -36,6 +36,8 @@ links:
 signing:
   required: true          # refuse unsigned, badly signed and replayed uplink frames (counted)
   key_file: "keys/skytrack.key"     # `skytrack-gcs keygen --out keys/skytrack.key`; absent = all refused
+                          # with the key, the downlink (telemetry, frames) is signed too (link id 1), and
+                          # the ground station refuses what is forged, replayed or, by default, unsigned
   state_file: ""          # signing timestamps across restarts; "" = beside the key file
                           # (the replay state goes beside it: STATE.uplink-streams, STATE.downlink-streams)
 
