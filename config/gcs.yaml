@@ -20,6 +20,8 @@ signing:
                           # unsigned frames (skytrack-payload signs both links once it has the key);
                           # false accepts them, counted and shown as "DOWNLINK UNSIGNED" (a camera that
                           # does not sign)
+  state_file: ""          # signing timestamps and replay state across restarts (a restarted ground station
+                          # refuses replays of what it received before); "" = <key_file>.gcs-state
 commands:
   ack_timeout_ms: 1000    # COMMAND_LONG resent (confirmation + 1) after this without COMMAND_ACK
   default_timeout_s: 10   # a command gives up after this

@@ -108,10 +108,14 @@ expected<GcsConfig, std::string> parse_gcs_config(const std::string& text, const
     read(links, "uplink", c.links.uplink, "links");
     read(links, "uplink_bits_per_second", c.links.uplink_bits_per_second, "links");
     const auto signing = root["signing"];
-    known_keys(signing, "signing", {"key_file", "sign_uplink", "downlink_require_signed"});
+    known_keys(signing, "signing", {"key_file", "sign_uplink", "downlink_require_signed", "state_file"});
     read(signing, "key_file", c.signing.key_file, "signing");
     read(signing, "sign_uplink", c.signing.sign_uplink, "signing");
     read(signing, "downlink_require_signed", c.signing.downlink_require_signed, "signing");
+    read(signing, "state_file", c.signing.state_file, "signing");
+    if (!c.signing.state_file.empty() && std::filesystem::path{c.signing.state_file}.is_relative()) {
+      c.signing.state_file = (base_dir / c.signing.state_file).string();
+    }
     if (!c.signing.key_file.empty() && std::filesystem::path{c.signing.key_file}.is_relative()) {
       c.signing.key_file = (base_dir / c.signing.key_file).string();
     }

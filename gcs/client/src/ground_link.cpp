@@ -46,14 +46,26 @@ expected<std::unique_ptr<GroundLink>, std::string> GroundLink::open(const GcsCon
     }
     key = *loaded;
   }
+  const std::filesystem::path state =
+      !config.signing.state_file.empty() ? config.signing.state_file : config.signing.key_file + ".gcs-state";
   if (key && config.signing.sign_uplink) {
-    auto signer = protocol::Signer::create(*key, kUplinkSigningLinkId, loop.clock());
-    if (!signer) return unexpected("signer: " + std::string{protocol::to_string(signer.error())});
+    auto signer = protocol::Signer::create(*key, kUplinkSigningLinkId, loop.clock(), state);
+    if (!signer) {
+      return unexpected("signing state " + state.string() + ": " + std::string{protocol::to_string(signer.error())});
+    }
     self->signer_.emplace(std::move(*signer));
   }
   // The key checks what we receive even when we do not sign (--no-sign).
   self->check_ = std::make_unique<ReceiveCheck>(key, config.signing.downlink_require_signed, loop.clock(),
                                                 self->signer_ ? &*self->signer_ : nullptr);
+  if (key) {  // a restarted ground station must not take a replay of what it received before
+    auto kept = protocol::ReplayState::open(
+        state, {{"downlink", self->check_->verifier(ReceivePath::downlink)},
+                {"return", self->check_->verifier(ReceivePath::uplink_return)}},
+        loop);
+    if (!kept) return unexpected("signing replay state: " + kept.error());
+    self->replay_state_ = std::move(*kept);
+  }
   self->encoder_ = std::make_unique<protocol::Encoder>(config.identity.system_id, config.identity.component_id,
                                                        self->signer_ ? &*self->signer_ : nullptr);
   link::RateLimiterConfig rl;

@@ -23,6 +23,11 @@ const protocol::VerifierStats* ReceiveCheck::stats(ReceivePath path) const {
   return &(path == ReceivePath::downlink ? *down_ : *up_).stats();
 }
 
+protocol::Verifier* ReceiveCheck::verifier(ReceivePath path) {
+  if (!verifying()) return nullptr;
+  return &(path == ReceivePath::downlink ? *down_ : *up_);
+}
+
 protocol::VerifierStats ReceiveCheck::stats() const {
   protocol::VerifierStats sum;
   if (!verifying()) return sum;

@@ -5,8 +5,10 @@
 // correctly signed frame.
 #include <fstream>
 #include <regex>
+#include <thread>
 
 #include "gcs_harness.hpp"
+#include "skytrack/test/process.hpp"
 #include "skytrack/protocol/frame.hpp"
 #include "skytrack/protocol/signing.hpp"
 #include "skytrack/shared/udp.hpp"
@@ -194,6 +196,62 @@ TEST(DownlinkSigning, TheConsoleSaysDownlinkUnsignedWhenItAcceptsUnsignedFrames)
   EXPECT_GT(std::stoul(m[1]), 0u) << "the acks through the pass-through are signed";
   EXPECT_GT(std::stoul(m[2]), 0u) << screen;
   t.keys({"q"});
+}
+
+// The replay state outlives the ground station: a telemetry frame it accepted, replayed byte for byte to a
+// restarted ground station (same key, same state beside it), is refused. The control: with the state files
+// deleted before a third run, the same replay is accepted — what a forgetful ground station would do.
+TEST(DownlinkSigning, ARestartedGroundStationStillRefusesAReplayOfWhatItAcceptedBefore) {
+  skytrack::test::TempDir keys{"skytrack-gcs-keys"};
+  const auto key_file = make_key(keys);
+  const auto key = protocol::SigningKey::load(key_file);
+  ASSERT_TRUE(key.has_value());
+  PeerHarness h{{"--key", key_file.string()}};
+  const auto mission = h.dir() / "hold.yaml";
+  std::ofstream{mission} << "steps:\n  - wait_for_payload: {timeout_s: 10}\n  - hold: {duration_s: 2}\n";
+  SystemClock clock;
+  auto sender = socket_to(h.downlink_port());
+  // A genuine frame on its own stream (link 9), as if captured off the air during the first run.
+  auto signer = std::move(*protocol::Signer::create(*key, 9, clock));
+  protocol::Encoder cam{1, 100, &signer};
+  constexpr std::uint32_t kCaptured = 777001;
+  const auto captured = cam.encode(forged_status(kCaptured, 3 /* COASTING */));
+
+  // Runs the mission; while it holds, sends `frames`; returns the session's telemetry.csv.
+  int run_no = 0;
+  auto run_with = [&](const std::vector<std::vector<std::uint8_t>>& frames) {
+    auto argv = h.gcs_args();
+    const auto session = h.dir() / ("session-" + std::to_string(++run_no));
+    argv.back() = session.string();  // --session
+    argv.insert(argv.end(), {"--key", key_file.string(), "run", mission.string()});
+    skytrack::test::Process gcs{"gcs-" + std::to_string(run_no), argv, h.dir().path()};
+    EXPECT_TRUE(gcs.wait_for_output("hold", 20s)) << gcs.stderr_text();
+    std::this_thread::sleep_for(300ms);
+    for (const auto& f : frames) (void)sender->write(f);
+    const auto code = gcs.wait(30s);
+    EXPECT_EQ(code, 0) << gcs.stderr_text();
+    return slurp(session / "telemetry.csv");
+  };
+  const std::vector<std::uint8_t> captured_bytes(captured.span().begin(), captured.span().end());
+  const std::string first = run_with({captured_bytes});
+  ASSERT_NE(first.find("," + std::to_string(kCaptured) + ","), std::string::npos)
+      << "the genuine frame was not accepted by the first run: the test cannot tell anything";
+
+  constexpr std::uint32_t kFresh = 777002;  // the control of the second run: a later frame of that stream
+  const auto fresh = cam.encode(forged_status(kFresh, 3));
+  const std::vector<std::uint8_t> fresh_bytes(fresh.span().begin(), fresh.span().end());
+  const std::string second = run_with({captured_bytes, fresh_bytes});
+  EXPECT_EQ(second.find("," + std::to_string(kCaptured) + ","), std::string::npos)
+      << "the restarted ground station took a replay of a frame its previous run had accepted";
+  EXPECT_NE(second.find("," + std::to_string(kFresh) + ","), std::string::npos) << "a genuine later frame was refused";
+
+  for (const char* suffix : {".gcs-state.downlink-streams", ".gcs-state.return-streams"}) {
+    ASSERT_TRUE(std::filesystem::exists(key_file.string() + suffix)) << suffix;
+    std::filesystem::remove(key_file.string() + suffix);
+  }
+  const std::string third = run_with({captured_bytes});
+  EXPECT_NE(third.find("," + std::to_string(kCaptured) + ","), std::string::npos)
+      << "with its replay state gone the ground station should have taken the replay (the control)";
 }
 
 }  // namespace

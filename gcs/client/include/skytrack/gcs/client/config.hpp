@@ -5,7 +5,7 @@
 //              gimbal_component: 154}
 //   links:    {downlink: "udpin:0.0.0.0:14550", uplink: "udp:127.0.0.1:14555",
 //              uplink_bits_per_second: 57600}
-//   signing:  {key_file: "", sign_uplink: true, downlink_require_signed: true}
+//   signing:  {key_file: "", sign_uplink: true, downlink_require_signed: true, state_file: ""}
 //   commands: {ack_timeout_ms: 1000, default_timeout_s: 10}
 //   discovery_interval_ms: 1000
 //   session:  {root: sessions, write_frames: true, write_overlays: true}
@@ -46,6 +46,9 @@ struct SigningSection {
   // true: unsigned frames are refused too (the payload signs everything once it has a key); false: they
   // are accepted, counted and shown as "downlink unsigned" (a camera that does not sign).
   bool downlink_require_signed = true;
+  // Signing timestamps and replay state across restarts: our uplink signer's last timestamp in this file,
+  // what we received per stream in <state_file>.downlink-streams / .return-streams. "" = <key_file>.gcs-state.
+  std::string state_file;
 };
 
 struct CommandSection {

@@ -18,6 +18,7 @@
 #include "skytrack/gcs/client/receive_check.hpp"
 #include "skytrack/protocol/frame.hpp"
 #include "skytrack/protocol/parser.hpp"
+#include "skytrack/protocol/replay_state.hpp"
 #include "skytrack/protocol/signing.hpp"
 #include "skytrack/shared/endpoint.hpp"
 #include "skytrack/shared/event_loop.hpp"
@@ -63,6 +64,7 @@ class GroundLink {
   std::unique_ptr<link::RateLimitedSender> sender_;
   std::optional<protocol::Signer> signer_;
   std::unique_ptr<ReceiveCheck> check_;
+  std::unique_ptr<protocol::ReplayState> replay_state_;  // after check_: saved and gone before its verifiers
   std::unique_ptr<protocol::Encoder> encoder_;
   protocol::StreamParser down_parser_;
   protocol::StreamParser up_parser_;

@@ -36,6 +36,8 @@ class ReceiveCheck {
   // Both paths added up (all zero when not verifying).
   [[nodiscard]] protocol::VerifierStats stats() const;
   [[nodiscard]] const protocol::VerifierStats* stats(ReceivePath path) const;
+  // The verifier of a path (null when not verifying), for keeping its replay state across restarts.
+  [[nodiscard]] protocol::Verifier* verifier(ReceivePath path);
 
  private:
   bool require_signed_;
