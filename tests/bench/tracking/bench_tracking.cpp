@@ -46,12 +46,16 @@ BENCHMARK(BM_ZnccKernel)->Args({32, 46})->Args({100, 100})->Args({640, 480})->Un
 // one target side of margin each way): the running template and the anchor scored over one window.
 // Whole: two cv::matchTemplate calls. Blocks/2: 2x2 block ZNCC through BlockZncc (the templates' spectra
 // made once, as while tracking; the window's once per window, then one inverse DFT per block).
+struct WindowScore {
+  cv::Mat window = ground({114, 103}, 4);
+  cv::Mat t0 = ground({38, 27}, 5);
+  cv::Mat t1 = ground({38, 27}, 6);
+  cv::Mat r0{103 - 26, 114 - 37, CV_32FC1};
+  cv::Mat r1{103 - 26, 114 - 37, CV_32FC1};
+};
+
 void BM_WindowScoreWhole(benchmark::State& state) {
-  const cv::Mat window = ground({114, 103}, 4);
-  const cv::Mat t0 = ground({38, 27}, 5);
-  const cv::Mat t1 = ground({38, 27}, 6);
-  cv::Mat r0(103 - 26, 114 - 37, CV_32FC1);
-  cv::Mat r1(103 - 26, 114 - 37, CV_32FC1);
+  auto [window, t0, t1, r0, r1] = WindowScore{};
   for (auto _ : state) {
     skytrack::tracking::detail::zncc_map(window, t0, r0);
     skytrack::tracking::detail::zncc_map(window, t1, r1);
@@ -61,11 +65,7 @@ void BM_WindowScoreWhole(benchmark::State& state) {
 BENCHMARK(BM_WindowScoreWhole)->Unit(benchmark::kMicrosecond);
 
 void BM_WindowScoreBlocks(benchmark::State& state) {
-  const cv::Mat window = ground({114, 103}, 4);
-  const cv::Mat t0 = ground({38, 27}, 5);
-  const cv::Mat t1 = ground({38, 27}, 6);
-  cv::Mat r0(103 - 26, 114 - 37, CV_32FC1);
-  cv::Mat r1(103 - 26, 114 - 37, CV_32FC1);
+  auto [window, t0, t1, r0, r1] = WindowScore{};
   skytrack::tracking::detail::BlockZncc z;
   z.configure(window.size(), t0.size(), static_cast<int>(state.range(0)));
   z.set_template(0, t0, 1);
