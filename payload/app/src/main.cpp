@@ -179,12 +179,32 @@ int main(int argc, char** argv) {
     if (!truth) return fail("--truth-csv: cannot write " + opt.truth_csv);
     truth << skytrack::sim::TruthCsv::header() << "\n";
   }
+  // Where each crop: frame's window lay over its source frame (the real-footage closed loop scores against
+  // the source's ground truth through it).
+  std::ofstream crops;
+  if (!opt.crop_csv.empty()) {
+    const auto uri = skytrack::camera::parse_camera_uri(config.camera.uri);
+    if (uri && uri->kind != skytrack::camera::CameraKind::crop) {
+      return fail("--crop-csv: the camera " + config.camera.uri + " is not a crop: camera");
+    }
+    crops.open(opt.crop_csv);
+    if (!crops) return fail("--crop-csv: cannot write " + opt.crop_csv);
+    crops << "frame_id,source_index,x,y,width,height,source_width,source_height\n";
+  }
   skytrack::camera::CameraOptions cam_opts;
   cam_opts.pacing = skytrack::camera::Pacing::realtime;
   cam_opts.timeout_ms = config.camera.capture_timeout_ms;
   if (truth.is_open()) {
     cam_opts.on_sim_truth = [&truth](std::uint64_t id, const skytrack::sim::GroundTruth& t) {
       truth << skytrack::sim::TruthCsv::line(id, t) << "\n" << std::flush;
+    };
+  }
+  if (crops.is_open()) {
+    cam_opts.on_crop_window = [&crops](const skytrack::camera::CropWindow& w) {
+      crops << w.frame_id << ',' << w.source_index << ',' << w.window_px.x << ',' << w.window_px.y << ','
+            << w.window_px.width << ',' << w.window_px.height << ',' << w.source_size.width << ','
+            << w.source_size.height << "\n"
+            << std::flush;
     };
   }
   skytrack::camera::PointingSource pointing = [&driver, sim_gimbal](skytrack::MonoTime t) {

@@ -31,6 +31,9 @@ ParsedOptions parse_options(int argc, const char* const* argv) {
   app.add_option("--duration", o.duration_s, "stop after this many seconds (0 = run until SIGINT/SIGTERM)")
       ->check(CLI::Range(0.0, 1e7));
   app.add_option("--truth-csv", o.truth_csv, "with a sim: camera, write the ground truth of every frame here");
+  app.add_option("--crop-csv", o.crop_csv,
+                 "with a crop: camera, write each frame's window in its source frame here (frame id, source "
+                 "index, x, y, width, height, source width, source height)");
   app.add_option("--log-level", o.log_level, "trace | debug | info | warn | error | critical | off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.add_flag("--list-params", o.list_params, "print the MAVLink parameters (name, range, default) and exit");

@@ -24,6 +24,7 @@ struct Options {
   std::optional<double> uplink_bps;
   double duration_s = 0.0;          // 0 = until SIGINT/SIGTERM
   std::string truth_csv;            // sim: camera only: ground truth per frame
+  std::string crop_csv;             // crop: camera only: where each frame's window lay in its source frame
   std::string log_level = "info";
   bool list_params = false;
   bool show_version = false;
