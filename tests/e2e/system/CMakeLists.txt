@@ -2,6 +2,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 skytrack_test(NAME e2e_system
   SOURCES test_tracking_e2e.cpp test_attacks_e2e.cpp test_bad_input_e2e.cpp test_demo_e2e.cpp
+          test_gcs_killed_e2e.cpp
   LIBS skytrack::protocol skytrack::transfer skytrack::testsupport ${OpenCV_LIBS}
   LABELS e2e TIMEOUT 400 SERIAL)
 target_include_directories(e2e_system PRIVATE ${PROJECT_SOURCE_DIR}/tests/loopback/payload)
@@ -15,9 +16,9 @@ endforeach()
 # only in the process that attaches it) against the real payload and link processes.
 find_package(SDL2 REQUIRED)
 skytrack_test(NAME e2e_operator
-  SOURCES test_manual_control_e2e.cpp test_restart_e2e.cpp
+  SOURCES test_manual_control_e2e.cpp test_restart_e2e.cpp test_real_footage_e2e.cpp
   LIBS skytrack::gcs_client skytrack::gcs_joystick skytrack::protocol skytrack::transfer skytrack::testsupport
-       SDL2::SDL2
+       SDL2::SDL2 ${OpenCV_LIBS}
   LABELS e2e TIMEOUT 400 SERIAL)
 # mav_peer.hpp (system.hpp) and the payload's replay-state save period (a constant in a header).
 target_include_directories(e2e_operator PRIVATE ${PROJECT_SOURCE_DIR}/tests/loopback/payload

@@ -62,6 +62,35 @@ inline std::map<std::uint64_t, Truth> read_truth(const std::filesystem::path& cs
   return out;
 }
 
+// One row of the payload's --crop-csv: where a crop: frame's window lay in its source frame.
+struct CropRow {
+  std::uint64_t frame_id = 0;
+  std::uint64_t source_index = 0;  // 0-based index of the source frame
+  double x = 0, y = 0, width = 0, height = 0;  // the window, source px
+};
+
+inline std::map<std::uint64_t, CropRow> read_crop_windows(const std::filesystem::path& csv) {
+  std::map<std::uint64_t, CropRow> out;
+  std::ifstream in{csv};
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream s{line};
+    for (std::string cell; std::getline(s, cell, ',');) f.push_back(cell);
+    if (f.size() < 8) continue;  // a line being written
+    CropRow r;
+    r.frame_id = std::stoull(f[0]);
+    r.source_index = std::stoull(f[1]);
+    r.x = std::stod(f[2]);
+    r.y = std::stod(f[3]);
+    r.width = std::stod(f[4]);
+    r.height = std::stod(f[5]);
+    out[r.frame_id] = r;
+  }
+  return out;
+}
+
 struct SystemOptions {
   std::string world_yaml;                 // the sim world ("" = the embedded default)
   bool autonomous = false;                // stored template (the sim's car) + autostart
@@ -72,6 +101,8 @@ struct SystemOptions {
   std::uint32_t seed = 1;
   std::string extra_yaml;                 // appended to the payload config
   std::string gimbal_yaml = "{ backend: sim }";  // the payload config's gimbal section
+  std::string camera_uri;                 // "" = the sim (world_yaml); else e.g. "crop:images:DIR/img"
+  bool start_payload = true;              // false: the test calls start_payload() (after binding its ground side)
 };
 
 class System {
@@ -101,6 +132,7 @@ class System {
       std::ofstream{dir_ / "world.yaml"} << options_.world_yaml;
       camera = "sim:" + (dir_ / "world.yaml").string();
     }
+    if (!options_.camera_uri.empty()) camera = options_.camera_uri;
     std::ofstream cfg{dir_ / "payload.yaml"};
     cfg << "camera: { uri: \"" << camera << "\" }\n"
         << "gimbal: " << options_.gimbal_yaml << "\n"
@@ -116,15 +148,16 @@ class System {
     }
     cfg << options_.extra_yaml;
     cfg.close();
-    start_payload();
+    if (options_.start_payload) start_payload();
   }
 
   void start_payload() {
-    payload_ = std::make_unique<Process>(
-        "payload-" + std::to_string(++payload_starts_),
-        std::vector<std::string>{program("skytrack-payload").string(), "--config", (dir_ / "payload.yaml").string(),
-                                 "--truth-csv", truth_path().string()},
-        dir_.path());
+    std::vector<std::string> argv{program("skytrack-payload").string(), "--config", (dir_ / "payload.yaml").string(),
+                                  "--truth-csv", truth_path().string()};
+    if (options_.camera_uri.starts_with("crop:")) {
+      argv.insert(argv.end(), {"--crop-csv", crop_path().string()});
+    }
+    payload_ = std::make_unique<Process>("payload-" + std::to_string(++payload_starts_), argv, dir_.path());
   }
 
   // The scripted ground station: listens on the downlink, sends (signed) to the uplink entry.
@@ -136,6 +169,8 @@ class System {
   Process& link(const std::string& name) { return *links_.at(name); }
   [[nodiscard]] const std::filesystem::path& dir() const { return dir_.path(); }
   [[nodiscard]] std::filesystem::path truth_path() const { return dir_ / "truth.csv"; }
+  // With a crop: camera, where each frame's window lay in its source frame (the payload's --crop-csv).
+  [[nodiscard]] std::filesystem::path crop_path() const { return dir_ / "crop.csv"; }
   [[nodiscard]] const std::filesystem::path& key_path() const { return key_path_; }
   [[nodiscard]] std::uint16_t ground_down_port() const { return ground_down_; }
   [[nodiscard]] std::uint16_t ground_up_target() const { return ground_up_target_; }
