@@ -20,8 +20,8 @@
 #include <skytrack/payload/config.hpp>
 #include <skytrack/payload/frame_loop.hpp>
 #include <skytrack/payload/ground_link.hpp>
-#include <skytrack/payload/replay_state.hpp>
 #include <skytrack/payload/tunables.hpp>
+#include <skytrack/protocol/replay_state.hpp>
 #include <skytrack/shared/endpoint.hpp>
 #include <skytrack/shared/event_loop.hpp>
 #include <skytrack/shared/logging.hpp>
@@ -293,9 +293,9 @@ int main(int argc, char** argv) {
                              driver.capabilities(), key, signer ? &*signer : nullptr,
                              downlink_signer ? &*downlink_signer : nullptr, log};
   ground = &ground_link;
-  std::unique_ptr<sp::ReplayState> replay_state;  // before start(): the first frame is checked against it
+  std::unique_ptr<skytrack::protocol::ReplayState> replay_state;  // before start(): the first frame is checked against it
   if (key) {
-    auto r = sp::ReplayState::open(state, {{"uplink", ground_link.verifier(sp::LinkId::uplink)},
+    auto r = skytrack::protocol::ReplayState::open(state, {{"uplink", ground_link.verifier(sp::LinkId::uplink)},
                                            {"downlink", ground_link.verifier(sp::LinkId::downlink)}},
                                    loop);
     if (!r) return fail("signing replay state " + r.error());

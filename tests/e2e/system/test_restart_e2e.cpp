@@ -9,7 +9,7 @@
 
 #include "counters.hpp"
 #include "operator_station.hpp"
-#include "skytrack/payload/replay_state.hpp"
+#include "skytrack/protocol/replay_state.hpp"
 #include "skytrack/shared/udp.hpp"
 
 using namespace std::chrono_literals;
@@ -68,7 +68,7 @@ TEST(EndToEnd, PayloadKilledAndRestartedTheGroundStationReconnectsAndACapturedFr
   ASSERT_TRUE(gs.command_outcome(centre)->accepted());
   ASSERT_TRUE(op.run_until([&] { return near_deg(gs.view().gimbal, 0, 0); }, 10s));
   // The session goes on long enough for the payload to have saved its replay state (it does every save_period).
-  op.run_for(3 * payload::ReplayState::save_period);
+  op.run_for(3 * protocol::ReplayState::save_period);
 
   // --- the fault: the payload is killed with no chance to save anything; the pass-through stalls (so the
   // attacker is first after the reboot, for certain) and the payload is started again with the same config
