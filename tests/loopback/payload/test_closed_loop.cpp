@@ -180,8 +180,12 @@ TEST(PayloadClosedLoop, CropOverCarChase2KeepsTheCarInView) {
             << " px\n";
   ASSERT_TRUE(selected) << "the selection on frame 1 was refused";
   ASSERT_GT(scored, 100);
-  // Stated: the car's centre stays inside the view in at least 90 % of the scored frames.
+  // Stated: the car's centre stays inside the view in at least 90 % of the scored frames. On this clip a
+  // camera that never moves also keeps it in view (centring median ~40 px, p95 ~93 px: the e2e real-footage
+  // test measures that), so the loop must also centre it: measured median 8.3 px, p95 ~27 px.
   EXPECT_GE(kept, scored * 9 / 10);
+  EXPECT_LT(percentile(error_px, 0.5), 20.0);
+  EXPECT_LT(percentile(error_px, 0.95), 55.0);
 }
 
 }  // namespace
