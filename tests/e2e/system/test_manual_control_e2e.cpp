@@ -13,6 +13,7 @@
 #include "counters.hpp"
 #include "operator_station.hpp"
 #include "skytrack/gcs/joystick/sdl_joystick.hpp"
+#include "skytrack/test/virtual_pad.hpp"
 
 using namespace std::chrono_literals;
 using namespace skytrack;
@@ -118,39 +119,6 @@ Rates rates_between(const std::vector<AttitudeSample>& s, const PayloadTime& pt,
   return r;
 }
 
-class VirtualStick {
- public:
-  VirtualStick() {
-    SDL_VirtualJoystickDesc desc{};
-    desc.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
-    desc.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
-    desc.naxes = 2;
-    desc.nbuttons = 4;
-    desc.name = "skytrack virtual pad";
-    index_ = SDL_JoystickAttachVirtualEx(&desc);
-    if (index_ < 0) throw std::runtime_error(std::string{"SDL_JoystickAttachVirtualEx: "} + SDL_GetError());
-    handle_ = SDL_JoystickOpen(index_);
-    if (handle_ == nullptr) throw std::runtime_error(std::string{"SDL_JoystickOpen: "} + SDL_GetError());
-  }
-  ~VirtualStick() { unplug(); }
-  VirtualStick(const VirtualStick&) = delete;
-  VirtualStick& operator=(const VirtualStick&) = delete;
-  void set(std::int16_t x, std::int16_t y) {
-    SDL_JoystickSetVirtualAxis(handle_, 0, x);
-    SDL_JoystickSetVirtualAxis(handle_, 1, y);
-  }
-  bool unplug() {
-    if (handle_ == nullptr) return true;
-    SDL_JoystickClose(handle_);
-    handle_ = nullptr;
-    return SDL_JoystickDetachVirtual(index_) == 0;
-  }
-
- private:
-  int index_ = -1;
-  SDL_Joystick* handle_ = nullptr;
-};
-
 }  // namespace
 
 TEST(EndToEnd, ManualControlVirtualJoystickMovesTheGimbalAndEveryWayOfLettingGoStopsIt) {
@@ -178,7 +146,8 @@ TEST(EndToEnd, ManualControlVirtualJoystickMovesTheGimbalAndEveryWayOfLettingGoS
   OperatorStation op{cfg};
   auto reader = gcs::SdlJoystick::open(cfg.joystick.device);
   ASSERT_TRUE(reader.has_value()) << reader.error();
-  VirtualStick stick;
+  skytrack::test::VirtualPad stick;
+  ASSERT_TRUE(stick.plug()) << SDL_GetError();
   gcs::StickInterpreter interpreter{cfg.joystick};
   bool polling = true;
   const auto console_turn = [&] {  // what the console does between loop turns
@@ -206,7 +175,7 @@ TEST(EndToEnd, ManualControlVirtualJoystickMovesTheGimbalAndEveryWayOfLettingGoS
 
   // --- 1. deflect: half right, half back (pitch down) ---
   std::size_t mark = op.wire().size();
-  stick.set(kHalf, kHalf);
+  stick.set_axes(kHalf, kHalf);
   const MonoTime deflect = op.now();
   op.run_for(1500ms, console_turn);
   const MonoTime release = op.now();
@@ -227,7 +196,7 @@ TEST(EndToEnd, ManualControlVirtualJoystickMovesTheGimbalAndEveryWayOfLettingGoS
 
   // --- 2. release: the stick back to centre; one zero setpoint goes out, the gimbal stops ---
   mark = op.wire().size();
-  stick.set(0, 0);
+  stick.set_axes(0, 0);
   op.run_for(1500ms, console_turn);
   {
     ASSERT_TRUE(one_zero_then_silence(setpoints(op.wire(), mark), "release"));
@@ -241,7 +210,7 @@ TEST(EndToEnd, ManualControlVirtualJoystickMovesTheGimbalAndEveryWayOfLettingGoS
   // --- 3. freeze mid-deflection: half left, half forward, then the ground station stops (no joystick
   // polling, no streamer, nothing sent: the whole console hangs), the payload's setpoint watchdog stops it ---
   mark = op.wire().size();
-  stick.set(-kHalf, -kHalf);
+  stick.set_axes(-kHalf, -kHalf);
   const MonoTime deflect2 = op.now();
   op.run_for(1000ms, console_turn);
   const auto before_freeze = setpoints(op.wire(), mark);
@@ -271,7 +240,7 @@ TEST(EndToEnd, ManualControlVirtualJoystickMovesTheGimbalAndEveryWayOfLettingGoS
   }
 
   // --- 4. unplug while deflected: the ground station sends one zero at once ---
-  stick.set(kHalf, kHalf);
+  stick.set_axes(kHalf, kHalf);
   op.run_for(800ms, console_turn);
   mark = op.wire().size();
   ASSERT_NE(setpoints(op.wire(), 0).back().yaw_rate, 0.0);

@@ -1,7 +1,7 @@
 find_package(SDL2 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 skytrack_test(NAME loopback_gcs_joystick SOURCES test_virtual_joystick.cpp
-              LIBS skytrack::gcs_joystick SDL2::SDL2 LABELS loopback)
+              LIBS skytrack::gcs_joystick skytrack::testsupport SDL2::SDL2 LABELS loopback)
 
 # The scripted payload peer the ground station's system tests talk to (build/bin/gcs_payload_peer).
 add_executable(gcs_payload_peer payload_peer.cpp)

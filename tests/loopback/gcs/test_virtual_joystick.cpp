@@ -7,6 +7,7 @@
 
 #include "skytrack/gcs/joystick/sdl_joystick.hpp"
 #include "skytrack/gcs/joystick/streamer.hpp"
+#include "skytrack/test/virtual_pad.hpp"
 
 namespace skytrack::gcs {
 namespace {
@@ -18,33 +19,13 @@ class VirtualJoystick : public ::testing::Test {
     auto r = SdlJoystick::open("skytrack virtual");
     ASSERT_TRUE(r.has_value()) << r.error();
     reader_ = std::move(*r);
-    SDL_VirtualJoystickDesc desc{};
-    desc.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
-    desc.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
-    desc.naxes = 2;
-    desc.nbuttons = 4;
-    desc.name = "skytrack virtual pad";
-    device_index_ = SDL_JoystickAttachVirtualEx(&desc);
-    ASSERT_GE(device_index_, 0) << SDL_GetError();
-    handle_ = SDL_JoystickOpen(device_index_);
-    ASSERT_NE(handle_, nullptr) << SDL_GetError();
+    ASSERT_TRUE(pad_.plug()) << SDL_GetError();
   }
   void TearDown() override {
-    if (handle_ != nullptr) SDL_JoystickClose(handle_);
-    if (attached()) SDL_JoystickDetachVirtual(device_index_);
+    (void)pad_.unplug();
     reader_.reset();
   }
-  bool attached() const {
-    for (int i = 0; i < SDL_NumJoysticks(); ++i) {
-      if (SDL_JoystickIsVirtual(i) == SDL_TRUE) return true;
-    }
-    return false;
-  }
-  void unplug() {
-    SDL_JoystickClose(handle_);
-    handle_ = nullptr;
-    ASSERT_EQ(SDL_JoystickDetachVirtual(device_index_), 0) << SDL_GetError();
-  }
+  void unplug() { ASSERT_TRUE(pad_.unplug()) << SDL_GetError(); }
 
   // One 10 ms tick: read the stick, shape, maybe send.
   void tick(StickInterpreter& in, SetpointStreamer& streamer) {
@@ -56,8 +37,7 @@ class VirtualJoystick : public ::testing::Test {
 
   FakeClock clock_;
   std::unique_ptr<SdlJoystick> reader_;
-  int device_index_ = -1;
-  SDL_Joystick* handle_ = nullptr;
+  skytrack::test::VirtualPad pad_;
   std::vector<ManualRates> sent_;
   std::vector<ButtonAction> actions_;
 };
@@ -74,8 +54,7 @@ TEST_F(VirtualJoystick, StickDeflectionStreamsShapedRatesAndReleaseSendsZero) {
   EXPECT_TRUE(sent_.empty()) << "centred stick sent something";
 
   // Half right, a quarter forward (negative y on a stick).
-  SDL_JoystickSetVirtualAxis(handle_, 0, 16384);
-  SDL_JoystickSetVirtualAxis(handle_, 1, -8192);
+  pad_.set_axes(16384, -8192);
   for (int i = 0; i < 100; ++i) tick(in, streamer);  // 1 s
   ASSERT_GE(sent_.size(), 19u);
   EXPECT_LE(sent_.size(), 21u);
@@ -84,8 +63,7 @@ TEST_F(VirtualJoystick, StickDeflectionStreamsShapedRatesAndReleaseSendsZero) {
   EXPECT_NEAR(sent_.back().pitch, (y - 0.1) / 0.9, 1e-6);
 
   // Back inside the deadband: one zero, then silence.
-  SDL_JoystickSetVirtualAxis(handle_, 0, 1000);
-  SDL_JoystickSetVirtualAxis(handle_, 1, -1000);
+  pad_.set_axes(1000, -1000);
   const auto before = sent_.size();
   for (int i = 0; i < 100; ++i) tick(in, streamer);
   ASSERT_EQ(sent_.size(), before + 1);
@@ -95,7 +73,7 @@ TEST_F(VirtualJoystick, StickDeflectionStreamsShapedRatesAndReleaseSendsZero) {
 TEST_F(VirtualJoystick, UnplugWhileDeflectedSendsZeroAndReplugIsFound) {
   StickInterpreter in{JoystickConfig{}};
   SetpointStreamer streamer{20.0};
-  SDL_JoystickSetVirtualAxis(handle_, 0, 32767);
+  pad_.set_axes(32767, 0);
   for (int i = 0; i < 20; ++i) tick(in, streamer);
   ASSERT_FALSE(sent_.empty());
   EXPECT_DOUBLE_EQ(sent_.back().yaw, 1.0);
@@ -108,15 +86,7 @@ TEST_F(VirtualJoystick, UnplugWhileDeflectedSendsZeroAndReplugIsFound) {
   EXPECT_FALSE(reader_->poll().connected);
   EXPECT_EQ(reader_->take_event(), "joystick removed");
 
-  SDL_VirtualJoystickDesc desc{};
-  desc.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
-  desc.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
-  desc.naxes = 2;
-  desc.nbuttons = 4;
-  desc.name = "skytrack virtual pad";
-  device_index_ = SDL_JoystickAttachVirtualEx(&desc);
-  ASSERT_GE(device_index_, 0);
-  handle_ = SDL_JoystickOpen(device_index_);
+  ASSERT_TRUE(pad_.plug()) << SDL_GetError();
   EXPECT_TRUE(reader_->poll().connected);
   EXPECT_NE(reader_->take_event().find("joystick connected"), std::string::npos);
 }
@@ -125,11 +95,11 @@ TEST_F(VirtualJoystick, ButtonsBecomeActions) {
   StickInterpreter in{JoystickConfig{}};
   SetpointStreamer streamer{20.0};
   tick(in, streamer);
-  SDL_JoystickSetVirtualButton(handle_, 0, SDL_PRESSED);
+  pad_.set_button(0, true);
   tick(in, streamer);
   tick(in, streamer);
-  SDL_JoystickSetVirtualButton(handle_, 0, SDL_RELEASED);
-  SDL_JoystickSetVirtualButton(handle_, 2, SDL_PRESSED);
+  pad_.set_button(0, false);
+  pad_.set_button(2, true);
   tick(in, streamer);
   ASSERT_EQ(actions_.size(), 2u);
   EXPECT_EQ(actions_[0], ButtonAction::track);
