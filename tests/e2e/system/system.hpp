@@ -36,15 +36,20 @@ struct Truth {
   bool occluded = false;
 };
 
+inline std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream s{line};
+  for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
+  return cells;
+}
+
 inline std::map<std::uint64_t, Truth> read_truth(const std::filesystem::path& csv) {
   std::map<std::uint64_t, Truth> out;
   std::ifstream in{csv};
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream s{line};
-    for (std::string cell; std::getline(s, cell, ',');) f.push_back(cell);
+    const std::vector<std::string> f = csv_cells(line);
     if (f.size() < 12) continue;  // a line being written
     Truth t;
     t.frame_id = std::stoull(f[0]);
@@ -75,9 +80,7 @@ inline std::map<std::uint64_t, CropRow> read_crop_windows(const std::filesystem:
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream s{line};
-    for (std::string cell; std::getline(s, cell, ',');) f.push_back(cell);
+    const std::vector<std::string> f = csv_cells(line);
     if (f.size() < 8) continue;  // a line being written
     CropRow r;
     r.frame_id = std::stoull(f[0]);
