@@ -293,11 +293,13 @@ int main(int argc, char** argv) {
                              driver.capabilities(), key, signer ? &*signer : nullptr,
                              downlink_signer ? &*downlink_signer : nullptr, log};
   ground = &ground_link;
-  std::unique_ptr<skytrack::protocol::ReplayState> replay_state;  // before start(): the first frame is checked against it
+  // Before start(): the first frame received is checked against what the last run saw.
+  std::unique_ptr<skytrack::protocol::ReplayState> replay_state;
   if (key) {
-    auto r = skytrack::protocol::ReplayState::open(state, {{"uplink", ground_link.verifier(sp::LinkId::uplink)},
-                                           {"downlink", ground_link.verifier(sp::LinkId::downlink)}},
-                                   loop);
+    auto r = skytrack::protocol::ReplayState::open(state,
+                                                   {{"uplink", ground_link.verifier(sp::LinkId::uplink)},
+                                                    {"downlink", ground_link.verifier(sp::LinkId::downlink)}},
+                                                   loop);
     if (!r) return fail("signing replay state " + r.error());
     replay_state = std::move(*r);
   }
