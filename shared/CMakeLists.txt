@@ -1,4 +1,4 @@
-# shared/ is three libraries, so that what needs a heavy dependency does not drag it everywhere:
+# shared/ is two libraries, so that what needs a heavy dependency does not drag it everywhere:
 #
 #   skytrack::shared   core, every .cpp in src/: clock, errors, transports (UDP, serial, pty),
 #                      endpoint strings, the event loop, the rate limiter and its sender, UDP batching.
@@ -6,10 +6,9 @@
 #                      clang-14 (the libFuzzer build links it), so it uses skytrack::expected only.
 #   skytrack::config   config/: YAML loading with file:line:field errors (yaml-cpp) and the spdlog
 #                      console logger. Not built with SKYTRACK_FUZZ.
-#   skytrack-link      linkemu/: the pass-through emulator and its library skytrack::linkemu (fault
-#                      model, MAVLink frame scanner; tests link it). Not built with SKYTRACK_FUZZ.
 #
-# Public headers of all three live in include/skytrack/shared/. shared/ never depends on protocol/.
+# The pass-through emulator (skytrack-link) is a tool, in tools/link.
+# Public headers of both live in include/skytrack/shared/. shared/ never depends on protocol/.
 file(GLOB SKYTRACK_SHARED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(skytrack_shared STATIC ${SKYTRACK_SHARED_SOURCES})
 add_library(skytrack::shared ALIAS skytrack_shared)
@@ -32,6 +31,4 @@ if(NOT SKYTRACK_FUZZ)
   add_library(skytrack::config ALIAS skytrack_config)
   target_link_libraries(skytrack_config PUBLIC skytrack::shared yaml-cpp spdlog::spdlog)
   skytrack_warnings(skytrack_config)
-
-  add_subdirectory(linkemu)
 endif()

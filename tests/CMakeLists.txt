@@ -7,15 +7,17 @@ if(NOT SKYTRACK_FUZZ)
   add_subdirectory(support)
 endif()
 
-set(tiers unit loopback conformance e2e eval bench)
+# Every area is named here, so a folder that loses its CMakeLists.txt fails the configure step.
 if(SKYTRACK_FUZZ)
-  set(tiers fuzz)
+  set(areas fuzz/protocol fuzz/transfer)
+else()
+  set(areas
+    unit/camera unit/eval unit/gcs unit/gimbal unit/link unit/payload unit/protocol unit/shared unit/sim
+    unit/tracking unit/transfer
+    loopback/camera loopback/gcs loopback/gimbal loopback/link loopback/payload loopback/transfer
+    conformance/protocol e2e/system eval/tracking
+    bench/gcs bench/gimbal bench/link bench/protocol bench/sim bench/tracking bench/transfer)
 endif()
-foreach(tier IN LISTS tiers)
-  file(GLOB areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/*)
-  foreach(area IN LISTS areas)
-    if(IS_DIRECTORY ${area} AND EXISTS ${area}/CMakeLists.txt)
-      add_subdirectory(${area})
-    endif()
-  endforeach()
+foreach(area IN LISTS areas)
+  add_subdirectory(${area})
 endforeach()

@@ -6,11 +6,7 @@ skytrack_test(NAME e2e_system
   LIBS skytrack::protocol skytrack::transfer skytrack::testsupport ${OpenCV_LIBS}
   LABELS e2e TIMEOUT 400 SERIAL)
 target_include_directories(e2e_system PRIVATE ${PROJECT_SOURCE_DIR}/tests/loopback/payload)
-foreach(t skytrack-payload skytrack-link skytrack-gcs skytrack-sim-snapshot)
-  if(TARGET ${t})
-    add_dependencies(e2e_system ${t})
-  endif()
-endforeach()
+add_dependencies(e2e_system skytrack-payload skytrack-link skytrack-gcs skytrack-sim-snapshot)
 
 # The operator's ground station in the test process (the real gcs library; SDL's virtual joystick exists
 # only in the process that attaches it) against the real payload and link processes.
@@ -23,8 +19,4 @@ skytrack_test(NAME e2e_operator
 # mav_peer.hpp (system.hpp) and the payload's replay-state save period (a constant in a header).
 target_include_directories(e2e_operator PRIVATE ${PROJECT_SOURCE_DIR}/tests/loopback/payload
                            ${PROJECT_SOURCE_DIR}/payload/app/include)
-foreach(t skytrack-payload skytrack-link)
-  if(TARGET ${t})
-    add_dependencies(e2e_operator ${t})
-  endif()
-endforeach()
+add_dependencies(e2e_operator skytrack-payload skytrack-link)

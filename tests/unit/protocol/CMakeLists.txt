@@ -6,10 +6,8 @@ skytrack_test(NAME test_protocol_framing
   SOURCES test_frame.cpp test_parser.cpp test_signing.cpp test_tlog.cpp
   LIBS skytrack::protocol skytrack::testsupport
   LABELS unit)
-if(TARGET skytrack-mav)
-  skytrack_test(NAME test_skytrack_mav
-    SOURCES test_skytrack_mav.cpp
-    LIBS skytrack::protocol skytrack::testsupport util
-    LABELS unit)
-  add_dependencies(test_skytrack_mav skytrack-mav)
-endif()
+skytrack_test(NAME test_skytrack_mav
+  SOURCES test_skytrack_mav.cpp
+  LIBS skytrack::protocol skytrack::testsupport util
+  LABELS unit)
+add_dependencies(test_skytrack_mav skytrack-mav)

@@ -16,11 +16,7 @@ std::string_view to_string(TrackerError error) {
 std::string TrackerFailure::message() const { return std::string{to_string(code)} + ": " + detail; }
 
 std::vector<TrackerSpec> known_trackers() {
-#if defined(SKYTRACK_EVAL_HAVE_TRACKING)
   auto all = detail::skytrack_presets();
-#else
-  std::vector<TrackerSpec> all;
-#endif
   for (auto& spec : detail::opencv_trackers()) all.push_back(std::move(spec));
   return all;
 }

@@ -12,12 +12,8 @@ target_include_directories(skytrack_evalkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(skytrack_evalkit SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(skytrack_evalkit PUBLIC skytrack::shared ${OpenCV_LIBS} PRIVATE fmt::fmt)
-# Our presets need payload/tracking; until it builds, only OpenCV's trackers are offered.
-if(TARGET skytrack::tracking)
-  target_sources(skytrack_evalkit PRIVATE src/skytrack_presets.cpp)
-  target_link_libraries(skytrack_evalkit PRIVATE skytrack::tracking)
-  target_compile_definitions(skytrack_evalkit PRIVATE SKYTRACK_EVAL_HAVE_TRACKING)
-endif()
+target_sources(skytrack_evalkit PRIVATE src/skytrack_presets.cpp)
+target_link_libraries(skytrack_evalkit PRIVATE skytrack::tracking)
 skytrack_warnings(skytrack_evalkit)
 
 add_executable(skytrack-eval src/main.cpp)
