@@ -1,5 +1,7 @@
 #include "skytrack/gcs/client/ground_station.hpp"
 
+#include "ground_station_detail.hpp"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -10,10 +12,12 @@ namespace skytrack::gcs {
 namespace msg = protocol::msg;
 using namespace std::chrono_literals;
 
+using detail::kLinkTimeout;
+using detail::mono_ns;
+using detail::short_name;
+
 namespace {
 constexpr std::size_t kMaxEvents = 200;
-constexpr std::size_t kMaxSamples = 20000;       // ~30 min of 10 Hz tracker status
-constexpr auto kLinkTimeout = 3s;                // DESIGN.md: a peer is gone after 3 s of silence
 constexpr auto kHeartbeatPeriod = 1s;
 constexpr auto kTimesyncPeriod = 1s;
 constexpr auto kSelectionGiveUp = 30s;
@@ -22,18 +26,6 @@ constexpr std::uint8_t kMavTypeGcs = 6;
 constexpr std::uint8_t kMavAutopilotInvalid = 8;
 constexpr std::uint8_t kMavStateActive = 4;
 constexpr float kCameraInformationId = 259;
-
-// "SKYTRACK_TRACKER_STATE_TRACKING" -> "TRACKING"
-std::string short_name(std::string_view full, std::string_view prefix) {
-  if (full.starts_with(prefix)) full.remove_prefix(prefix.size());
-  return std::string{full};
-}
-
-double rad_to_deg(double r) { return r * 180.0 / std::numbers::pi; }
-
-std::int64_t mono_ns(MonoTime t) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
-}
 
 template <class... Fs>
 struct Overloaded : Fs... {
@@ -306,45 +298,6 @@ void GroundStation::handle(const msg::Heartbeat& m, std::uint8_t, std::uint8_t c
   (void)m;
 }
 
-void GroundStation::handle(const msg::SkytrackTrackerStatus& m) {
-  auto& t = view_.tracker;
-  t.state = short_name(protocol::to_string(static_cast<protocol::SkytrackTrackerState>(m.state)),
-                       "SKYTRACK_TRACKER_STATE_");
-  t.mode = short_name(protocol::to_string(static_cast<protocol::SkytrackMode>(m.mode)), "SKYTRACK_MODE_");
-  t.template_source = short_name(protocol::to_string(static_cast<protocol::SkytrackTemplateSource>(m.template_source)),
-                                 "SKYTRACK_TEMPLATE_SOURCE_");
-  t.frame_id = m.frame_id;
-  t.time_usec = m.time_usec;
-  t.x_px = m.x;
-  t.y_px = m.y;
-  t.box_w_px = m.box_width;
-  t.box_h_px = m.box_height;
-  t.score = m.score;
-  t.rotation_deg = m.rotation_deg;
-  t.scale = m.scale;
-  t.window = PixelRect{m.window_x, m.window_y, m.window_width, m.window_height};
-  t.frame_w = m.frame_width;
-  t.frame_h = m.frame_height;
-  t.fps = m.fps;
-  t.latency_ms = m.latency_ms;
-  t.process_ms = m.process_ms;
-  view_.last_tracker_status = clock_.now();
-  samples_.push_back(TrackSample{clock_.now(), t.state, t.error_px()});
-  while (samples_.size() > kMaxSamples) samples_.pop_front();
-  if (on_tracker_) on_tracker_(t);
-}
-
-void GroundStation::handle(const msg::GimbalDeviceAttitudeStatus& m) {
-  const double w = m.q[0], x = m.q[1], y = m.q[2], z = m.q[3];
-  auto& g = view_.gimbal;
-  g.roll_deg = rad_to_deg(std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)));
-  g.pitch_deg = rad_to_deg(std::asin(std::clamp(2 * (w * y - z * x), -1.0, 1.0)));
-  g.yaw_deg = rad_to_deg(std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)));
-  g.pitch_rate_degs = std::isfinite(m.angular_velocity_y) ? rad_to_deg(m.angular_velocity_y) : 0.0;
-  g.yaw_rate_degs = std::isfinite(m.angular_velocity_z) ? rad_to_deg(m.angular_velocity_z) : 0.0;
-  g.failure_flags = m.failure_flags;
-}
-
 void GroundStation::handle(const msg::Timesync& m) {
   const MonoTime now = clock_.now();
   if (m.tc1 == 0) {  // the payload asks: echo with our time
@@ -360,49 +313,6 @@ void GroundStation::handle(const msg::Timesync& m) {
     view_.link.rtt_ms = static_cast<double>(at - sent) / 1e6;
     uplink_heard();
   }
-}
-
-void GroundStation::handle(const msg::ParamValue& m) {
-  const std::string name{protocol::wire::text(m.param_id)};
-  auto& e = view_.params[name];
-  e.value = m.param_value;
-  e.type = m.param_type;
-  e.index = m.param_index;
-  view_.param_count = m.param_count;
-  if (param_resend_.erase(name) > 0) {
-    param_results_[name] = ParamSetOutcome{true, m.param_value};
-    event("PARAM " + name + " = " + std::to_string(m.param_value));
-  }
-  uplink_heard();
-}
-
-void GroundStation::handle(const msg::Statustext& m) {
-  static constexpr const char* kSeverity[] = {"EMERG", "ALERT", "CRIT", "ERROR", "WARN", "NOTICE", "INFO", "DEBUG"};
-  // The payload says the same thing on both links; one line is enough.
-  std::string text = std::string{kSeverity[std::min<int>(m.severity, 7)]} + ": " + std::string{protocol::wire::text(m.text)};
-  const MonoTime now = clock_.now();
-  if (text == last_statustext_ && now - last_statustext_at_ < 2s) return;
-  last_statustext_ = text;
-  last_statustext_at_ = now;
-  event(text);
-}
-
-void GroundStation::handle(const msg::SkytrackLinkStats& m) {
-  if (m.link == static_cast<std::uint8_t>(protocol::SkytrackLinkId::UPLINK)) {
-    if (m.rx_rejected > view_.link.payload_rx_rejected) {
-      event("payload refused " + std::to_string(m.rx_rejected - view_.link.payload_rx_rejected) +
-            " uplink frame(s) (signing)");
-    }
-    view_.link.payload_rx_rejected = m.rx_rejected;
-    view_.link.payload_rx_lost = m.rx_lost;
-  }
-}
-
-void GroundStation::handle(const msg::CameraTrackingImageStatus& m) {
-  // The slow-link summary; only used when no detailed status arrives on the fast link.
-  if (view_.last_tracker_status && clock_.now() - *view_.last_tracker_status < kLinkTimeout) return;
-  constexpr std::uint8_t kActive = 1, kCoasting = 8;
-  view_.tracker.state = m.tracking_status == kActive ? "TRACKING" : m.tracking_status == kCoasting ? "COASTING" : "IDLE";
 }
 
 CommandId GroundStation::command(std::uint16_t mav_cmd, std::array<float, 7> p, std::uint8_t target_component,

@@ -264,3 +264,47 @@ TEST_F(Station, StatustextOnBothLinksIsLoggedOnce) {
 
 }  // namespace
 }  // namespace skytrack::gcs
+
+namespace skytrack::gcs {
+namespace {
+
+// With the downlink out, the tracker's state reaches the ground only as the slow-link summary, whose
+// tracking_status is a CAMERA_TRACKING_STATUS_FLAGS bitmask.
+TEST_F(Station, SlowLinkSummaryShowsCoastingAndSearchingWhenTheDownlinkIsOut) {
+  using F = protocol::CameraTrackingStatusFlags;
+  const auto bits = [](auto... f) { return static_cast<std::uint8_t>((static_cast<std::uint8_t>(f) | ...)); };
+  msg::SkytrackTrackerStatus detailed;  // the camera's size, from when the downlink was up
+  detailed.state = static_cast<std::uint8_t>(protocol::SkytrackTrackerState::TRACKING);
+  detailed.frame_width = 640;
+  detailed.frame_height = 480;
+  gs.on_message(detailed, 1, 100);
+  run_for(3100ms);  // no detailed status since: the downlink is out
+
+  msg::CameraTrackingImageStatus summary;
+  summary.point_x = 0.25f;
+  summary.point_y = 0.5f;
+  const std::pair<std::uint8_t, const char*> cases[] = {
+      {bits(F::ACTIVE), "TRACKING"},
+      {bits(F::ACTIVE, F::COASTING), "COASTING"},
+      {bits(F::ERROR), "SEARCHING"},
+      {bits(F::IDLE), "IDLE"},
+  };
+  for (const auto& [flags, shown] : cases) {
+    summary.tracking_status = flags;
+    gs.on_message(summary, 1, 100);
+    EXPECT_EQ(gs.view().tracker.state, shown) << "tracking_status " << int{flags};
+  }
+  summary.tracking_status = bits(F::ACTIVE, F::COASTING);
+  gs.on_message(summary, 1, 100);
+  EXPECT_DOUBLE_EQ(gs.view().tracker.x_px, 160.0);
+  EXPECT_DOUBLE_EQ(gs.view().tracker.y_px, 240.0);
+  EXPECT_TRUE(gs.view().last_tracker_summary.has_value());
+
+  gs.on_message(detailed, 1, 100);  // the downlink is back: the detailed status wins
+  summary.tracking_status = bits(F::ERROR);
+  gs.on_message(summary, 1, 100);
+  EXPECT_EQ(gs.view().tracker.state, "TRACKING");
+}
+
+}  // namespace
+}  // namespace skytrack::gcs

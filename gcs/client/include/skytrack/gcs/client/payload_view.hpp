@@ -15,7 +15,9 @@
 namespace skytrack::gcs {
 
 struct TrackerView {
-  std::string state = "IDLE";  // IDLE ACQUIRING TRACKING COASTING LOST
+  // IDLE ACQUIRING TRACKING COASTING LOST from the detailed status (fast link); from the slow-link
+  // summary alone (downlink out): IDLE TRACKING COASTING SEARCHING (= acquiring or lost)
+  std::string state = "IDLE";
   std::string mode = "?";      // IDLE MANUAL AUTONOMOUS OPERATOR
   std::string template_source = "?";
   std::uint32_t frame_id = 0;
@@ -70,7 +72,8 @@ struct PayloadView {
   bool camera_information = false;  // CAMERA_INFORMATION received (discovery complete)
   std::uint32_t camera_flags = 0;
   TrackerView tracker;
-  std::optional<MonoTime> last_tracker_status;
+  std::optional<MonoTime> last_tracker_status;   // SKYTRACK_TRACKER_STATUS (fast link)
+  std::optional<MonoTime> last_tracker_summary;  // CAMERA_TRACKING_IMAGE_STATUS used (slow link)
   GimbalView gimbal;
   LinkView link;
   UploadView upload;
