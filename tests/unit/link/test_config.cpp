@@ -86,6 +86,15 @@ TEST(LinkConfig, EveryBadFieldIsReported) {
   EXPECT_EQ(errors.size(), 7U) << text;
 }
 
+TEST(LinkConfig, AStatsIntervalBelowTheLimitIsRefused) {
+  EmulatorConfig cfg;
+  auto errors = load("a: udpin:127.0.0.1:1\nb: udp:127.0.0.1:2\nstats_interval_s: 1e-9\n", cfg);
+  ASSERT_EQ(errors.size(), 1U) << all(errors);
+  EXPECT_EQ(errors[0].to_string(), "link.yaml:3: stats_interval_s: must be 0 (off) or in [0.1, 86400] s");
+  errors = load("a: udpin:127.0.0.1:1\nb: udp:127.0.0.1:2\nstats_interval_s: 0.1\n", cfg);
+  EXPECT_TRUE(errors.empty()) << all(errors);
+}
+
 TEST(LinkConfig, AMisspeltKeyIsRefused) {
   EmulatorConfig cfg;
   const auto errors = load("a: udpin:127.0.0.1:1\nb: udp:127.0.0.1:2\nlink:\n  rate_bsp: 57600\n", cfg);
@@ -115,7 +124,7 @@ TEST(LinkConfig, AMissingFileIsNamed) {
   EmulatorConfig cfg;
   const auto errors = skytrack::link::emu::load_emulator_config_file("/nonexistent/link.yaml", cfg);
   ASSERT_EQ(errors.size(), 1U);
-  EXPECT_EQ(errors[0].to_string(), "/nonexistent/link.yaml: cannot open the file");
+  EXPECT_EQ(errors[0].to_string(), "/nonexistent/link.yaml: no such file");
 }
 
 TEST(LinkConfig, EndpointsAreRequired) {

@@ -6,9 +6,7 @@ namespace skytrack::link::emu {
 namespace {
 
 void read_direction(const config::Node& n, DirectionConfig& d) {
-  if (!n.present()) return;
-  n.allow_only({"rate_bps", "bits_per_byte", "latency_ms", "jitter_ms", "loss", "duplicate_pct", "reorder_pct",
-                "reorder_max_hold_ms", "corrupt_pct", "outages", "mtu_bytes", "poll_interval_ms", "queue_limit_bytes"});
+  if (!n.expect_map()) return;
   n.read("rate_bps", d.rate_bps);
   n.read("bits_per_byte", d.bits_per_byte);
   n.read("latency_ms", d.latency_ms);
@@ -21,31 +19,31 @@ void read_direction(const config::Node& n, DirectionConfig& d) {
   n.read("poll_interval_ms", d.poll_interval_ms);
   n.read("queue_limit_bytes", d.queue_limit_bytes);
   const config::Node loss = n.child("loss");
-  loss.allow_only({"random_pct", "burst"});
-  loss.read("random_pct", d.loss.random_pct);
-  const config::Node burst = loss.child("burst");
-  burst.allow_only({"good_to_bad_pct", "bad_to_good_pct", "loss_in_bad_pct", "loss_in_good_pct"});
-  burst.read("good_to_bad_pct", d.loss.burst.good_to_bad_pct);
-  burst.read("bad_to_good_pct", d.loss.burst.bad_to_good_pct);
-  burst.read("loss_in_bad_pct", d.loss.burst.loss_in_bad_pct);
-  burst.read("loss_in_good_pct", d.loss.burst.loss_in_good_pct);
-  const config::Node outages = n.child("outages");
-  if (outages.present()) {
-    if (!outages.is_sequence()) {
-      outages.error("expected a list of {start_s, end_s}");
-    } else {
-      d.outages.clear();
-      for (std::size_t i = 0; i < outages.size(); ++i) {
-        const config::Node o = outages.at(i);
-        o.allow_only({"start_s", "end_s"});
-        Outage out;
-        o.read("start_s", out.start_s);
-        o.read("end_s", out.end_s);
-        if (!o.has("start_s")) o.error("start_s", "missing");
-        if (!o.has("end_s")) o.error("end_s", "missing");
-        d.outages.push_back(out);
-      }
+  if (loss.expect_map()) {
+    loss.read("random_pct", d.loss.random_pct);
+    const config::Node burst = loss.child("burst");
+    if (burst.expect_map()) {
+      burst.read("good_to_bad_pct", d.loss.burst.good_to_bad_pct);
+      burst.read("bad_to_good_pct", d.loss.burst.bad_to_good_pct);
+      burst.read("loss_in_bad_pct", d.loss.burst.loss_in_bad_pct);
+      burst.read("loss_in_good_pct", d.loss.burst.loss_in_good_pct);
     }
+  }
+  const config::Node outages = n.child("outages");
+  if (!outages.present()) return;
+  if (!outages.is_sequence()) {
+    outages.error("expected a list of {start_s, end_s}");
+    return;
+  }
+  d.outages.clear();
+  for (std::size_t i = 0; i < outages.size(); ++i) {
+    const config::Node o = outages.at(i);
+    Outage out;
+    if (o.expect_map()) {
+      (void)o.require("start_s", out.start_s);
+      (void)o.require("end_s", out.end_s);
+    }
+    d.outages.push_back(out);
   }
 }
 
@@ -70,7 +68,10 @@ FieldErrors EmulatorConfig::validate() const {
     errors.push_back({"b", spec.error().message});
   }
   if (!(frame_timeout_ms > 0.0)) errors.push_back({"frame_timeout_ms", "must be > 0"});
-  if (!(stats_interval_s >= 0.0)) errors.push_back({"stats_interval_s", "must be >= 0"});
+  // Each print is two lines on stdout: a tiny interval would fill a disk, not inform anyone.
+  if (!(stats_interval_s == 0.0 || (stats_interval_s >= kMinStatsIntervalS && stats_interval_s <= 86400.0))) {
+    errors.push_back({"stats_interval_s", "must be 0 (off) or in [0.1, 86400] s"});
+  }
   append_prefixed(errors, "a_to_b", a_to_b.validate());
   append_prefixed(errors, "b_to_a", b_to_a.validate());
   return errors;
@@ -78,30 +79,18 @@ FieldErrors EmulatorConfig::validate() const {
 
 std::vector<config::ConfigError> load_emulator_config(config::Reader& reader, EmulatorConfig& cfg) {
   config::Node root = reader.root();
-  root.allow_only({"a", "b", "seed", "framing", "frame_timeout_ms", "stats_interval_s", "link", "a_to_b", "b_to_a"});
   root.read("a", cfg.a);
   root.read("b", cfg.b);
-  if (root.has("seed")) {
-    std::uint64_t seed = 0;
-    root.read("seed", seed);
-    cfg.seed = seed;
-  }
-  if (root.has("framing")) {
-    std::string text;
-    root.read("framing", text);
-    if (auto f = parse_framing(text)) {
-      cfg.framing = *f;
-    } else {
-      root.error("framing", "must be auto or raw, got '" + text + "'");
-    }
-  }
+  if (std::uint64_t seed = 0; root.read("seed", seed)) cfg.seed = seed;
+  (void)root.read_choice("framing", cfg.framing, {{"auto", Framing::automatic}, {"raw", Framing::raw}});
   root.read("frame_timeout_ms", cfg.frame_timeout_ms);
   root.read("stats_interval_s", cfg.stats_interval_s);
   read_direction(root.child("link"), cfg.a_to_b);
   read_direction(root.child("link"), cfg.b_to_a);
   read_direction(root.child("a_to_b"), cfg.a_to_b);
   read_direction(root.child("b_to_a"), cfg.b_to_a);
-  if (reader.ok()) {
+  reader.refuse_unread();
+  {
     // Both directions come from `link` unless overridden: point at where the value was written.
     for (const auto& e : cfg.validate()) {
       std::string field = e.field;

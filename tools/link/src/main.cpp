@@ -8,7 +8,8 @@
 //   skytrack-link ready
 //   counters a_to_b: key=value ...        (on SIGUSR1, every stats_interval_s, and at exit)
 //   counters b_to_a: key=value ...
-// Logs go to stderr. Exit codes: 0 after SIGINT/SIGTERM, 1 when an endpoint fails, 2 for bad usage.
+// Logs go to stderr. Exit codes: 0 after SIGINT/SIGTERM, 1 when an endpoint fails, 2 for bad usage,
+// 70 for an unexpected error (skytrack/shared/main_guard.hpp).
 #include <CLI/CLI.hpp>
 
 #include <csignal>
@@ -24,6 +25,7 @@
 #include "skytrack/shared/endpoint.hpp"
 #include "skytrack/shared/event_loop.hpp"
 #include "skytrack/shared/logging.hpp"
+#include "skytrack/shared/main_guard.hpp"
 #include "skytrack/shared/version.hpp"
 
 namespace {
@@ -62,9 +64,7 @@ bool parse_outage(const std::string& text, skytrack::link::emu::Outage& out) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"skytrack-link: relays bytes between endpoint A and endpoint B and models the slow, lossy\n"
                "autopilot pass-through (bit rate, latency, jitter, random and burst loss, duplication,\n"
                "reordering, corruption, outages, polling). With no --config and no fault flags it is a plain\n"
@@ -217,4 +217,10 @@ int main(int argc, char** argv) {
   (*loop)->run();
   std::cout << relay.counters_text() << std::flush;
   return relay.failed() ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return skytrack::guarded_main("skytrack-link", [&] { return run(argc, argv); });
 }

@@ -1,30 +1,34 @@
 #pragma once
-// YAML configuration loading (library skytrack::config, which links yaml-cpp; the core skytrack::shared
-// does not). A loader reads a file into plain config structs through Node::read(), which leaves a
-// field at its default when the key is absent and records an error naming file, line and field path
-// when the value has the wrong type; allow_only() catches misspelt keys. Then the struct's validate()
-// (STYLE.md 8) is run and its FieldErrors are mapped back to the lines they came from:
+// The one YAML configuration reader (library skytrack::config, which links yaml-cpp; the core
+// skytrack::shared does not). Every config file of the project — payload, sim, gcs, missions, link —
+// is read through it, so every error a user sees has one shape:
 //
-//   link.yaml:7: loss.random_pct: must be in [0, 100]
+//   config/payload.yaml:12: telemetry.frames_hz: must be in [0, 30], got 80
 //
-//   auto reader = skytrack::config::Reader::from_file(path);     // expected<Reader, ConfigError>
+// A loader walks the file through Node: read() leaves a field at its default when the key is absent and
+// records an error naming file, line and dotted path when the value has the wrong type. Every key read
+// or opened with child() is remembered, so finish() can refuse the keys nobody asked for (a misspelt key
+// must not pass silently) without a second list of known keys. Then the struct's validate() (STYLE.md 8,
+// skytrack/shared/validation.hpp) is run and its FieldErrors are mapped back to the lines they came from.
+//
+//   auto reader = skytrack::config::Reader::from_file(path);   // expected<Reader, ConfigError>
+//   if (!reader) ... reader.error().to_string() ...
 //   Node root = reader->root();
-//   root.allow_only({"rate_bps", "loss"});
 //   root.read("rate_bps", cfg.rate_bps);
 //   root.child("loss").read("random_pct", cfg.loss.random_pct);
-//   reader->add_field_errors(cfg.validate());
-//   if (!reader->ok()) ... reader->errors() ...
+//   auto done = reader->finish(cfg);                            // expected<Config, ConfigErrors>
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
 #include <filesystem>
-#include <exception>
 #include <initializer_list>
 #include <limits>
-#include <memory>
+#include <map>
+#include <set>
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "skytrack/shared/expected.hpp"
@@ -34,14 +38,17 @@ namespace skytrack::config {
 
 struct ConfigError {
   std::string file;   // as given by the user
-  int line = 0;       // 1-based; 0 when unknown (missing file)
+  int line = 0;       // 1-based; 0 when unknown (missing file, a command-line option)
   std::string field;  // dotted path; empty for whole-file errors
   std::string message;
 
   // "link.yaml:7: loss.random_pct: must be in [0, 100]"
   [[nodiscard]] std::string to_string() const;
 };
-[[nodiscard]] std::string to_string(const std::vector<ConfigError>& errors);  // one per line
+using ConfigErrors = std::vector<ConfigError>;
+[[nodiscard]] std::string to_string(const ConfigErrors& errors);  // one per line, each ending in '\n'
+// FieldErrors not tied to a file (validate() after command-line options): "field: message" lines.
+[[nodiscard]] ConfigErrors from_field_errors(const FieldErrors& errors, const std::string& origin);
 
 class Reader;
 
@@ -49,35 +56,51 @@ class Reader;
 class Node {
  public:
   [[nodiscard]] bool present() const { return node_.IsDefined() && !node_.IsNull(); }
-  [[nodiscard]] bool has(std::string_view key) const;
+  [[nodiscard]] bool has(std::string_view key) const;  // does not count as reading the key
+  // The value under `key` (absent → a node that is not present); the key counts as known.
   [[nodiscard]] Node child(std::string_view key) const;
+  [[nodiscard]] bool is_map() const { return present() && node_.IsMap(); }
   [[nodiscard]] bool is_sequence() const { return present() && node_.IsSequence(); }
+  [[nodiscard]] bool is_scalar() const { return present() && node_.IsScalar(); }
   [[nodiscard]] std::size_t size() const { return is_sequence() ? node_.size() : 0; }
   [[nodiscard]] Node at(std::size_t index) const;  // sequence element, path "outages[2]"
+  // Keys of a mapping in file order (for sections whose keys are names: parameters, buttons).
+  [[nodiscard]] std::vector<std::string> keys() const;
   [[nodiscard]] const std::string& path() const { return path_; }
   [[nodiscard]] int line() const;
+  [[nodiscard]] std::string scalar() const { return is_scalar() ? node_.Scalar() : std::string{}; }
 
-  // Sets `out` from the key when present (bool, integers, double, std::string); a wrong type or a
-  // value out of the integer's range records an error and leaves `out` alone.
+  // Sets `out` from the key when present (bool, integers, double, std::string, std::filesystem::path);
+  // a wrong type or a value out of the integer's range records an error and leaves `out` alone.
+  // Returns whether `out` was set.
   template <typename T>
-  void read(std::string_view key, T& out) const;
+  bool read(std::string_view key, T& out) const;
+  // The same, and "missing" (at this node's line) when the key is absent.
+  template <typename T>
+  bool require(std::string_view key, T& out) const;
+  // One of the named choices: "must be one of sim, faulhaber-serial, canopen, got 'stepper'".
+  template <typename E>
+  bool read_choice(std::string_view key, E& out, std::initializer_list<std::pair<std::string_view, E>> choices) const;
   // Reads this node itself as a scalar.
   template <typename T>
-  void read_self(T& out) const;
+  bool read_self(T& out) const;
+  // Records an error unless this node is absent or a mapping ("expected a mapping, got a list").
+  bool expect_map() const;
 
-  // Records an error for every key of this mapping not in `allowed` (a typo must not pass silently).
-  void allow_only(std::initializer_list<std::string_view> allowed) const;
-  // Records an error at this node (or at `key` below it).
+  // Records an error at this node (or at `key` below it, or at this node's line when `key` is absent).
   void error(const std::string& message) const;
   void error(std::string_view key, const std::string& message) const;
-  [[nodiscard]] const YAML::Node& yaml() const { return node_; }
 
  private:
   friend class Reader;
   Node(YAML::Node node, std::string path, Reader* reader)
       : node_{std::move(node)}, path_{std::move(path)}, reader_{reader} {}
   [[nodiscard]] std::string key_path(std::string_view key) const;
-  bool read_scalar(const YAML::Node& n, const std::string& field, std::string& text) const;
+  // The value under `key`, its key counted as asked for; `opened`: as a section whose keys are checked.
+  [[nodiscard]] Node lookup(std::string_view key, bool opened) const;
+  [[nodiscard]] bool read_text(std::string& text) const;
+  [[nodiscard]] bool parse_integer(const std::string& text, long long& value) const;
+  [[nodiscard]] bool parse_number(const std::string& text, double& value) const;
 
   YAML::Node node_;
   std::string path_;
@@ -86,6 +109,7 @@ class Node {
 
 class Reader {
  public:
+  // Refuses what is not a regular file, or larger than skytrack::kMaxTextFileBytes, by path and reason.
   [[nodiscard]] static expected<Reader, ConfigError> from_file(const std::filesystem::path& file);
   // `name` stands for the file in error messages.
   [[nodiscard]] static expected<Reader, ConfigError> from_string(const std::string& text, std::string name);
@@ -94,8 +118,16 @@ class Reader {
   // Maps validate()'s FieldErrors (paths relative to `prefix`) to lines of this file.
   void add_field_errors(const FieldErrors& errors, const std::string& prefix = "");
   void add_error(const std::string& field, int line, const std::string& message);
+  // Records every key in the file that no read(), require(), read_choice() or child() asked for, with
+  // the keys that were asked for beside it. Sections read wholesale or refused for their type are skipped.
+  void refuse_unread();
+  // refuse_unread(), then config.validate() mapped to lines: the config when nothing was wrong.
+  template <typename T>
+  [[nodiscard]] expected<T, ConfigErrors> finish(T config, const std::string& prefix = "");
+
   [[nodiscard]] bool ok() const { return errors_.empty(); }
-  [[nodiscard]] const std::vector<ConfigError>& errors() const { return errors_; }
+  // In file order (whole-file errors first).
+  [[nodiscard]] const ConfigErrors& errors() const { return errors_; }
   [[nodiscard]] const std::string& file() const { return file_; }
   // The 1-based line of a dotted path ("a_to_b.outages[1].start_s"), or of its nearest present parent.
   [[nodiscard]] int line_of(const std::string& field) const;
@@ -103,69 +135,93 @@ class Reader {
   [[nodiscard]] bool has(const std::string& field) const;
 
  private:
+  friend class Node;
   Reader(YAML::Node root, std::string file) : root_{std::move(root)}, file_{std::move(file)} {}
   bool walk(const std::string& field, int& line) const;
+  void mark(const std::string& parent, std::string_view key, bool opened);
+  void refuse_unread_below(const YAML::Node& node, const std::string& path);
+
   YAML::Node root_;
   std::string file_;
-  std::vector<ConfigError> errors_;
+  ConfigErrors errors_;
+  std::map<std::string, std::set<std::string, std::less<>>, std::less<>> asked_;  // opened path → keys asked
 };
 
+// ------------------------------------------------------------------------------------------ templates
+
 template <typename T>
-void Node::read(std::string_view key, T& out) const {
-  if (!has(key)) return;
-  child(key).read_self(out);
+bool Node::read(std::string_view key, T& out) const {
+  const Node c = lookup(key, false);
+  return c.present() && c.read_self(out);
 }
 
 template <typename T>
-void Node::read_self(T& out) const {
-  if (!present()) return;
+bool Node::require(std::string_view key, T& out) const {
+  if (!has(key)) {
+    (void)lookup(key, false);
+    error(key, "missing");
+    return false;
+  }
+  return read(key, out);
+}
+
+template <typename E>
+bool Node::read_choice(std::string_view key, E& out,
+                       std::initializer_list<std::pair<std::string_view, E>> choices) const {
   std::string text;
-  if (!read_scalar(node_, path_, text)) return;
-  if constexpr (std::is_same_v<T, std::string>) {
-    out = text;
+  if (!read(key, text)) return false;
+  std::string names;
+  for (const auto& [name, value] : choices) {
+    if (name == text) {
+      out = value;
+      return true;
+    }
+    names += (names.empty() ? "" : ", ") + std::string{name};
+  }
+  error(key, "must be one of " + names + ", got '" + text + "'");
+  return false;
+}
+
+template <typename T>
+bool Node::read_self(T& out) const {
+  std::string text;
+  if (!present() || !read_text(text)) return false;
+  if constexpr (std::is_same_v<T, std::string> || std::is_same_v<T, std::filesystem::path>) {
+    out = T{text};
   } else if constexpr (std::is_same_v<T, bool>) {
     bool value = false;
-    if (YAML::convert<bool>::decode(node_, value)) {
-      out = value;
-    } else {
+    if (!YAML::convert<bool>::decode(node_, value)) {
       error("expected true or false, got '" + text + "'");
+      return false;
     }
+    out = value;
   } else if constexpr (std::is_integral_v<T>) {
     long long value = 0;
-    std::size_t used = 0;
-    bool parsed = false;
-    try {
-      value = std::stoll(text, &used, 0);
-      parsed = used == text.size();
-    } catch (const std::exception&) {
-      parsed = false;
+    if (!parse_integer(text, value)) return false;
+    constexpr long double lo = static_cast<long double>(std::numeric_limits<T>::lowest());
+    constexpr long double hi = static_cast<long double>(std::numeric_limits<T>::max());
+    if ((std::is_unsigned_v<T> && value < 0) || static_cast<long double>(value) > hi ||
+        static_cast<long double>(value) < lo) {
+      error("value " + text + " out of range [" + std::to_string(std::numeric_limits<T>::lowest() + 0) + ", " +
+            std::to_string(std::numeric_limits<T>::max() + 0) + "]");
+      return false;
     }
-    if (!parsed) {
-      error("expected an integer, got '" + text + "'");
-    } else if ((std::is_unsigned_v<T> && value < 0) ||
-               static_cast<long double>(value) > static_cast<long double>(std::numeric_limits<T>::max()) ||
-               static_cast<long double>(value) < static_cast<long double>(std::numeric_limits<T>::lowest())) {
-      error("value " + text + " out of range for this field");
-    } else {
-      out = static_cast<T>(value);
-    }
+    out = static_cast<T>(value);
   } else {
-    static_assert(std::is_floating_point_v<T>, "Node::read supports bool, integers, floating point, std::string");
+    static_assert(std::is_floating_point_v<T>, "Node::read supports bool, integers, floating point, strings, paths");
     double value = 0;
-    std::size_t used = 0;
-    bool parsed = false;
-    try {
-      value = std::stod(text, &used);
-      parsed = used == text.size();
-    } catch (const std::exception&) {
-      parsed = false;
-    }
-    if (parsed) {
-      out = static_cast<T>(value);
-    } else {
-      error("expected a number, got '" + text + "'");
-    }
+    if (!parse_number(text, value)) return false;
+    out = static_cast<T>(value);
   }
+  return true;
+}
+
+template <typename T>
+expected<T, ConfigErrors> Reader::finish(T config, const std::string& prefix) {
+  refuse_unread();
+  add_field_errors(config.validate(), prefix);
+  if (!ok()) return unexpected(errors_);
+  return config;
 }
 
 }  // namespace skytrack::config

@@ -24,6 +24,8 @@
 
 namespace skytrack::link::emu {
 
+inline constexpr double kMinStatsIntervalS = 0.1;  // stats_interval_s: 0 (off) or at least this
+
 struct EmulatorConfig {
   std::string a;  // endpoint strings
   std::string b;
