@@ -63,3 +63,19 @@ frame_buffer:
 
 stats:
   print_interval_s: 5     # latency and frame-rate counters on stderr; 0 = only at exit
+
+video:                    # live H.264 video (QGroundControl: UDP h.264 on udp_port, or the RTSP URL)
+  enabled: false
+  transport: udp          # udp: RTP to udp_host:udp_port | rtsp: a server on rtsp_address:rtsp_port/rtsp_path
+  udp_host: 127.0.0.1     # the ground station's address
+  udp_port: 5600
+  rtsp_address: 0.0.0.0
+  rtsp_port: 8554
+  rtsp_path: /skytrack
+  rtsp_max_clients: 4
+  width: 0                # 0 = the camera's size; else both, even numbers
+  height: 0
+  fps: 15                 # frames beyond this rate are skipped
+  bitrate_kbps: 1500
+  keyframe_interval_s: 1  # how long a viewer that joins late waits for a picture
+  burn_in: true           # draw the track box and search window into the picture

@@ -39,6 +39,7 @@ if(SKYTRACK_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 add_subdirectory(transfer)
+add_subdirectory(video)
 if(NOT SKYTRACK_FUZZ)
   add_subdirectory(tools)
 endif()

@@ -14,6 +14,9 @@ packages=(
   libopencv-dev libopencv-contrib-dev libeigen3-dev libssl-dev libyaml-cpp-dev libcli11-dev libspdlog-dev
   libfmt-dev libexpected-dev nlohmann-json3-dev libasio-dev libsdl2-dev libncurses-dev libchafa-dev libglib2.0-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # live video (payload/video, protocol/video): GStreamer, its RTSP server, H.264 encode (x264) and decode (libav)
+  libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev libgstrtspserver-1.0-dev gstreamer1.0-tools
+  gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-plugins-ugly gstreamer1.0-libav
   # tests: real parts and their nearest stand-ins
   nodejs tmux socat can-utils xvfb xdotool x11-apps imagemagick opencv-doc xterm
   qemu-system-x86 busybox-static cpio valgrind

@@ -140,6 +140,34 @@ void fill_tracker(const YAML::Node& node, PayloadConfig& c, std::vector<ConfigPr
 // Lines of each field as read, so validate()'s problems can carry them too.
 using LineMap = std::vector<std::pair<std::string, int>>;
 
+void fill_video(const YAML::Node& node, video::VideoConfig& v, std::vector<ConfigProblem>& problems, LineMap& lines) {
+  MapReader r{node, "video.", problems};
+  r.read_bool("enabled", v.enabled);
+  std::string transport{video::to_string(v.transport)};
+  r.read_string("transport", transport);
+  if (transport == "udp" || transport == "rtsp") {
+    v.transport = transport == "udp" ? video::Transport::udp : video::Transport::rtsp;
+  } else {
+    r.problem("transport", "must be udp or rtsp (got \"" + transport + "\")");
+  }
+  r.read_string("udp_host", v.udp_host);
+  r.read_int("udp_port", v.udp_port);
+  r.read_string("rtsp_address", v.rtsp_address);
+  r.read_int("rtsp_port", v.rtsp_port);
+  r.read_string("rtsp_path", v.rtsp_path);
+  r.read_int("rtsp_max_clients", v.rtsp_max_clients);
+  r.read_int("width", v.width_px);
+  r.read_int("height", v.height_px);
+  r.read_double("fps", v.fps);
+  r.read_int("bitrate_kbps", v.bitrate_kbps);
+  r.read_double("keyframe_interval_s", v.keyframe_interval_s);
+  r.read_bool("burn_in", v.burn_in);
+  for (const char* k : {"enabled", "transport", "udp_host", "udp_port", "rtsp_address", "rtsp_port", "rtsp_path",
+                        "rtsp_max_clients", "width", "height", "fps", "bitrate_kbps", "keyframe_interval_s", "burn_in"}) {
+    lines.emplace_back(r.prefix() + k, r.line_of(k));
+  }
+}
+
 void fill(const YAML::Node& root, PayloadConfig& c, std::vector<ConfigProblem>& problems,
           LineMap& lines) {
   MapReader top{root, "", problems};
@@ -208,6 +236,7 @@ void fill(const YAML::Node& root, PayloadConfig& c, std::vector<ConfigProblem>& 
     r.read_int("min_window_px", c.frame_buffer.min_window_px);
     for (const char* k : {"frames", "max_target_speed_px_s", "min_window_px"}) note(r, k);
   }
+  fill_video(top.child("video"), c.video, problems, lines);
   {
     MapReader r{top.child("stats"), "stats.", problems};
     r.read_double("print_interval_s", c.stats.print_interval_s);
@@ -271,6 +300,7 @@ std::vector<ConfigProblem> validate(const PayloadConfig& c) {
   check_range(p, "frame_buffer.min_window_px", c.frame_buffer.min_window_px, 0, 4096);
   check_range(p, "stats.print_interval_s", c.stats.print_interval_s, 0, 3600);
   for (const auto& e : c.gimbal.problems()) p.push_back({e.field, e.message});
+  for (const auto& e : c.video.problems()) p.push_back({e.field, e.message});
   if (auto bad = gimbal::validate(c.control); !bad) {
     auto field = bad.error().field;
     if (field.rfind("control.", 0) == 0) field = "gimbal." + field;

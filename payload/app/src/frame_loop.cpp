@@ -172,6 +172,7 @@ bool FrameLoop::step() {
   last_capture_attitude_ = att_cap;
   command_gimbal(&*frame, att_cap);
   sample_frame(*frame);
+  offer_video(*frame);
 
   if (last_capture_) {
     const double dt = seconds_between(*last_capture_, frame->capture_time);
@@ -412,6 +413,17 @@ void FrameLoop::sample_frame(const camera::Frame& frame) {
   out.height = small.rows;
   if (!cv::imencode(".jpg", small, out.jpeg, {cv::IMWRITE_JPEG_QUALITY, settings_.frame_jpeg_quality})) return;
   emit(std::move(out));
+}
+
+void FrameLoop::offer_video(const camera::Frame& frame) {
+  if (video_ == nullptr) return;
+  video::Overlay o;
+  if (last_result_) {
+    o.box = last_result_->box;
+    o.found = last_result_->found;
+    o.window = last_result_->search_window;
+  }
+  video_->offer(frame, o);
 }
 
 void FrameLoop::publish(const camera::Frame* frame) {

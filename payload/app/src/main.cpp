@@ -27,6 +27,7 @@
 #include <skytrack/shared/logging.hpp>
 #include <skytrack/shared/version.hpp>
 #include <skytrack/sim/simulator.hpp>
+#include <skytrack/video/stream.hpp>
 
 #include "options.hpp"
 
@@ -273,6 +274,17 @@ int main(int argc, char** argv) {
           [&frames](const skytrack::tracking::Params& p) { frames.push(sp::TrackerParamsRequest{p}); })) {
     return fail("parameters: " + *err);
   }
+  // Declared before the frame thread, so it outlives the loop that offers it frames.
+  std::unique_ptr<skytrack::video::VideoStream> video;
+  if (config.video.enabled && !opt.list_params) {
+    auto v = skytrack::video::VideoStream::open(config.video, {info.width_px, info.height_px}, clock);
+    if (!v) return fail(v.error());
+    video = std::move(*v);
+    frames.set_video_sink(video.get());
+    log->info("video: {} H.264 {}x{} at {:g} fps, {} kbit/s, track box {}", video->uri(), video->size().width,
+              video->size().height, config.video.fps, config.video.bitrate_kbps,
+              config.video.burn_in ? "burned in" : "not drawn");
+  }
   if (opt.list_params) {
     for (const auto& s : params.specs()) {
       std::printf("%-16s %-6s [%g, %g] default %g  %s\n", s.name.c_str(), sp::is_integer(s.type) ? "int32" : "float",
@@ -331,6 +343,17 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "skytrack-payload: cpu %.2f s in %.2f s wall (%.0f%% of one core)\n", cpu_s, wall_s,
                wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0);
   std::fprintf(stderr, "skytrack-payload: links: %s\n", ground_link.describe_counters().c_str());
+  if (video) {
+    const auto v = video->stats();
+    std::fprintf(stderr,
+                 "skytrack-payload: video: offered %llu, skipped for rate %llu, dropped (encoder busy) %llu, "
+                 "no viewer %llu, encoded %llu (%llu B); offer() on the frame loop mean %.1f us, max %.1f us\n",
+                 static_cast<unsigned long long>(v.offered), static_cast<unsigned long long>(v.skipped_rate),
+                 static_cast<unsigned long long>(v.dropped_busy), static_cast<unsigned long long>(v.no_viewer),
+                 static_cast<unsigned long long>(v.encoded), static_cast<unsigned long long>(v.encoded_bytes),
+                 v.offered > 0 ? static_cast<double>(v.offer_ns_total) / static_cast<double>(v.offered) / 1e3 : 0.0,
+                 static_cast<double>(v.offer_ns_max) / 1e3);
+  }
   if (signer) (void)signer->save_state();
   if (downlink_signer) (void)downlink_signer->save_state();
   if (replay_state) {

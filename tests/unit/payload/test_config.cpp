@@ -146,6 +146,24 @@ TEST(PayloadConfig, GimbalAndTrackerSectionsAreCheckedToo) {
   EXPECT_NE(text.find("g.yaml:7: tracker.match_threshold"), std::string::npos) << text;
 }
 
+TEST(PayloadConfig, VideoSectionIsReadAndChecked) {
+  const auto ok = parse_config("video: { enabled: true, transport: rtsp, rtsp_port: 8600, fps: 25, width: 320,"
+                               " height: 240, burn_in: false }\n");
+  ASSERT_TRUE(ok.has_value()) << describe(ok.error(), "v.yaml");
+  EXPECT_TRUE(ok->video.enabled);
+  EXPECT_EQ(ok->video.transport, video::Transport::rtsp);
+  EXPECT_EQ(ok->video.rtsp_port, 8600);
+  EXPECT_EQ(ok->video.width_px, 320);
+  EXPECT_FALSE(ok->video.burn_in);
+  const auto bad = parse_config("video:\n  transport: rtp\n  fps: 0\n  udp_host: ground\n  colour: true\n", "v.yaml");
+  ASSERT_FALSE(bad.has_value());
+  const auto text = describe(bad.error(), "v.yaml");
+  for (const char* f : {"video.transport", "video.fps", "video.udp_host", "video.colour"}) {
+    EXPECT_TRUE(names(bad.error(), f)) << "not named: " << f << "\n" << text;
+  }
+  EXPECT_NE(text.find("v.yaml:3: video.fps"), std::string::npos) << text;
+}
+
 TEST(PayloadConfig, SyntaxErrorAndMissingFileAreNamed) {
   const auto bad = parse_config("camera: [unclosed\n", "broken.yaml");
   ASSERT_FALSE(bad.has_value());

@@ -17,6 +17,9 @@
 //   watchdogs: { gcs_timeout_ms: 3000, setpoint_timeout_ms: 500 }
 //   frame_buffer: { frames: 90, max_target_speed_px_s: 150, min_window_px: 32 }
 //   stats:     { print_interval_s: 5 }
+//   video:     { enabled: false, transport: udp | rtsp, udp_host, udp_port: 5600, rtsp_address, rtsp_port: 8554,
+//                rtsp_path: /skytrack, rtsp_max_clients: 4, width: 0, height: 0, fps: 15, bitrate_kbps: 1500,
+//                keyframe_interval_s: 1, burn_in: true }   (video::VideoConfig)
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -26,6 +29,7 @@
 #include <skytrack/gimbal/control_law.hpp>
 #include <skytrack/shared/expected.hpp>
 #include <skytrack/tracking/tracker.hpp>
+#include <skytrack/video/config.hpp>
 
 namespace skytrack::payload {
 
@@ -101,6 +105,7 @@ struct PayloadConfig {
   gimbal::GimbalConfig gimbal;
   gimbal::ControlParams control;    // gimbal.control: the control law's tunables (GMB_* parameters)
   TrackerSection tracker;
+  video::VideoConfig video;         // the live H.264 stream (off by default)
 };
 
 // One problem found in a configuration: the dotted field name and what is wrong with it.

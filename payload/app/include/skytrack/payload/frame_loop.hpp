@@ -24,6 +24,7 @@
 #include <skytrack/payload/mode_logic.hpp>
 #include <skytrack/payload/watchdogs.hpp>
 #include <skytrack/tracking/tracker.hpp>
+#include <skytrack/video/stream.hpp>
 
 namespace skytrack::payload {
 
@@ -52,6 +53,9 @@ class FrameLoop {
   [[nodiscard]] LoopSnapshot snapshot() const;
   // How often a sampled frame is sent (SET_MESSAGE_INTERVAL for SKYTRACK_FRAME_CHUNK); ≤ 0 = never.
   void set_frame_interval_us(std::int64_t interval_us) { frame_interval_us_.store(interval_us); }
+  // Where every frame goes after it was tracked (the live video stream), with the track box; nullptr = none.
+  // Set before the loop runs; the sink must outlive it.
+  void set_video_sink(video::FrameSink* sink) { video_ = sink; }
 
   // One frame: waits for the camera (at most its timeout). Never throws for bad input; returns false
   // when no frame came (camera error), after telling the ground once.
@@ -70,6 +74,7 @@ class FrameLoop {
   void track(const camera::Frame& frame, const gimbal::Attitude& att_at_capture);
   void command_gimbal(const camera::Frame* frame, const gimbal::Attitude& att_at_capture);
   void sample_frame(const camera::Frame& frame);
+  void offer_video(const camera::Frame& frame);
   void emit(LoopEvent e) {
     if (on_event_) on_event_(std::move(e));
   }
@@ -90,6 +95,7 @@ class FrameLoop {
   mutable std::mutex snapshot_mutex_;
   LoopSnapshot snapshot_;
   std::atomic<std::int64_t> frame_interval_us_{1'000'000};
+  video::FrameSink* video_ = nullptr;
 
   tracking::Tracker tracker_;
   bool tracker_ready_ = false;        // init succeeded; update() may run

@@ -1,0 +1,14 @@
+# skytrack::video — the payload's live video stream: camera frames → H.264 RTP over UDP, or an RTSP server
+# (gst-rtsp-server), with the track box burned in or not and every unit stamped with its frame id and capture
+# time (protocol/video). Debian packages: libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev
+# libgstrtspserver-1.0-dev and the plugins gstreamer1.0-plugins-{base,good,ugly} gstreamer1.0-libav.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GST_VIDEO REQUIRED IMPORTED_TARGET gstreamer-1.0 gstreamer-app-1.0 gstreamer-rtsp-server-1.0)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+add_library(skytrack_video STATIC src/config.cpp src/stream.cpp src/rtsp_server.cpp)
+add_library(skytrack::video ALIAS skytrack_video)
+target_include_directories(skytrack_video PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(skytrack_video PUBLIC skytrack::camera skytrack::shared opencv_core
+                      PRIVATE skytrack::videolink PkgConfig::GST_VIDEO opencv_imgproc)
+skytrack_warnings(skytrack_video)

@@ -1,0 +1,7 @@
+# The live video stream end to end through real GStreamer pipelines on 127.0.0.1: in-process sender and
+# receiver, and the real skytrack-payload process played by gst-launch-1.0 and by the receiver.
+skytrack_test(NAME loopback_video SOURCES test_video_stream.cpp
+              LIBS skytrack::video skytrack::videolink skytrack::testsupport opencv_imgproc LABELS loopback TIMEOUT 120)
+skytrack_test(NAME loopback_payload_video SOURCES test_payload_video.cpp
+              LIBS skytrack::videolink skytrack::protocol skytrack::testsupport opencv_imgcodecs LABELS loopback TIMEOUT 120)
+add_dependencies(loopback_payload_video skytrack-payload)

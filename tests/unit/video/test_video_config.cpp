@@ -1,0 +1,60 @@
+// video::VideoConfig::problems(): each bad field named, the defaults valid.
+#include <gtest/gtest.h>
+
+#include <skytrack/video/config.hpp>
+
+namespace skytrack::video {
+namespace {
+
+bool names(const VideoConfig& c, const std::string& field) {
+  for (const auto& p : c.problems()) {
+    if (p.field == field) return true;
+  }
+  return false;
+}
+
+TEST(VideoConfig, DefaultsAreValid) { EXPECT_TRUE(VideoConfig{}.problems().empty()); }
+
+TEST(VideoConfig, EachBadFieldIsNamed) {
+  VideoConfig c;
+  c.udp_host = "ground.local";
+  EXPECT_TRUE(names(c, "video.udp_host"));
+  c = {};
+  c.udp_port = 0;
+  EXPECT_TRUE(names(c, "video.udp_port"));
+  c = {};
+  c.rtsp_path = "skytrack";
+  EXPECT_TRUE(names(c, "video.rtsp_path"));
+  c = {};
+  c.rtsp_path = "/a b";
+  EXPECT_TRUE(names(c, "video.rtsp_path"));
+  c = {};
+  c.width_px = 641;
+  c.height_px = 480;
+  EXPECT_TRUE(names(c, "video.width"));
+  c = {};
+  c.width_px = 640;
+  EXPECT_TRUE(names(c, "video.height"));
+  c = {};
+  c.fps = 0;
+  EXPECT_TRUE(names(c, "video.fps"));
+  c = {};
+  c.bitrate_kbps = 10;
+  EXPECT_TRUE(names(c, "video.bitrate_kbps"));
+  c = {};
+  c.rtsp_max_clients = 0;
+  EXPECT_TRUE(names(c, "video.rtsp_max_clients"));
+}
+
+TEST(VideoConfig, UriSaysWhereViewersLook) {
+  VideoConfig c;
+  c.udp_host = "10.0.0.2";
+  c.udp_port = 5601;
+  EXPECT_EQ(c.uri(), "udp://10.0.0.2:5601");
+  c.transport = Transport::rtsp;
+  c.rtsp_address = "192.168.1.5";
+  EXPECT_EQ(c.uri(), "rtsp://192.168.1.5:8554/skytrack");
+}
+
+}  // namespace
+}  // namespace skytrack::video
