@@ -226,14 +226,27 @@ void TemplateSender::on_ack(const msg::SkytrackTemplateAck& ack, MonoTime now) {
       return;
   }
   const std::size_t base = std::min<std::size_t>(ack.base_index, chunks_.size());
+  const auto missing = [&](std::size_t bit) { return ((ack.missing[bit / 8] >> (bit % 8)) & 1U) != 0; };
+  // The latest send time among the chunks this report says arrived. The link keeps order (mostly), so a
+  // chunk sent before one that arrived was lost; a chunk sent after it may still be on the wire — the
+  // ACK is made when a chunk arrives, while later ones are still clocking out at the line rate, which
+  // the BEGIN's round trip (srtt) does not include.
+  std::optional<MonoTime> newest_arrived;
+  const auto arrived = [&](const Chunk& c) {
+    if (c.last_sent && (!newest_arrived || *c.last_sent > *newest_arrived)) newest_arrived = c.last_sent;
+  };
+  for (std::size_t i = 0; i < base; ++i) arrived(chunks_[i]);
+  for (std::size_t bit = 0; bit < kMissingBits && base + bit < chunks_.size(); ++bit) {
+    if (!missing(bit)) arrived(chunks_[base + bit]);
+  }
   for (std::size_t i = 0; i < base; ++i) chunks_[i].acked = true;
   for (std::size_t bit = 0; bit < kMissingBits && base + bit < chunks_.size(); ++bit) {
     Chunk& c = chunks_[base + bit];
-    const bool missing = (ack.missing[bit / 8] >> (bit % 8)) & 1U;
-    if (!missing) {
+    if (!missing(bit)) {
       c.acked = true;
-    } else if (c.last_sent && *c.last_sent + srtt_ <= now) {
-      // Sent long enough ago to have arrived before this report was made: it was lost.
+    } else if (c.last_sent && ((newest_arrived && *c.last_sent < *newest_arrived) || *c.last_sent + rto() <= now)) {
+      // Overtaken by a later chunk that arrived, or out longer than a round trip with margin (the tail,
+      // or a link that reorders): it was lost.
       c.reported_missing = true;
     }
   }

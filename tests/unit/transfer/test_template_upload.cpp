@@ -28,6 +28,9 @@ struct Faults {
   double duplicate = 0.0;
   double reorder = 0.0;                 // chance a message is held back by 2..5 message times
   MonoTime outage_from{}, outage_to{};  // everything sent in [from, to) is lost
+  // The sender may hand over the next message this long before the link has clocked out the one before
+  // (the real sender's token bucket holds one frame; skytrack-link queues it behind the previous one).
+  std::chrono::milliseconds sender_ahead{0};
 };
 
 // One direction of a slow serial link: messages take bytes*10/bit_rate to clock out, then latency.
@@ -36,7 +39,7 @@ class Channel {
  public:
   Channel(double bit_rate, std::chrono::milliseconds latency, Faults faults, std::uint32_t seed)
       : bit_rate_{bit_rate}, latency_{latency}, faults_{faults}, rng_{seed} {}
-  bool idle(MonoTime now) const { return busy_until_ <= now; }
+  bool idle(MonoTime now) const { return busy_until_ <= now + faults_.sender_ahead; }
   void send(const M& m, std::size_t wire_bytes, MonoTime now) {
     const auto tx = std::chrono::nanoseconds{static_cast<long long>(wire_bytes * 10.0 / bit_rate_ * 1e9)};
     busy_until_ = std::max(busy_until_, now) + tx;
@@ -137,6 +140,21 @@ TEST(TemplateUpload, CompletesByteIdenticalOnACleanLinkWithoutRetransmission) {
   EXPECT_EQ(r.received->width, 36);
   EXPECT_EQ(r.progress.retransmissions, 0U);
   EXPECT_EQ(r.progress.begins_sent, 1U);
+}
+
+// 150 chunks: ACKs come every 16 chunks while later chunks are still on the wire (each takes 40 ms to
+// clock out at 57600 bit/s, and the sender is one chunk ahead); the ACK's "missing" bits for those must
+// not be taken for losses.
+TEST(TemplateUpload, ALargePatchOnACleanLinkNeedsNoRetransmission) {
+  const auto image = textured(200, 150, 3);
+  Faults up;
+  up.sender_ahead = 45ms;
+  const auto r = upload(image, up, {}, 13);
+  ASSERT_EQ(r.state, UploadState::Complete);
+  ASSERT_TRUE(r.received);
+  EXPECT_EQ(r.received->bytes, image.bytes);
+  EXPECT_EQ(r.progress.chunks_total, 150U);
+  EXPECT_EQ(r.progress.retransmissions, 0U);
 }
 
 TEST(TemplateUpload, CompletesOverTwentyPercentLossWithDuplicatesAndReordering) {
