@@ -131,6 +131,26 @@ EncodedFrame encode(const Message& message, const FrameHeader& header, Signer* s
   return encode_frame(header, info->id, info->crc_extra, std::span{payload.bytes}.first(payload.size), signer);
 }
 
+bool stamp_frame(std::vector<std::uint8_t>& frame, std::uint8_t seq, Signer* signer) {
+  if (frame.size() < header_len_v2 + checksum_len || frame[0] != magic_v2 || frame[2] != 0) return false;
+  const std::size_t covered = header_len_v2 + frame[1];
+  if (frame.size() != covered + checksum_len) return false;
+  const std::uint32_t msgid = static_cast<std::uint32_t>(frame[7]) | (static_cast<std::uint32_t>(frame[8]) << 8) |
+                              (static_cast<std::uint32_t>(frame[9]) << 16);
+  const MessageInfo* info = find_message(msgid);
+  if (info == nullptr) return false;
+  frame[2] = signer != nullptr ? iflag_signed : 0;
+  frame[4] = seq;
+  const std::uint16_t crc = checksum_of(std::span<const std::uint8_t>{frame}.subspan(1, covered - 1), info->crc_extra);
+  frame[covered] = static_cast<std::uint8_t>(crc & 0xFF);
+  frame[covered + 1] = static_cast<std::uint8_t>(crc >> 8);
+  if (signer != nullptr) {
+    const auto block = signer->sign(frame);
+    frame.insert(frame.end(), block.begin(), block.end());
+  }
+  return true;
+}
+
 expected<EncodedFrame, EncodeError> encode_frame_v1(const FrameHeader& header, std::uint32_t msgid,
                                                     std::span<const std::uint8_t> payload) {
   if (msgid > 255) return unexpected(EncodeError::id_too_large_for_v1);

@@ -59,6 +59,7 @@ void RateLimitedSender::pump_once() {
     }
     auto frame = limiter_.pop(loop_.now());
     if (!frame) break;
+    if (on_leave_) on_leave_(frame->bytes, frame->priority);
     pending_ = std::move(frame->bytes);
     pending_offset_ = 0;
     if (frame->priority == Priority::bulk) notify_bulk_space();

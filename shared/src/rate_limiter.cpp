@@ -52,9 +52,13 @@ double RateLimiter::tokens_bits(MonoTime now) {
   return tokens_bits_;
 }
 
+double RateLimiter::cost_bits(std::size_t bytes) const {
+  return static_cast<double>(bytes + config_.added_at_send_bytes) * config_.bits_per_byte;
+}
+
 double RateLimiter::needed_bits(std::size_t bytes) const {
   // A frame larger than the bucket leaves when the bucket is full, taking it below zero.
-  return std::min(static_cast<double>(bytes) * config_.bits_per_byte, depth_bits_);
+  return std::min(cost_bits(bytes), depth_bits_);
 }
 
 bool RateLimiter::can_accept(Priority priority, std::size_t frame_bytes) const {
@@ -108,9 +112,9 @@ std::optional<QueuedFrame> RateLimiter::pop(MonoTime now) {
     QueuedFrame out{static_cast<Priority>(i), std::move(q.front())};
     q.pop_front();
     queued_bytes_[i] -= out.bytes.size();
-    tokens_bits_ -= static_cast<double>(out.bytes.size()) * config_.bits_per_byte;
+    tokens_bits_ -= cost_bits(out.bytes.size());
     ++stats_.sent_frames[i];
-    stats_.sent_bytes[i] += out.bytes.size();
+    stats_.sent_bytes[i] += out.bytes.size() + config_.added_at_send_bytes;
     return out;
   }
   return std::nullopt;

@@ -66,17 +66,19 @@ expected<std::unique_ptr<GroundLink>, std::string> GroundLink::open(const GcsCon
     if (!kept) return unexpected("signing replay state: " + kept.error());
     self->replay_state_ = std::move(*kept);
   }
-  self->encoder_ = std::make_unique<protocol::Encoder>(config.identity.system_id, config.identity.component_id,
-                                                       self->signer_ ? &*self->signer_ : nullptr);
   link::RateLimiterConfig rl;
   rl.bits_per_second = config.links.uplink_bits_per_second;
   rl.bits_per_byte = self->up_->transport().is_datagram() ? 8 : 10;
   rl.bucket_depth_bytes = protocol::max_frame_len;
-  self->sender_ = std::make_unique<link::RateLimitedSender>(loop, self->up_->transport(), rl);
+  self->sender_ = std::make_unique<protocol::PacedSender>(loop, self->up_->transport(), rl, config.identity.system_id,
+                                                          self->signer_ ? &*self->signer_ : nullptr);
   GroundLink* raw = self.get();
   self->sender_->set_on_error([raw](const link::LinkError& e) {
     if (!raw->send_error_reported_) raw->station_.event("uplink send failed: " + e.message());
     raw->send_error_reported_ = true;
+  });
+  self->sender_->set_on_sent([raw](std::span<const std::uint8_t> frame, link::Priority) {
+    if (raw->tap_) raw->tap_(frame, true);
   });
   self->sender_->set_on_bulk_space([raw] { raw->pump_bulk(); });
 
@@ -140,18 +142,11 @@ void GroundLink::on_readable(link::Transport& t, protocol::StreamParser& parser,
 }
 
 void GroundLink::send(const protocol::Message& m, link::Priority p) {
-  const auto frame = encoder_->encode(m);
-  auto r = sender_->send(p, frame.span());
-  if (!r) {
-    ++send_refused_;
-    return;
-  }
-  ++frames_sent_;
-  if (tap_) tap_(frame.span(), true);
+  if (!sender_->send(config_.identity.component_id, m, p)) ++send_refused_;
 }
 
 void GroundLink::pump_bulk() {
-  while (sender_->can_accept(link::Priority::bulk, protocol::max_frame_len)) {
+  while (sender_->can_accept(link::Priority::bulk)) {
     auto m = station_.next_bulk();
     if (!m) break;
     send(*m, link::Priority::bulk);
@@ -161,7 +156,7 @@ void GroundLink::pump_bulk() {
 void GroundLink::every_tick() {
   const auto& d = down_parser_.stats();
   const auto& u = up_parser_.stats();
-  station_.note_link_counters(d.good + u.good, d.lost + u.lost, d.bad_crc + u.bad_crc, frames_sent_,
+  station_.note_link_counters(d.good + u.good, d.lost + u.lost, d.bad_crc + u.bad_crc, sender_->frames_sent(),
                               send_refused_ + sender_->limiter().stats().dropped_oldest[1], signer_.has_value());
   station_.note_rx_signing(check_->verifying(), check_->require_signed(), check_->stats());
   station_.tick();

@@ -86,19 +86,20 @@ GroundLink::GroundLink(GroundLinkSettings settings, link::EventLoop& loop, link:
     verifiers_[index(LinkId::uplink)]->adopt_into(uplink_signer_);
     verifiers_[index(LinkId::downlink)]->adopt_into(downlink_signer_);
   }
-  for (std::size_t l = 0; l < 2; ++l) {
-    protocol::Signer* signer = l == index(LinkId::uplink) ? uplink_signer_ : downlink_signer_;
-    encoders_[l][0] = std::make_unique<protocol::Encoder>(settings_.identity.system_id,
-                                                          settings_.identity.camera_component, signer);
-    encoders_[l][1] = std::make_unique<protocol::Encoder>(settings_.identity.system_id,
-                                                          settings_.identity.gimbal_component, signer);
-  }
+  downlink_encoders_[0] = std::make_unique<protocol::Encoder>(settings_.identity.system_id,
+                                                              settings_.identity.camera_component, downlink_signer_);
+  downlink_encoders_[1] = std::make_unique<protocol::Encoder>(settings_.identity.system_id,
+                                                              settings_.identity.gimbal_component, downlink_signer_);
   link::RateLimiterConfig rl;
   rl.bits_per_second = settings_.uplink_bits_per_second;
   rl.bits_per_byte = 10;
   rl.command_queue_frames = 128;
-  uplink_sender_ = std::make_unique<link::RateLimitedSender>(loop_, uplink, rl);
+  uplink_sender_ = std::make_unique<protocol::PacedSender>(loop_, uplink, rl, settings_.identity.system_id,
+                                                           uplink_signer_);
   uplink_sender_->set_on_error([this](const link::LinkError&) { ++counters_[index(LinkId::uplink)].tx_errors; });
+  uplink_sender_->set_on_sent([this](std::span<const std::uint8_t> frame, link::Priority) {
+    counters_[index(LinkId::uplink)].tx_bytes += frame.size();
+  });
 }
 
 GroundLink::~GroundLink() {
@@ -438,18 +439,14 @@ void GroundLink::on_timesync(const msg::Timesync& m, const ReplyTo& from) {
 
 template <class M>
 void GroundLink::send(LinkId link, Component from, const M& message, link::Priority priority) {
-  auto& enc = *encoders_[index(link)][from == Component::camera ? 0 : 1];
-  const auto frame = enc.encode(message);
-  write(link, frame.span(), priority);
-}
-
-void GroundLink::write(LinkId link, std::span<const std::uint8_t> bytes, link::Priority priority) {
-  auto& c = counters_[index(link)];
   if (link == LinkId::uplink) {
-    if (uplink_sender_->send(priority, bytes)) c.tx_bytes += bytes.size();
+    // Stamped (sequence number, signature) as it leaves the rate limiter; tx_bytes counted then.
+    (void)uplink_sender_->send(component_id(from), message, priority);
     return;
   }
-  auto n = transports_[index(link)]->write(bytes);
+  const auto frame = downlink_encoders_[from == Component::camera ? 0 : 1]->encode(message);
+  auto& c = counters_[index(link)];
+  auto n = transports_[index(link)]->write(frame.span());
   if (n) {
     c.tx_bytes += *n;
   } else if (n.error().code != link::LinkErrc::no_peer) {

@@ -1,15 +1,18 @@
 #include "upload_harness.hpp"
 
+#include <cmath>
 #include <csignal>
 #include <optional>
 #include <random>
+#include <set>
+#include <tuple>
 
 #include "skytrack/protocol/frame.hpp"
 #include "skytrack/protocol/messages.hpp"
+#include "skytrack/protocol/paced_sender.hpp"
 #include "skytrack/protocol/parser.hpp"
 #include "skytrack/protocol/signing.hpp"
 #include "skytrack/shared/event_loop.hpp"
-#include "skytrack/shared/link_sender.hpp"
 #include "skytrack/shared/udp.hpp"
 #include "skytrack/test/paths.hpp"
 #include "skytrack/test/ports.hpp"
@@ -25,6 +28,7 @@ constexpr std::uint8_t kGcsSystem = 255;
 constexpr std::uint8_t kGcsComponent = 190;
 constexpr std::uint8_t kPayloadSystem = 1;
 constexpr std::uint8_t kCameraComponent = 100;
+constexpr std::uint8_t kGimbalComponent = 154;
 
 std::unique_ptr<link::UdpTransport> udp(std::uint16_t local_port, std::optional<std::uint16_t> remote_port) {
   link::UdpOptions o;
@@ -35,17 +39,43 @@ std::unique_ptr<link::UdpTransport> udp(std::uint16_t local_port, std::optional<
   return std::move(*t);
 }
 
-// Reads every datagram waiting on `t` into the parser and hands out verified frames.
-template <typename F>
-void drain(link::Transport& t, protocol::StreamParser& parser, protocol::Verifier& verifier, F&& on_frame) {
-  std::array<std::uint8_t, 2048> buf{};
-  for (;;) {
-    auto n = t.read(buf);
-    if (!n || *n == 0) return;
-    parser.feed(std::span{buf.data(), *n}, [&](const protocol::Frame& f) {
-      if (verifier.check(f)) on_frame(f);
-    });
+// A strict receiving end: parser and verifier, telling a refused replay that is a copy of a frame it
+// accepted before (the link duplicated it) from one it never saw (a frame that left out of order).
+struct StrictReceiver {
+  explicit StrictReceiver(const protocol::SigningKey& key, const Clock& clock)
+      : verifier{key, protocol::SigningPolicy::require_signed, clock} {}
+  protocol::StreamParser parser;
+  protocol::Verifier verifier;
+  std::set<std::tuple<std::uint8_t, std::uint8_t, std::uint8_t, std::uint64_t>> accepted;
+  std::uint64_t copies = 0;
+  std::uint64_t refused_new = 0;
+
+  // Reads every datagram waiting on `t` into the parser and hands out verified frames.
+  template <typename F>
+  void drain(link::Transport& t, F&& on_frame) {
+    std::array<std::uint8_t, 2048> buf{};
+    for (;;) {
+      auto n = t.read(buf);
+      if (!n || *n == 0) return;
+      parser.feed(std::span{buf.data(), *n}, [&](const protocol::Frame& f) {
+        const auto ok = verifier.check(f);
+        if (!f.signature) return;
+        const auto id = std::tuple{f.sysid, f.compid, f.signature->link_id, f.signature->timestamp};
+        if (ok) {
+          accepted.insert(id);
+          on_frame(f);
+        } else if (ok.error() == protocol::Rejection::replay) {
+          ++(accepted.contains(id) ? copies : refused_new);
+        }
+      });
+    }
   }
+};
+
+link::RateLimiterConfig limiter_config(double rate_bps) {
+  link::RateLimiterConfig rl;
+  rl.bits_per_second = rate_bps;
+  return rl;
 }
 
 }  // namespace
@@ -94,19 +124,13 @@ UploadOutcome run_upload(const UploadRun& run) {
   auto ground_signer = protocol::Signer::create(key, 1, clock);
   auto payload_signer = protocol::Signer::create(key, 2, clock);
   if (!ground_signer || !payload_signer) throw std::runtime_error("signer");
-  protocol::Encoder ground_enc{kGcsSystem, kGcsComponent, &*ground_signer};
-  protocol::Encoder payload_enc{kPayloadSystem, kCameraComponent, &*payload_signer};
-  protocol::Verifier payload_verifier{key, protocol::SigningPolicy::require_signed, clock};
-  protocol::Verifier ground_verifier{key, protocol::SigningPolicy::require_signed, clock};
-  protocol::StreamParser payload_parser;
-  protocol::StreamParser ground_parser;
-
-  link::RateLimiterConfig rl;
-  rl.bits_per_second = run.rate_bps;
-  link::RateLimitedSender uplink{loop, *ground, rl};
-  link::RateLimitedSender downlink{loop, *payload, rl};
+  StrictReceiver at_payload{key, clock};
+  StrictReceiver at_ground{key, clock};
+  protocol::PacedSender uplink{loop, *ground, limiter_config(run.rate_bps), kGcsSystem, &*ground_signer};
+  protocol::PacedSender downlink{loop, *payload, limiter_config(run.rate_bps), kPayloadSystem, &*payload_signer};
 
   UploadOutcome out;
+  uplink.set_on_sent([&](std::span<const std::uint8_t> frame, link::Priority) { out.wire_bytes_sent += frame.size(); });
   auto sender_or = transfer::make_sender(run.image, 1, transfer::SenderConfig{}, clock.now());
   if (!sender_or) throw std::runtime_error(std::string{"sender: "} + std::string{to_string(sender_or.error())});
   auto& sender = *sender_or;
@@ -121,21 +145,35 @@ UploadOutcome run_upload(const UploadRun& run) {
     while (uplink.limiter().queued_bytes(link::Priority::bulk) == 0) {
       auto m = sender.next(clock.now());
       if (!m) break;
-      const auto frame = std::visit([&](const auto& message) { return ground_enc.encode(message); }, *m);
-      out.wire_bytes_sent += frame.size;
-      (void)uplink.send(link::Priority::bulk, frame.span());
+      std::visit([&](const auto& message) { (void)uplink.send(kGcsComponent, message, link::Priority::bulk); }, *m);
     }
   };
   uplink.set_on_bulk_space(pump);
   loop.call_every(10ms, [&] { pump(); });
+  if (run.chatter_period > 0ms) {
+    loop.call_every(run.chatter_period, [&] {
+      msg::Heartbeat hb{};
+      hb.type = 6;  // MAV_TYPE_GCS
+      (void)uplink.send(kGcsComponent, hb, link::Priority::command);
+      msg::GimbalManagerSetManualControl sp{};
+      sp.target_system = kPayloadSystem;
+      sp.pitch = sp.yaw = NAN;
+      sp.pitch_rate = 0.1F;
+      (void)uplink.send(kGcsComponent, sp, link::Priority::setpoint);
+      msg::Heartbeat camera{};
+      camera.type = 30;  // MAV_TYPE_CAMERA
+      (void)downlink.send(kCameraComponent, camera, link::Priority::setpoint);
+      (void)downlink.send(kGimbalComponent, msg::Heartbeat{}, link::Priority::setpoint);
+      (void)downlink.send(kCameraComponent, msg::CameraTrackingImageStatus{}, link::Priority::bulk);
+    });
+  }
 
   // Payload: receive, answer with ACKs on the command priority (they are small and unblock the sender).
   const auto send_ack = [&](const msg::SkytrackTemplateAck& ack) {
-    const auto frame = payload_enc.encode(ack);
-    (void)downlink.send(link::Priority::command, frame.span());
+    (void)downlink.send(kCameraComponent, ack, link::Priority::command);
   };
   (void)loop.watch(payload->fd(), link::IoEvents::readable, [&](link::IoEvents) {
-    drain(*payload, payload_parser, payload_verifier, [&](const protocol::Frame& f) {
+    at_payload.drain(*payload, [&](const protocol::Frame& f) {
       std::optional<msg::SkytrackTemplateAck> ack;
       if (auto b = f.as<msg::SkytrackTemplateBegin>()) ack = receiver.on_begin(*b, f.sysid, f.compid, clock.now());
       if (auto c = f.as<msg::SkytrackTemplateChunk>()) ack = receiver.on_chunk(*c, clock.now());
@@ -151,7 +189,7 @@ UploadOutcome run_upload(const UploadRun& run) {
   });
 
   (void)loop.watch(ground->fd(), link::IoEvents::readable, [&](link::IoEvents) {
-    drain(*ground, ground_parser, ground_verifier, [&](const protocol::Frame& f) {
+    at_ground.drain(*ground, [&](const protocol::Frame& f) {
       if (auto a = f.as<msg::SkytrackTemplateAck>()) sender.on_ack(*a, clock.now());
       if (sender.state() != transfer::UploadState::InProgress && !finished) {
         finished = clock.now();
@@ -172,7 +210,9 @@ UploadOutcome run_upload(const UploadRun& run) {
   out.state = sender.state();
   out.seconds = seconds_between(started, finished.value_or(clock.now()));
   out.progress = sender.progress();
-  out.frames_rejected = payload_verifier.stats().rejected() + payload_parser.stats().bad_crc;
+  out.frames_rejected = at_payload.verifier.stats().rejected() + at_payload.parser.stats().bad_crc;
+  out.replayed_copies = at_payload.copies + at_ground.copies;
+  out.replay_refusals = at_payload.refused_new + at_ground.refused_new;
   link_process.stop();
   out.link_output = link_process.stdout_text() + link_process.stderr_text();
   return out;

@@ -16,6 +16,7 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 namespace skytrack::protocol {
 
@@ -106,6 +107,11 @@ template <class M>
 }
 [[nodiscard]] EncodedFrame encode(const Message& message, const FrameHeader& header, Signer* signer = nullptr);
 
+// Gives an unsigned MAVLink 2 frame of the dialect (as encode_frame() made it without a signer) the
+// sequence number `seq` and, with a signer, the signed flag and the signature, recomputing the checksum.
+// False, and `frame` unchanged, for bytes that are not such a frame.
+[[nodiscard]] bool stamp_frame(std::vector<std::uint8_t>& frame, std::uint8_t seq, Signer* signer);
+
 enum class EncodeError : std::uint8_t { id_too_large_for_v1, unknown_id };
 [[nodiscard]] std::string_view to_string(EncodeError e);
 // MAVLink 1 (for tests and for talking to old peers): ids < 256 only, extensions dropped, no truncation.
@@ -123,6 +129,21 @@ class Encoder {
   }
   [[nodiscard]] EncodedFrame encode(const Message& message) {
     return protocol::encode(message, FrameHeader{sysid_, compid_, seq_++}, signer_);
+  }
+  // Two steps, for senders that queue frames before they leave (PacedSender): prepare() encodes with
+  // neither sequence number nor signature; stamp() gives the frame both as it leaves, so that they
+  // follow the order on the wire, not the order of queueing.
+  template <class M>
+  [[nodiscard]] EncodedFrame prepare(const M& message) const {
+    return protocol::encode(message, FrameHeader{sysid_, compid_, 0}, nullptr);
+  }
+  [[nodiscard]] EncodedFrame prepare(const Message& message) const {
+    return protocol::encode(message, FrameHeader{sysid_, compid_, 0}, nullptr);
+  }
+  [[nodiscard]] bool stamp(std::vector<std::uint8_t>& frame) {
+    if (!stamp_frame(frame, seq_, signer_)) return false;
+    ++seq_;
+    return true;
   }
   void set_signer(Signer* signer) { signer_ = signer; }
   [[nodiscard]] std::uint8_t next_seq() const { return seq_; }

@@ -33,6 +33,13 @@ class RateLimitedSender {
   // room for more (back-pressure release); it runs from the loop as posted work, never inside send().
   void set_on_error(std::function<void(const LinkError&)> callback) { on_error_ = std::move(callback); }
   void set_on_bulk_space(std::function<void()> callback) { on_bulk_space_ = std::move(callback); }
+  // Runs on each frame at the moment the limiter lets it leave, just before it is written: the place
+  // to give it what must follow the order on the wire rather than the order of send() calls (MAVLink
+  // sequence numbers and signing timestamps; protocol::PacedSender). It may append up to
+  // RateLimiterConfig::added_at_send_bytes, which the limiter has already counted.
+  void set_on_leave(std::function<void(std::vector<std::uint8_t>& frame, Priority priority)> callback) {
+    on_leave_ = std::move(callback);
+  }
 
   [[nodiscard]] const RateLimiter& limiter() const { return limiter_; }
   [[nodiscard]] std::uint64_t write_errors() const { return write_errors_; }
@@ -56,6 +63,7 @@ class RateLimitedSender {
   std::uint64_t write_errors_ = 0;
   std::function<void(const LinkError&)> on_error_;
   std::function<void()> on_bulk_space_;
+  std::function<void(std::vector<std::uint8_t>&, Priority)> on_leave_;
 };
 
 struct BatchConfig {

@@ -3,9 +3,11 @@
 // and acks first, then setpoints, then bulk transfers). Pure logic: time is passed in.
 //
 // Tokens are bits. They refill at bits_per_second up to bucket_depth_bytes * bits_per_byte. A frame
-// of n bytes costs n * bits_per_byte bits (10 on a UART: start + 8 data + stop). The head frame of the
-// highest non-empty queue leaves when the bucket holds its cost (or a full bucket, for frames larger
-// than the bucket); lower priorities wait behind it, so a command is never starved by bulk data.
+// of n bytes costs (n + added_at_send_bytes) * bits_per_byte bits: 10 bits per byte on a UART (start
+// + 8 data + stop), and added_at_send_bytes for what the sender appends as the frame leaves (a MAVLink
+// signature, made at that moment). The head frame of the highest non-empty queue leaves when the
+// bucket holds its cost (or a full bucket, for frames larger than the bucket); lower priorities wait
+// behind it, so a command is never starved by bulk data.
 //
 // Queues are bounded, with a policy per priority:
 //   command   bounded in frames; when full the new frame is refused (queue_full) and counted
@@ -36,6 +38,7 @@ struct RateLimiterConfig {
   std::size_t command_queue_frames = 64;   // commands and acks
   std::size_t setpoint_queue_frames = 2;   // joystick / pitch-yaw setpoints
   std::size_t bulk_queue_bytes = 8192;     // template and other chunked uploads
+  std::size_t added_at_send_bytes = 0;     // bytes each frame gains as it leaves (13: signed at send)
 
   [[nodiscard]] FieldErrors validate() const;
 };
@@ -82,6 +85,7 @@ class RateLimiter {
   void refill(MonoTime now);
   [[nodiscard]] const std::deque<std::vector<std::uint8_t>>* head_queue() const;
   [[nodiscard]] double needed_bits(std::size_t bytes) const;
+  [[nodiscard]] double cost_bits(std::size_t bytes) const;
 
   RateLimiterConfig config_;
   double depth_bits_;

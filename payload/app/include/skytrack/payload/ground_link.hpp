@@ -26,10 +26,10 @@
 #include <skytrack/payload/telemetry.hpp>
 #include <skytrack/payload/watchdogs.hpp>
 #include <skytrack/protocol/frame.hpp>
+#include <skytrack/protocol/paced_sender.hpp>
 #include <skytrack/protocol/parser.hpp>
 #include <skytrack/protocol/signing.hpp>
 #include <skytrack/shared/event_loop.hpp>
-#include <skytrack/shared/link_sender.hpp>
 #include <skytrack/shared/transport.hpp>
 #include <skytrack/transfer/template_upload.hpp>
 
@@ -114,7 +114,6 @@ class GroundLink {
 
   template <class M>
   void send(LinkId link, Component from, const M& message, link::Priority priority = link::Priority::command);
-  void write(LinkId link, std::span<const std::uint8_t> bytes, link::Priority priority);
   [[nodiscard]] std::uint32_t time_boot_ms() const;
   [[nodiscard]] std::uint8_t component_id(Component c) const {
     return c == Component::camera ? settings_.identity.camera_component : settings_.identity.gimbal_component;
@@ -134,9 +133,11 @@ class GroundLink {
   bool have_key_ = false;
   protocol::Signer* uplink_signer_;
   protocol::Signer* downlink_signer_;
-  // Encoders per link and component (sequence numbers are per sender and link).
-  std::array<std::array<std::unique_ptr<protocol::Encoder>, 2>, 2> encoders_;
-  std::unique_ptr<link::RateLimitedSender> uplink_sender_;
+  // The downlink's encoders per component (camera, gimbal): sequence numbers are per sender and link.
+  // Its frames are written at once, so they are signed as they leave.
+  std::array<std::unique_ptr<protocol::Encoder>, 2> downlink_encoders_;
+  // The uplink's: queued by priority, stamped as they leave.
+  std::unique_ptr<protocol::PacedSender> uplink_sender_;
   std::array<LinkCounters, 2> counters_;
 
   MessageScheduler scheduler_;

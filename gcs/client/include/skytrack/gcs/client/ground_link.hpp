@@ -2,7 +2,8 @@
 // Puts a GroundStation on real links, inside the event loop (nothing here blocks):
 //   downlink  (udpin:0.0.0.0:14550)  telemetry and sampled frames in
 //   uplink    (udp:127.0.0.1:14555 or serial:DEV:BAUD)  commands, setpoints, template chunks out through a
-//             priority token bucket at the pass-through's bit rate, signed when a key is configured;
+//             priority token bucket at the pass-through's bit rate (protocol::PacedSender), signed when a
+//             key is configured — as each frame leaves, so timestamps rise in the order on the wire;
 //             the payload's acks come back on it too
 // With a key loaded, every received frame passes ReceiveCheck first (signature, replay, unsigned policy);
 // a refused frame is counted and goes no further: not decoded, not shown, not recorded. Every frame sent
@@ -17,12 +18,12 @@
 #include "skytrack/gcs/client/ground_station.hpp"
 #include "skytrack/gcs/client/receive_check.hpp"
 #include "skytrack/protocol/frame.hpp"
+#include "skytrack/protocol/paced_sender.hpp"
 #include "skytrack/protocol/parser.hpp"
 #include "skytrack/protocol/replay_state.hpp"
 #include "skytrack/protocol/signing.hpp"
 #include "skytrack/shared/endpoint.hpp"
 #include "skytrack/shared/event_loop.hpp"
-#include "skytrack/shared/link_sender.hpp"
 
 namespace skytrack::gcs {
 
@@ -43,7 +44,7 @@ class GroundLink {
   [[nodiscard]] const ReceiveCheck& receive_check() const { return *check_; }
   [[nodiscard]] const protocol::ParserStats& downlink_stats() const { return down_parser_.stats(); }
   [[nodiscard]] const protocol::ParserStats& uplink_stats() const { return up_parser_.stats(); }
-  [[nodiscard]] std::uint64_t frames_sent() const { return frames_sent_; }
+  [[nodiscard]] std::uint64_t frames_sent() const { return sender_->frames_sent(); }
   [[nodiscard]] std::string describe() const;
   // The local UDP port of the downlink (useful with udpin:...:0).
   [[nodiscard]] std::optional<std::uint16_t> downlink_port() const;
@@ -61,17 +62,15 @@ class GroundLink {
   GroundStation& station_;
   std::optional<link::OpenEndpoint> down_;
   std::optional<link::OpenEndpoint> up_;
-  std::unique_ptr<link::RateLimitedSender> sender_;
+  std::unique_ptr<protocol::PacedSender> sender_;
   std::optional<protocol::Signer> signer_;
   std::unique_ptr<ReceiveCheck> check_;
   std::unique_ptr<protocol::ReplayState> replay_state_;  // after check_: saved and gone before its verifiers
-  std::unique_ptr<protocol::Encoder> encoder_;
   protocol::StreamParser down_parser_;
   protocol::StreamParser up_parser_;
   link::TimerId tick_timer_{};
   link::TimerId bulk_timer_{};
   std::function<void(std::span<const std::uint8_t>, bool)> tap_;
-  std::uint64_t frames_sent_ = 0;
   std::uint64_t send_refused_ = 0;
   bool down_error_reported_ = false;
   bool up_error_reported_ = false;
