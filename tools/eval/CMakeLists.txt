@@ -6,7 +6,7 @@ find_package(fmt REQUIRED)
 
 add_library(skytrack_evalkit STATIC
   src/dataset.cpp src/metrics.cpp src/trackers.cpp src/opencv_trackers.cpp
-  src/runner.cpp src/report.cpp src/plots.cpp)
+  src/runner.cpp src/report.cpp src/plots.cpp src/cross_validate.cpp)
 add_library(skytrack::evalkit ALIAS skytrack_evalkit)
 target_include_directories(skytrack_evalkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

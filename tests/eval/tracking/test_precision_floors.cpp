@@ -53,10 +53,10 @@ TEST(EvalTracking, DefaultPresetKeepsItsPrecisionOnEachSequence) {
   std::ifstream in{csv};
   std::string line;
   ASSERT_TRUE(std::getline(in, line));
-  ASSERT_EQ(line, "tracker,sequence,frames,precision20,success_auc,lost_fraction,ms_median,ms_mean");
+  ASSERT_EQ(line, "tracker,sequence,frames,precision20,success_auc,lost_fraction,reacquisitions,ms_median,ms_mean");
   while (std::getline(in, line)) {
     const auto f = split(line);
-    ASSERT_EQ(f.size(), 8u) << line;
+    ASSERT_EQ(f.size(), 9u) << line;
     if (f[0] == "skytrack" && f[1] != "mean") precision[f[1]] = std::stod(f[3]);
   }
   for (const auto& [sequence, floor] : kFloors) {

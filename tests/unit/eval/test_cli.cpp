@@ -91,12 +91,12 @@ TEST(EvalCli, RunWritesCsvBoxesPlotsTableAndProgress) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto csv = read_lines(dir / "out/results.csv");
   ASSERT_EQ(csv.size(), 1u + 2u * 3u);  // header, then per tracker: 2 sequences and the mean
-  EXPECT_EQ(csv[0], "tracker,sequence,frames,precision20,success_auc,lost_fraction,ms_median,ms_mean");
+  EXPECT_EQ(csv[0], "tracker,sequence,frames,precision20,success_auc,lost_fraction,reacquisitions,ms_median,ms_mean");
   EXPECT_EQ(csv[1].rfind("kcf,SlideA,12,", 0), 0u) << csv[1];
   EXPECT_EQ(csv[2].rfind("kcf,SlideB,10,", 0), 0u) << csv[2];
   EXPECT_EQ(csv[3].rfind("kcf,mean,22,", 0), 0u) << csv[3];
   EXPECT_EQ(csv[6].rfind("mosse,mean,22,", 0), 0u) << csv[6];
-  for (const auto& line : csv) EXPECT_EQ(std::count(line.begin(), line.end(), ','), 7) << line;
+  for (const auto& line : csv) EXPECT_EQ(std::count(line.begin(), line.end(), ','), 8) << line;
   // KCF follows the slide: its precision is printed first in the row.
   EXPECT_EQ(csv[1].substr(0, 21), "kcf,SlideA,12,1.0000,");
 
@@ -121,4 +121,72 @@ TEST(EvalCli, ListTrackersNamesOpenCvsOnes) {
   const auto r = eval({"--list-trackers"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* name : {"csrt", "kcf", "mosse", "mil"}) EXPECT_NE(r.out.find(name), std::string::npos) << name;
+}
+
+// Each sequence's frame rate: the name's "_10fps_" word, else --fps, and --fps-of over both; the
+// progress says which, and a bad or stray --fps-of is refused by name.
+TEST(EvalCli, FrameRatePerSequence) {
+  skytrack::test::TempDir dir;
+  skytrack::eval::testing::write_synthetic_sequence(dir / "data", "Slide_10fps_a", 4, 1);
+  skytrack::eval::testing::write_synthetic_sequence(dir / "data", "SlideB", 4, 2);
+  skytrack::eval::testing::write_synthetic_sequence(dir / "data", "SlideC", 4, 3);
+  const auto r = eval({"--dataset", (dir / "data").string(), "--trackers", "mosse", "--fps", "25", "--fps-of",
+                       "SlideC=12.5", "--out", (dir / "r.csv").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("Slide_10fps_a: 10 fps"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("SlideB: 25 fps"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("SlideC: 12.5 fps"), std::string::npos) << r.err;
+  const auto bad = eval({"--dataset", (dir / "data").string(), "--trackers", "mosse", "--fps-of", "SlideC=fast",
+                         "--out", (dir / "r.csv").string()});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("--fps-of 'SlideC=fast'"), std::string::npos) << bad.err;
+  const auto stray = eval({"--dataset", (dir / "data").string(), "--trackers", "mosse", "--fps-of", "Other=10",
+                           "--out", (dir / "r.csv").string()});
+  EXPECT_EQ(stray.exit_code, 1);
+  EXPECT_NE(stray.err.find("'Other', which is not being evaluated"), std::string::npos) << stray.err;
+}
+
+// --cross-validate runs the grid's points (and --trackers beside them) and prints each sequence's figures
+// with the point chosen on the other sequence; --cv-out has them as CSV.
+TEST(EvalCli, CrossValidateRunsTheGridAndScoresEachSequenceWithoutItself) {
+  skytrack::test::TempDir dir;
+  skytrack::eval::testing::write_synthetic_sequence(dir / "data", "SlideA", 8, 1);
+  skytrack::eval::testing::write_synthetic_sequence(dir / "data", "SlideB", 8, 2);
+  const auto r = eval({"--dataset", (dir / "data").string(), "--cross-validate", "--grid", "kalman_sigma=0.4,4",
+                       "--grid", "lost_after_misses=5,10", "--trackers", "mosse", "--out", (dir / "r.csv").string(),
+                       "--cv-out", (dir / "cv.csv").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("cross-validation over 4 grid points"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cross-validated mean: precision20"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fit on all (skytrack:kalman_sigma="), std::string::npos) << r.out;
+  const auto csv = read_lines(dir / "r.csv");
+  ASSERT_EQ(csv.size(), 1u + 5u * 3u);  // 4 grid points and mosse, 2 sequences and a mean each
+  EXPECT_EQ(csv[1].rfind("skytrack:kalman_sigma=0.4:lost_after_misses=5,SlideA,", 0), 0u) << csv[1];
+  const auto cv = read_lines(dir / "cv.csv");
+  ASSERT_EQ(cv.size(), 5u);
+  EXPECT_EQ(cv[0], "sequence,chosen,precision20,success_auc");
+  EXPECT_EQ(cv[1].rfind("SlideA,skytrack:", 0), 0u) << cv[1];
+  EXPECT_EQ(cv[3].rfind("cross-validated mean,,", 0), 0u) << cv[3];
+
+  const auto no_grid = eval({"--dataset", (dir / "data").string(), "--cross-validate", "--out", (dir / "r.csv").string()});
+  EXPECT_EQ(no_grid.exit_code, 1);
+  EXPECT_NE(no_grid.err.find("--cross-validate needs at least one --grid"), std::string::npos) << no_grid.err;
+  const auto stray = eval({"--dataset", (dir / "data").string(), "--grid", "kalman_sigma=1,2", "--out",
+                           (dir / "r.csv").string()});
+  EXPECT_EQ(stray.exit_code, 1);
+  EXPECT_NE(stray.err.find("--grid needs --cross-validate"), std::string::npos) << stray.err;
+  const auto bad_field = eval({"--dataset", (dir / "data").string(), "--cross-validate", "--grid", "speed=1,2",
+                               "--out", (dir / "r.csv").string()});
+  EXPECT_EQ(bad_field.exit_code, 1);
+  EXPECT_NE(bad_field.err.find("'speed' is not an overridable field"), std::string::npos) << bad_field.err;
+}
+
+TEST(EvalCli, CpuClockIsSaidInTheTable) {
+  skytrack::test::TempDir dir;
+  skytrack::eval::testing::write_synthetic_sequence(dir / "data", "SlideA", 4, 1);
+  const auto r = eval({"--dataset", (dir / "data").string(), "--trackers", "mosse", "--clock", "cpu", "--out",
+                       (dir / "r.csv").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(thread CPU time)"), std::string::npos) << r.out;
+  EXPECT_NE(eval({"--dataset", (dir / "data").string(), "--clock", "sundial", "--out", (dir / "r.csv").string()}).exit_code, 0);
 }

@@ -205,3 +205,31 @@ TEST(Dataset, CountMismatchKeepsTheShorterAndWarns) {
   ASSERT_EQ(s->warnings.size(), 1u);
   EXPECT_NE(s->warnings[0].find("3 images but ground truth for 2"), std::string::npos) << s->warnings[0];
 }
+
+TEST(Dataset, FrameRateComesFromAWordOfTheName) {
+  EXPECT_EQ(ev::frame_rate_from_name("UAV123_10fps_truck4_1"), 10.0);
+  EXPECT_EQ(ev::frame_rate_from_name("clip-25fps"), 25.0);
+  EXPECT_EQ(ev::frame_rate_from_name("29.97fps_x"), 29.97);
+  EXPECT_EQ(ev::frame_rate_from_name("Car4"), std::nullopt);
+  EXPECT_EQ(ev::frame_rate_from_name("fps_only"), std::nullopt);      // no number
+  EXPECT_EQ(ev::frame_rate_from_name("x_0fps"), std::nullopt);        // not a rate
+  EXPECT_EQ(ev::frame_rate_from_name("x_5000fps"), std::nullopt);     // beyond 1000
+  EXPECT_EQ(ev::frame_rate_from_name("x_10fpsish"), std::nullopt);    // not the whole word
+}
+
+// UAV123 marks frames where the target is absent with NaN,NaN,NaN,NaN: unscored, also at the start (the
+// tracker then starts on the first frame with a box) — and the folder name gives the 10 fps rate.
+TEST(Dataset, Uav123NanLinesAreUnscoredAndTheRateComesFromTheName) {
+  skytrack::test::TempDir dir;
+  make_sequence(dir.path(), "UAV123_10fps_person", 5, "NaN,NaN,NaN,NaN\n1,2,3,4\nNaN,NaN,NaN,NaN\n5,6,7,8\nnan,nan,nan,nan\n");
+  const auto s = ev::load_sequence(dir / "UAV123_10fps_person");
+  ASSERT_TRUE(s) << s.error().message();
+  EXPECT_EQ(s->first_frame, 1u);
+  ASSERT_EQ(s->truth.size(), 5u);
+  EXPECT_FALSE(s->truth[0].scored);
+  EXPECT_TRUE(s->truth[1].scored);
+  EXPECT_FALSE(s->truth[2].scored);
+  EXPECT_TRUE(s->truth[3].scored);
+  EXPECT_FALSE(s->truth[4].scored);
+  EXPECT_EQ(s->fps, 10.0);
+}

@@ -99,3 +99,24 @@ TEST(Metrics, TimingMedianAndMean) {
   EXPECT_DOUBLE_EQ(ev::timing(even).mean_ms, 4.25);
   EXPECT_EQ(ev::timing({}).median_ms, 0.0);
 }
+
+// Box, box, nothing (hidden, unscored), nothing, off-target box, on-target box: one re-acquisition; then
+// nothing and on target again: two. The frames before the first box (the start) do not count.
+TEST(Metrics, ReacquisitionsCountReturnsToTheTargetAfterFramesWithoutABox) {
+  const cv::Rect2d truth{100, 100, 20, 20};
+  auto frame = [&](bool scored, bool reported, double dx) {
+    ev::FrameRecord f;
+    f.scored = scored;
+    f.reported = reported;
+    f.truth = truth;
+    f.box = cv::Rect2d{truth.x + dx, truth.y, truth.width, truth.height};
+    return f;
+  };
+  const std::vector<ev::FrameRecord> frames{frame(false, false, 0), frame(true, true, 0),  frame(true, true, 0),
+                                            frame(false, false, 0), frame(true, false, 0), frame(true, true, 50),
+                                            frame(true, true, 5),   frame(true, true, 0),  frame(true, false, 0),
+                                            frame(true, true, 0)};
+  EXPECT_EQ(ev::score(frames).reacquisitions, 2u);
+  const std::vector<ev::FrameRecord> steady{frame(true, true, 0), frame(true, true, 0)};
+  EXPECT_EQ(ev::score(steady).reacquisitions, 0u);
+}

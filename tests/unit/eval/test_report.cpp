@@ -51,13 +51,15 @@ TEST(Report, CsvHasHeaderRowsAndMeanRows) {
   ASSERT_EQ(rows.size(), 6u);
   const auto csv = lines(ev::to_csv(rows));
   ASSERT_EQ(csv.size(), 7u);
-  EXPECT_EQ(csv[0], "tracker,sequence,frames,precision20,success_auc,lost_fraction,ms_median,ms_mean");
-  // 4 frames, 2 exact: P20 0.5, AUC 0.5 * 20/21, lost 0.5; ms median 2, mean 2.
-  EXPECT_EQ(csv[1], "t1,SeqA,4,0.5000,0.4762,0.5000,2.000,2.000");
-  EXPECT_EQ(csv[2], "t1,SeqB,2,0.5000,0.4762,0.5000,5.000,5.000");
-  EXPECT_EQ(csv[3], "t1,mean,6,0.5000,0.4762,0.5000,3.500,3.500");
-  EXPECT_EQ(csv[4], "t2,SeqA,4,0.5000,0.4762,0.5000,10.000,10.000");
-  EXPECT_EQ(csv[6], "t2,mean,6,0.5000,0.4762,0.5000,20.000,20.000");
+  EXPECT_EQ(csv[0],
+            "tracker,sequence,frames,precision20,success_auc,lost_fraction,reacquisitions,ms_median,ms_mean");
+  // 4 frames, 2 exact: P20 0.5, AUC 0.5 * 20/21, lost 0.5, 1 re-acquisition (frame 2 after frame 1);
+  // ms median 2, mean 2. The mean row sums frames and re-acquisitions.
+  EXPECT_EQ(csv[1], "t1,SeqA,4,0.5000,0.4762,0.5000,1,2.000,2.000");
+  EXPECT_EQ(csv[2], "t1,SeqB,2,0.5000,0.4762,0.5000,0,5.000,5.000");
+  EXPECT_EQ(csv[3], "t1,mean,6,0.5000,0.4762,0.5000,1,3.500,3.500");
+  EXPECT_EQ(csv[4], "t2,SeqA,4,0.5000,0.4762,0.5000,1,10.000,10.000");
+  EXPECT_EQ(csv[6], "t2,mean,6,0.5000,0.4762,0.5000,1,20.000,20.000");
 }
 
 TEST(Report, TableAlignsColumns) {
@@ -93,6 +95,26 @@ TEST(Trackers, UnknownNameIsAnErrorListingTheKnownOnes) {
   EXPECT_EQ(t.error().code, ev::TrackerError::UnknownName);
   EXPECT_NE(t.error().detail.find("csrt"), std::string::npos);
   for (const char* name : {"csrt", "kcf", "mosse", "mil"}) EXPECT_TRUE(ev::make_tracker(name)) << name;
+}
+
+TEST(Trackers, PresetsTakeParamsFieldsByName) {
+  EXPECT_TRUE(ev::make_tracker("skytrack:kalman_sigma=4:lost_after_misses=20"));
+  EXPECT_TRUE(ev::make_tracker("paper:match_threshold=0.8"));
+  const auto key = ev::make_tracker("skytrack:no_such_field=1");
+  ASSERT_FALSE(key);
+  EXPECT_NE(key.error().detail.find("'no_such_field' is not an overridable field"), std::string::npos) << key.error().detail;
+  const auto value = ev::make_tracker("skytrack:kalman_sigma=fast");
+  ASSERT_FALSE(value);
+  EXPECT_NE(value.error().detail.find("kalman_sigma: 'fast' is not a number"), std::string::npos) << value.error().detail;
+  const auto integer = ev::make_tracker("skytrack:lost_after_misses=2.5");
+  ASSERT_FALSE(integer);
+  EXPECT_NE(integer.error().detail.find("lost_after_misses: want an integer"), std::string::npos);
+  const auto range = ev::make_tracker("skytrack:kalman_sigma=-1");  // Params::validate() names it
+  ASSERT_FALSE(range);
+  EXPECT_NE(range.error().detail.find("kalman_sigma: must be > 0"), std::string::npos) << range.error().detail;
+  const auto base = ev::make_tracker("csrt:kalman_sigma=1");
+  ASSERT_FALSE(base);
+  EXPECT_NE(base.error().detail.find("'csrt' is not a skytrack preset"), std::string::npos);
 }
 
 TEST(Runner, TracksASyntheticTargetAndScoresInOriginalPixels) {

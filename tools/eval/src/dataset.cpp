@@ -181,6 +181,22 @@ expected<GroundTruth, DatasetFailure> parse_ground_truth(std::string_view text, 
   return truth;
 }
 
+std::optional<double> frame_rate_from_name(std::string_view name) {
+  std::size_t start = 0;
+  while (start <= name.size()) {
+    std::size_t end = name.find_first_of("_-", start);
+    if (end == std::string_view::npos) end = name.size();
+    std::string_view word = name.substr(start, end - start);
+    start = end + 1;
+    if (word.size() <= 3 || word.substr(word.size() - 3) != "fps") continue;
+    word.remove_suffix(3);
+    double value = 0.0;
+    const auto [ptr, ec] = std::from_chars(word.data(), word.data() + word.size(), value);
+    if (ec == std::errc{} && ptr == word.data() + word.size() && value > 0.0 && value <= 1000.0) return value;
+  }
+  return std::nullopt;
+}
+
 expected<Sequence, DatasetFailure> load_sequence(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
@@ -190,6 +206,7 @@ expected<Sequence, DatasetFailure> load_sequence(const fs::path& dir) {
   sequence.dir = dir;
   sequence.name = fs::path{dir}.lexically_normal().filename().string();
   if (sequence.name.empty()) sequence.name = fs::path{dir}.lexically_normal().parent_path().filename().string();
+  sequence.fps = frame_rate_from_name(sequence.name);
 
   const fs::path truth_path = dir / kGroundTruthFile;
   std::ifstream file{truth_path, std::ios::binary};

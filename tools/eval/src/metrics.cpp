@@ -42,7 +42,15 @@ Score score(std::span<const FrameRecord> frames) {
   s.success_curve.assign(s_thresholds.size(), 0.0);
   std::size_t within20 = 0;
   std::size_t lost = 0;
+  bool started = false;    // from the first box on (frames before the start are neither)
+  bool searching = false;  // a frame without a box since the last box on the target
   for (const auto& f : frames) {
+    if (f.reported) started = true;
+    if (started && !f.reported) searching = true;
+    if (searching && f.reported && f.scored && centre_error_px(f.box, f.truth) <= kPrecisionFigurePx) {
+      ++s.reacquisitions;
+      searching = false;
+    }
     if (!f.scored) continue;
     ++s.scored_frames;
     const double error = f.reported ? centre_error_px(f.box, f.truth) : std::numeric_limits<double>::infinity();

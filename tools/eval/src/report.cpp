@@ -18,7 +18,8 @@ std::vector<ResultRow> summarise(const std::vector<SequenceRun>& runs) {
       const Score s = score(run.frames);
       const Timing t = timing(run.update_ms);
       by_tracker[run.tracker].push_back(ResultRow{run.tracker, sequence.sequence, s.scored_frames, s.precision20,
-                                                  s.success_auc, s.lost_fraction, t.median_ms, t.mean_ms});
+                                                  s.success_auc, s.lost_fraction, s.reacquisitions, t.median_ms,
+                                                  t.mean_ms});
     }
   }
   std::vector<ResultRow> rows;
@@ -31,6 +32,7 @@ std::vector<ResultRow> summarise(const std::vector<SequenceRun>& runs) {
       mean.precision20 += row.precision20;
       mean.success_auc += row.success_auc;
       mean.lost_fraction += row.lost_fraction;
+      mean.reacquisitions += row.reacquisitions;
       mean.ms_median += row.ms_median;
       mean.ms_mean += row.ms_mean;
     }
@@ -46,8 +48,8 @@ std::vector<ResultRow> summarise(const std::vector<SequenceRun>& runs) {
 }
 
 namespace {
-const std::vector<std::string> kColumns{"tracker",       "sequence",  "frames",  "precision20",
-                                        "success_auc",   "lost_fraction", "ms_median", "ms_mean"};
+const std::vector<std::string> kColumns{"tracker",     "sequence",      "frames",         "precision20", "success_auc",
+                                        "lost_fraction", "reacquisitions", "ms_median", "ms_mean"};
 
 std::vector<std::string> cells(const ResultRow& r) {
   return {r.tracker,
@@ -56,6 +58,7 @@ std::vector<std::string> cells(const ResultRow& r) {
           fmt::format("{:.4f}", r.precision20),
           fmt::format("{:.4f}", r.success_auc),
           fmt::format("{:.4f}", r.lost_fraction),
+          std::to_string(r.reacquisitions),
           fmt::format("{:.3f}", r.ms_median),
           fmt::format("{:.3f}", r.ms_mean)};
 }

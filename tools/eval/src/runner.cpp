@@ -1,6 +1,7 @@
 #include "skytrack/eval/runner.hpp"
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <memory>
 
@@ -33,6 +34,16 @@ cv::Rect init_box(const cv::Rect2d& truth, double scale, cv::Size frame) {
   cv::Rect box{static_cast<int>(std::lround(s.x)), static_cast<int>(std::lround(s.y)),
                std::max(1, static_cast<int>(std::lround(s.width))), std::max(1, static_cast<int>(std::lround(s.height)))};
   return box & cv::Rect{cv::Point{0, 0}, frame};
+}
+
+// Milliseconds of the chosen clock (only differences mean anything).
+double now_ms(bool thread_cpu_time) {
+  if (thread_cpu_time) {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+  }
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 std::vector<std::size_t> snapshot_frames(std::size_t first, std::size_t last, std::size_t count) {
@@ -123,10 +134,9 @@ expected<SequenceRun, RunFailure> run_sequence(const Sequence& sequence, const s
         continue;
       }
       if (run.init_failed) continue;
-      const auto start = std::chrono::steady_clock::now();
+      const double start = now_ms(options.thread_cpu_time);
       auto result = instances[k]->update(frame, t_s);
-      const auto stop = std::chrono::steady_clock::now();
-      run.update_ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
+      run.update_ms.push_back(now_ms(options.thread_cpu_time) - start);
       if (!result) {
         if (run.update_errors++ == 0) run.first_error = "frame " + std::to_string(i + 1) + ": " + result.error().message();
         continue;

@@ -1,8 +1,15 @@
 // Our tracker behind EvalTracker, as named presets: "paper" (Params::paper(), the paper exactly),
 // "skytrack" (Params::defaults()), and one ablation per addition, "skytrack-no-<addition>": the
 // defaults with that one switch group put back to the paper's value, so the eval shows what each
-// addition buys. An ablation is listed only when it differs from the defaults.
+// addition buys. An ablation is listed only when it differs from the
+// defaults. Any of them takes Params fields by name after a colon: "skytrack:kalman_sigma=4:lost_after_misses=20"
+// (what --cross-validate's grid runs).
 #include <skytrack/tracking/tracker.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <variant>
 
 #include "presets.hpp"
 
@@ -121,20 +128,106 @@ TrackerSpec spec(std::string name, std::string description, Params params) {
                      [name, params] { return std::make_unique<SkytrackTracker>(name, params); }};
 }
 
-}  // namespace
+struct Preset {
+  std::string name;
+  std::string description;
+  Params params;
+};
 
-std::vector<TrackerSpec> skytrack_presets() {
+std::vector<Preset> presets() {
   const Params defaults = Params::defaults();
   const Params paper = Params::paper();
-  std::vector<TrackerSpec> specs;
-  specs.push_back(spec("skytrack", "skytrack default preset (Params::defaults())", defaults));
-  specs.push_back(spec("paper", "the paper's method exactly (Params::paper())", paper));
+  std::vector<Preset> out{{"skytrack", "skytrack default preset (Params::defaults())", defaults},
+                          {"paper", "the paper's method exactly (Params::paper())", paper}};
   for (const auto& ablation : ablations()) {
     Params p = defaults;
     if (!ablation.apply(p, paper) || p.validate()) continue;  // same as the defaults, or not a valid mix
-    specs.push_back(spec("skytrack-" + ablation.suffix, "skytrack minus one addition: " + ablation.what, p));
+    out.push_back({"skytrack-" + ablation.suffix, "skytrack minus one addition: " + ablation.what, p});
   }
+  return out;
+}
+
+// The Params fields a tracker name may set ("skytrack:kalman_sigma=4"), by their names.
+using Field = std::variant<double Params::*, int Params::*, bool Params::*>;
+const std::vector<std::pair<std::string_view, Field>>& fields() {
+  static const std::vector<std::pair<std::string_view, Field>> all{
+      {"match_threshold", &Params::match_threshold},
+      {"kalman_sigma", &Params::kalman_sigma},
+      {"measurement_var_px2", &Params::measurement_var_px2},
+      {"initial_velocity_var", &Params::initial_velocity_var},
+      {"gate_chi2", &Params::gate_chi2},
+      {"window_sigmas", &Params::window_sigmas},
+      {"window_min_margin_rel", &Params::window_min_margin_rel},
+      {"window_max_margin_rel", &Params::window_max_margin_rel},
+      {"lost_after_misses", &Params::lost_after_misses},
+      {"score_history", &Params::score_history},
+      {"pyramid_levels", &Params::pyramid_levels},
+      {"redetect_candidates", &Params::redetect_candidates},
+      {"model_area_px", &Params::model_area_px},
+  };
+  return all;
+}
+
+expected<void, std::string> set_field(Params& p, std::string_view assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string_view::npos) return skytrack::unexpected("'" + std::string{assignment} + "' is not key=value");
+  const std::string_view key = assignment.substr(0, eq);
+  const std::string text{assignment.substr(eq + 1)};
+  const auto it = std::find_if(fields().begin(), fields().end(), [&](const auto& f) { return f.first == key; });
+  if (it == fields().end()) {
+    return skytrack::unexpected("'" + std::string{key} + "' is not an overridable field (" + overridable_keys() + ")");
+  }
+  double value = 0.0;
+  std::size_t used = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(value)) {
+    return skytrack::unexpected(std::string{key} + ": '" + text + "' is not a number");
+  }
+  if (const auto* d = std::get_if<double Params::*>(&it->second)) {
+    p.*(*d) = value;
+  } else if (const auto* i = std::get_if<int Params::*>(&it->second)) {
+    if (value != std::floor(value) || std::abs(value) > 1e9) return skytrack::unexpected(std::string{key} + ": want an integer");
+    p.*(*i) = static_cast<int>(value);
+  } else {
+    if (value != 0.0 && value != 1.0) return skytrack::unexpected(std::string{key} + ": want 0 or 1");
+    p.*(std::get<bool Params::*>(it->second)) = value == 1.0;
+  }
+  return {};
+}
+
+}  // namespace
+
+std::vector<TrackerSpec> skytrack_presets() {
+  std::vector<TrackerSpec> specs;
+  for (auto& p : presets()) specs.push_back(spec(p.name, p.description, p.params));
   return specs;
+}
+
+std::string overridable_keys() {
+  std::string keys;
+  for (const auto& f : fields()) keys += (keys.empty() ? "" : ", ") + std::string{f.first};
+  return keys;
+}
+
+expected<TrackerSpec, std::string> skytrack_with_overrides(std::string_view name) {
+  const auto colon = name.find(':');
+  const std::string_view base = name.substr(0, colon);
+  const auto all = presets();
+  const auto it = std::find_if(all.begin(), all.end(), [&](const Preset& p) { return p.name == base; });
+  if (it == all.end()) return skytrack::unexpected("'" + std::string{base} + "' is not a skytrack preset");
+  Params params = it->params;
+  std::string_view rest = colon == std::string_view::npos ? std::string_view{} : name.substr(colon + 1);
+  while (!rest.empty()) {
+    const auto next = rest.find(':');
+    if (auto ok = set_field(params, rest.substr(0, next)); !ok) return skytrack::unexpected(ok.error());
+    rest = next == std::string_view::npos ? std::string_view{} : rest.substr(next + 1);
+  }
+  if (auto bad = params.validate()) return skytrack::unexpected("'" + std::string{name} + "': " + *bad);
+  return spec(std::string{name}, it->description + " with " + std::string{name.substr(colon + 1)}, params);
 }
 
 }  // namespace skytrack::eval::detail

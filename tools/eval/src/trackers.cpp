@@ -21,6 +21,8 @@ std::vector<TrackerSpec> known_trackers() {
   return all;
 }
 
+std::string overridable_fields() { return detail::overridable_keys(); }
+
 std::string known_tracker_names() {
   std::string names;
   for (const auto& spec : known_trackers()) names += (names.empty() ? "" : ", ") + spec.name;
@@ -28,6 +30,11 @@ std::string known_tracker_names() {
 }
 
 expected<std::unique_ptr<EvalTracker>, TrackerFailure> make_tracker(std::string_view name) {
+  if (name.find(':') != std::string_view::npos) {
+    auto spec = detail::skytrack_with_overrides(name);
+    if (!spec) return skytrack::unexpected(TrackerFailure{TrackerError::UnknownName, spec.error()});
+    return spec->make();
+  }
   for (const auto& spec : known_trackers()) {
     if (spec.name == name) return spec.make();
   }

@@ -6,9 +6,14 @@
 //   TLP:  frame,x,y,w,h,occluded   frame numbers from 1, strictly increasing; occluded=1 marks a hidden
 //                                  or out-of-view target.
 // The layout is detected per file from the number of fields. A frame is scored only when its ground
-// truth is present, not occluded and not empty (w > 0 and h > 0).
+// truth is present, not occluded and not empty (w > 0 and h > 0): UAV123's "NaN,NaN,NaN,NaN" (target
+// absent) and TLP's occluded=1 lines are unscored, as those benchmarks' own toolkits leave them.
+// Frame rate: benchmarks keep it out of the folder, except in names like UAV123's "UAV123_10fps_truck4_1"
+// (the 10 fps version of its 30 fps videos); frame_rate_from_name() reads that, the caller picks a
+// default for the others.
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -61,7 +66,12 @@ struct Sequence {
   std::vector<GroundTruthFrame> truth;  // same length as frame_paths
   std::size_t first_frame = 0;          // first scored frame: trackers start there
   std::vector<std::string> warnings;    // e.g. image and ground-truth counts differ (the shorter wins)
+  std::optional<double> fps;            // frame rate from the folder's name, when it says one
 };
+
+// "<N>fps" as one '_'/'-'-separated word of the name (N a positive number up to 1000), e.g. 10 for
+// "UAV123_10fps_truck4_1"; nullopt when no word says it.
+[[nodiscard]] std::optional<double> frame_rate_from_name(std::string_view name);
 
 [[nodiscard]] expected<Sequence, DatasetFailure> load_sequence(const std::filesystem::path& dir);
 

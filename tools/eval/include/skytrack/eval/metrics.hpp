@@ -5,6 +5,9 @@
 //   success(t)   = share of scored frames whose IoU is > t, t = 0, 0.05, ..., 1;
 //   precision20  = precision(20); success AUC = mean of success(t) over the 21 thresholds.
 // A scored frame where the tracker reported nothing is a miss: infinite centre error, IoU 0.
+// Re-acquisitions: how often the tracker, after one or more frames without a box (scored or not: the
+// target may have been hidden), reported a box on the target again (centre error <= 20 px on a scored
+// frame) — what a whole-frame re-detection is for.
 // Boxes are in pixels of the ORIGINAL frame (the runner divides out --scale before scoring), so
 // 20 px means 20 original pixels whatever the evaluation scale.
 #include <cstddef>
@@ -37,6 +40,7 @@ struct Score {
   double precision20 = 0.0;
   double success_auc = 0.0;
   double lost_fraction = 0.0;          // share of scored frames where the tracker reported nothing
+  std::size_t reacquisitions = 0;
   std::vector<double> precision_curve;  // at precision_thresholds_px()
   std::vector<double> success_curve;    // at success_thresholds()
 };

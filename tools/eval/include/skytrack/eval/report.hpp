@@ -1,10 +1,11 @@
 #pragma once
 // What skytrack-eval writes: results.csv, the same as an aligned table, and per-frame boxes.
-//   results.csv: header "tracker,sequence,frames,precision20,success_auc,lost_fraction,ms_median,ms_mean",
-//   one row per tracker and sequence, then per tracker a row with sequence "mean": frames summed, every
-//   other column the unweighted mean over that tracker's sequences (each sequence weighs the same, as in
-//   the OTB toolkit's overall plots). frames = scored frames; precision20 in original-resolution
-//   pixels; ms_* = update() time per frame.
+//   results.csv: header
+//   "tracker,sequence,frames,precision20,success_auc,lost_fraction,reacquisitions,ms_median,ms_mean",
+//   one row per tracker and sequence, then per tracker a row with sequence "mean": frames and
+//   re-acquisitions summed, every other column the unweighted mean over that tracker's sequences (each
+//   sequence weighs the same, as in the OTB toolkit's overall plots). frames = scored frames; precision20
+//   in original-resolution pixels; ms_* = update() time per frame.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@ struct ResultRow {
   double precision20 = 0.0;
   double success_auc = 0.0;
   double lost_fraction = 0.0;
+  std::size_t reacquisitions = 0;
   double ms_median = 0.0;
   double ms_mean = 0.0;
 };

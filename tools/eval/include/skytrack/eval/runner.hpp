@@ -2,7 +2,9 @@
 // Runs several trackers side by side over one sequence, in lock-step: every frame is decoded once
 // (and scaled once by RunOptions::scale), then handed to each tracker in turn, so all of them see the
 // same pixels while only one frame is held in memory. Each tracker is initialised from the first
-// scored ground-truth box; only its update() call is timed (steady_clock).
+// scored ground-truth box; only its update() call is timed: wall time (steady_clock), or the calling
+// thread's CPU time (RunOptions::thread_cpu_time: on a shared machine, other processes' load does not
+// count; fair only when the trackers run on the calling thread, i.e. with cv::setNumThreads(1)).
 #include <cstddef>
 #include <functional>
 #include <optional>
@@ -22,6 +24,7 @@ struct RunOptions {
   double fps = 30.0;             // t_s = frame index / fps is what trackers are given
   std::size_t max_frames = 0;    // stop after this many frames from the first scored one (0 = all)
   std::size_t snapshots = 4;     // frames kept, with every tracker's box, for annotated pictures
+  bool thread_cpu_time = false;  // time update() by CLOCK_THREAD_CPUTIME_ID instead of steady_clock
 };
 
 struct TrackerRun {

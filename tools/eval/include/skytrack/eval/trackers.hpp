@@ -49,7 +49,10 @@ struct TrackerSpec {
 
 // Every tracker this build can run: our presets first, then OpenCV's.
 [[nodiscard]] std::vector<TrackerSpec> known_trackers();
+// A known name, or a skytrack preset with Params fields set: "skytrack:kalman_sigma=4:lost_after_misses=20".
 [[nodiscard]] expected<std::unique_ptr<EvalTracker>, TrackerFailure> make_tracker(std::string_view name);
+// The Params fields a preset name may set, comma-separated.
+[[nodiscard]] std::string overridable_fields();
 // The names of known_trackers(), comma-separated, for messages.
 [[nodiscard]] std::string known_tracker_names();
 
