@@ -13,6 +13,9 @@ camera:
 
 gimbal:
   backend: sim            # sim | faulhaber-serial | canopen
+  role: manager           # manager: we are our own gimbal manager (autopilots that only pass bytes through) |
+                          # device: behind ArduPilot (MNT1_TYPE MAVLink gimbal v2) or PX4 (MNT_MODE_OUT 2)
+  manager: { system: 0, component: 1 }  # device role: the manager we obey and report to (0 = our system id)
   encoder_rad_per_count: 0.0001   # 100 µrad per count (the paper's controllers)
   # pan:  { min_rad: -3.0, max_rad: 3.0, max_rate_rads: 2.0, max_accel_rads2: 10.0 }
   # tilt: { min_rad: -1.5, max_rad: 0.5, max_rate_rads: 2.0, max_accel_rads2: 10.0 }

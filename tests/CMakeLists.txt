@@ -15,7 +15,7 @@ else()
     unit/camera unit/eval unit/gcs unit/gimbal unit/link unit/payload unit/protocol unit/shared unit/sim
     unit/tracking unit/transfer unit/video
     loopback/camera loopback/gcs loopback/gimbal loopback/link loopback/payload loopback/transfer loopback/video
-    conformance/protocol e2e/system eval/tracking
+    conformance/protocol conformance/ecosystem e2e/system eval/tracking
     bench/gcs bench/gimbal bench/link bench/protocol bench/sim bench/tracking bench/transfer)
 endif()
 foreach(area IN LISTS areas)

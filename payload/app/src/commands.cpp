@@ -37,11 +37,20 @@ std::string_view to_string(MavResult r) {
     case MavResult::unsupported: return "UNSUPPORTED";
     case MavResult::failed: return "FAILED";
     case MavResult::in_progress: return "IN_PROGRESS";
+    case MavResult::not_in_control: return "NOT_IN_CONTROL";
   }
   return "?";
 }
 
 CommandTable::CommandTable(Identity id, Capabilities caps) : id_{id}, caps_{std::move(caps)} {}
+
+std::span<const MavCmd> CommandTable::handled() {
+  static constexpr std::array list{MavCmd::request_message,        MavCmd::set_message_interval,
+                                   MavCmd::do_gimbal_manager_pitchyaw, MavCmd::do_gimbal_manager_configure,
+                                   MavCmd::camera_track_point,      MavCmd::camera_track_rectangle,
+                                   MavCmd::camera_stop_tracking};
+  return list;
+}
 
 CommandDecision CommandTable::classify(const CommandLong& c) const {
   CommandDecision d;
@@ -81,6 +90,7 @@ CommandDecision CommandTable::classify(const CommandLong& c) const {
     case MavCmd::do_gimbal_manager_configure:
       d.from_component = id_.gimbal_component;
       if (to_camera) return deny(MavResult::unsupported, "gimbal commands go to the gimbal");
+      if (!caps_.gimbal_manager) return deny(MavResult::unsupported, "a gimbal device: the manager is the autopilot");
       break;
     default:
       // Broadcast commands we do not know are answered by the camera component.
@@ -143,7 +153,7 @@ CommandDecision CommandTable::classify(const CommandLong& c) const {
       if (!contains(caps_.requestable, id) && !contains(caps_.streamable, id)) {
         return deny(MavResult::unsupported, "message " + std::to_string(id) + " not available");
       }
-      return accept(RequestMessage{id});
+      return accept(RequestMessage{id, p[1]});
     }
     case MavCmd::set_message_interval: {
       if (!std::isfinite(p[0]) || p[0] < 0) return deny(MavResult::denied, "bad message id");

@@ -60,6 +60,18 @@ void fill_gimbal(const YAML::Node& node, PayloadConfig& c, std::vector<ConfigPro
     r.problem("backend", "must be sim, faulhaber-serial or canopen (got \"" + backend + "\")");
   }
   r.read_double("encoder_rad_per_count", g.encoder_rad_per_count);
+  std::string role = c.gimbal_role.role == GimbalRole::manager ? "manager" : "device";
+  r.read_string("role", role);
+  if (role == "manager" || role == "device") {
+    c.gimbal_role.role = role == "manager" ? GimbalRole::manager : GimbalRole::device;
+  } else {
+    r.problem("role", "must be manager or device (got \"" + role + "\")");
+  }
+  {
+    MapReader m{r.child("manager"), "gimbal.manager.", problems};
+    m.read_int("system", c.gimbal_role.manager_system);
+    m.read_int("component", c.gimbal_role.manager_component);
+  }
   fill_axis_limits(r.child("pan"), "gimbal.pan.", g.pan, problems);
   fill_axis_limits(r.child("tilt"), "gimbal.tilt.", g.tilt, problems);
   {
@@ -301,6 +313,12 @@ std::vector<ConfigProblem> validate(const PayloadConfig& c) {
   check_range(p, "stats.print_interval_s", c.stats.print_interval_s, 0, 3600);
   for (const auto& e : c.gimbal.problems()) p.push_back({e.field, e.message});
   for (const auto& e : c.video.problems()) p.push_back({e.field, e.message});
+  check_range(p, "gimbal.manager.system", c.gimbal_role.manager_system, 0, 254);
+  check_range(p, "gimbal.manager.component", c.gimbal_role.manager_component, 1, 254);
+  if (c.gimbal_role.role == GimbalRole::device && c.gimbal_role.manager_component == c.gimbal_component &&
+      (c.gimbal_role.manager_system == 0 || c.gimbal_role.manager_system == c.system_id)) {
+    p.push_back({"gimbal.manager.component", "is the gimbal itself: the manager is another component"});
+  }
   if (auto bad = gimbal::validate(c.control); !bad) {
     auto field = bad.error().field;
     if (field.rfind("control.", 0) == 0) field = "gimbal." + field;

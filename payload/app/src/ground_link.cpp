@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <skytrack/gimbal/params.hpp>
+#include <skytrack/payload/command_int.hpp>
 #include <skytrack/protocol/wire.hpp>
 #include <skytrack/transfer/frame_transfer.hpp>
 
@@ -21,39 +22,29 @@ constexpr std::uint32_t kLinkStatsId = msg::SkytrackLinkStats::ID;
 constexpr std::uint32_t kFrameChunkId = msg::SkytrackFrameChunk::ID;
 constexpr std::size_t kSelectionMemory = 32;
 
-std::vector<StreamDefault> stream_defaults(const TelemetrySection& t) {
-  return {{msg::Heartbeat::ID, t.heartbeat_hz},
-          {msg::GimbalDeviceAttitudeStatus::ID, t.attitude_hz},
-          {msg::GimbalManagerStatus::ID, t.manager_status_hz},
-          {msg::CameraTrackingImageStatus::ID, t.tracking_status_hz},
-          {msg::SkytrackTrackerStatus::ID, t.tracker_status_hz},
-          {kFrameChunkId, t.frames_hz},
-          {kLinkStatsId, 1.0}};
+std::vector<StreamDefault> stream_defaults(const GroundLinkSettings& s) {
+  const auto& t = s.telemetry;
+  std::vector<StreamDefault> d{{msg::Heartbeat::ID, t.heartbeat_hz},
+                               {msg::GimbalDeviceAttitudeStatus::ID, t.attitude_hz},
+                               {msg::CameraTrackingImageStatus::ID, t.tracking_status_hz},
+                               {msg::SkytrackTrackerStatus::ID, t.tracker_status_hz},
+                               {kFrameChunkId, t.frames_hz},
+                               {kLinkStatsId, 1.0}};
+  if (s.gimbal_role == GimbalRole::manager) d.push_back({msg::GimbalManagerStatus::ID, t.manager_status_hz});
+  return d;
 }
 
-CommandTable::Capabilities capabilities(const TelemetrySection& t) {
+CommandTable::Capabilities capabilities(const GroundLinkSettings& s) {
   CommandTable::Capabilities c;
-  c.requestable = {msg::CameraInformation::ID, msg::GimbalManagerInformation::ID, msg::GimbalDeviceInformation::ID};
-  for (const auto& s : stream_defaults(t)) c.streamable.push_back(s.message_id);
-  return c;
-}
-
-// Our system (or broadcast), and one of our components (or broadcast).
-bool for_us(std::uint8_t system, std::uint8_t component, const Identity& id) {
-  return (system == 0 || system == id.system_id) &&
-         (component == 0 || component == id.camera_component || component == id.gimbal_component);
-}
-
-std::optional<double> finite(float v) {
-  if (!std::isfinite(v)) return std::nullopt;
-  return static_cast<double>(v);
-}
-
-std::string control_param_name_of(double gimbal::ControlParams::*member) {
-  for (const auto& spec : gimbal::control_param_table()) {
-    if (spec.member == member) return std::string{spec.name};
+  c.requestable = {msg::CameraInformation::ID, msg::GimbalDeviceInformation::ID};
+  if (s.gimbal_role == GimbalRole::manager) c.requestable.push_back(msg::GimbalManagerInformation::ID);
+  if (s.video.enabled) {
+    c.requestable.push_back(msg::VideoStreamInformation::ID);
+    c.requestable.push_back(msg::VideoStreamStatus::ID);
   }
-  return {};
+  c.gimbal_manager = s.gimbal_role == GimbalRole::manager;
+  for (const auto& d : stream_defaults(s)) c.streamable.push_back(d.message_id);
+  return c;
 }
 
 }  // namespace
@@ -74,11 +65,12 @@ GroundLink::GroundLink(GroundLinkSettings settings, link::EventLoop& loop, link:
       have_key_{key.has_value()},
       uplink_signer_{uplink_signer},
       downlink_signer_{downlink_signer},
-      scheduler_{stream_defaults(settings_.telemetry)},
-      commands_{settings_.identity, capabilities(settings_.telemetry)},
+      scheduler_{stream_defaults(settings_)},
+      commands_{settings_.identity, capabilities(settings_)},
       watchdog_{std::chrono::milliseconds{settings_.watchdogs.gcs_timeout_ms}},
       templates_{transfer::ReceiverConfig{.own_system = settings_.identity.system_id,
-                                          .own_component = settings_.identity.camera_component}} {
+                                          .own_component = settings_.identity.camera_component}},
+      device_filter_{settings_.gimbal_manager, settings_.identity.system_id, settings_.identity.gimbal_component} {
   const auto policy =
       settings_.signing_required ? protocol::SigningPolicy::require_signed : protocol::SigningPolicy::accept_unsigned;
   if (key) {
@@ -107,6 +99,7 @@ GroundLink::~GroundLink() {
   for (auto* t : transports_) loop_.unwatch(t->fd());
   loop_.cancel(tick_timer_);
   loop_.cancel(uplink_timer_);
+  if (device_timer_ != link::TimerId{}) loop_.cancel(device_timer_);
 }
 
 expected<void, link::LinkError> GroundLink::start() {
@@ -119,6 +112,11 @@ expected<void, link::LinkError> GroundLink::start() {
   const double hz = std::max(0.1, settings_.telemetry.heartbeat_hz);
   uplink_timer_ = loop_.call_every(std::chrono::nanoseconds{static_cast<std::int64_t>(1e9 / hz)},
                                    [this] { uplink_status(); });
+  if (settings_.gimbal_role == GimbalRole::device && settings_.telemetry.attitude_hz > 0) {
+    device_timer_ = loop_.call_every(
+        std::chrono::nanoseconds{static_cast<std::int64_t>(1e9 / settings_.telemetry.attitude_hz)},
+        [this] { device_status_to_manager(); });
+  }
   started_ = true;
   return {};
 }
@@ -189,9 +187,12 @@ void GroundLink::handle(const protocol::Frame& f, LinkId link) {
       }
       break;
     }
-    case msg::CommandLong::ID: on_command(*f.as<msg::CommandLong>(), from); break;
-    case msg::GimbalManagerSetManualControl::ID: on_manual(*f.as<msg::GimbalManagerSetManualControl>()); break;
-    case msg::GimbalManagerSetPitchyaw::ID: on_pitchyaw(*f.as<msg::GimbalManagerSetPitchyaw>()); break;
+    case msg::CommandLong::ID: on_command(to_command_long(*f.as<msg::CommandLong>(), f.sysid, f.compid), from); break;
+    case msg::CommandInt::ID: on_command(to_command_long(*f.as<msg::CommandInt>(), f.sysid, f.compid), from); break;
+    case msg::GimbalManagerSetManualControl::ID: on_manual(*f.as<msg::GimbalManagerSetManualControl>(), from); break;
+    case msg::GimbalManagerSetPitchyaw::ID: on_pitchyaw(*f.as<msg::GimbalManagerSetPitchyaw>(), from); break;
+    case msg::GimbalManagerSetAttitude::ID: on_manager_set_attitude(*f.as<msg::GimbalManagerSetAttitude>(), from); break;
+    case msg::GimbalDeviceSetAttitude::ID: on_device_set_attitude(*f.as<msg::GimbalDeviceSetAttitude>(), from); break;
     case msg::ParamRequestList::ID: {
       const auto m = *f.as<msg::ParamRequestList>();
       if (m.target_system == id.system_id && (m.target_component == 0 || m.target_component == id.camera_component)) {
@@ -209,15 +210,7 @@ void GroundLink::handle(const protocol::Frame& f, LinkId link) {
   }
 }
 
-void GroundLink::on_command(const msg::CommandLong& m, const ReplyTo& from) {
-  CommandLong c;
-  c.command = m.command;
-  c.param = {m.param1, m.param2, m.param3, m.param4, m.param5, m.param6, m.param7};
-  c.target_system = m.target_system;
-  c.target_component = m.target_component;
-  c.confirmation = m.confirmation;
-  c.source_system = from.system;
-  c.source_component = from.component;
+void GroundLink::on_command(const CommandLong& c, const ReplyTo& from) {
   const MonoTime now = loop_.now();
   auto d = commands_.decide(c, now);
   if (!d.answer) return;
@@ -241,9 +234,24 @@ void GroundLink::on_command(const msg::CommandLong& m, const ReplyTo& from) {
         } else if constexpr (std::is_same_v<T, StopTracking>) {
           frames_.push(StopRequest{from, c});
         } else if constexpr (std::is_same_v<T, GimbalPitchYaw>) {
-          frames_.push(ManualRequest{ManualSetpoint{a.pitch_rad, a.yaw_rad, a.pitch_rate_rads, a.yaw_rate_rads}, now});
+          if (!may_steer(from)) {  // someone else is in control (DO_GIMBAL_MANAGER_CONFIGURE)
+            commands_.record_result(c, MavResult::not_in_control, now);
+            ack(from, d.from_component, c.command, MavResult::not_in_control);
+            return;
+          }
+          PointingRequest r;
+          r.setpoint = ManualSetpoint{a.pitch_rad, a.yaw_rad, a.pitch_rate_rads, a.yaw_rate_rads};
+          r.retract = (a.flags & static_cast<std::uint32_t>(protocol::GimbalManagerFlags::RETRACT)) != 0;
+          r.neutral = (a.flags & static_cast<std::uint32_t>(protocol::GimbalManagerFlags::NEUTRAL)) != 0;
+          point(r);
           ack(from, d.from_component, c.command, MavResult::accepted);
         } else if constexpr (std::is_same_v<T, RequestMessage>) {
+          const bool video = a.message_id == msg::VideoStreamInformation::ID || a.message_id == msg::VideoStreamStatus::ID;
+          if (video && !names_our_stream(a.param2)) {
+            commands_.record_result(c, MavResult::denied, now);
+            ack(from, d.from_component, c.command, MavResult::denied);  // no such stream
+            return;
+          }
           ack(from, d.from_component, c.command, MavResult::accepted);
           send_requested(a.message_id, from);
         } else if constexpr (std::is_same_v<T, SetMessageInterval>) {
@@ -257,43 +265,12 @@ void GroundLink::on_command(const msg::CommandLong& m, const ReplyTo& from) {
           commands_.record_result(c, result, now);
           ack(from, d.from_component, c.command, result);
         } else if constexpr (std::is_same_v<T, GimbalConfigure>) {
-          ack(from, d.from_component, c.command, MavResult::accepted);
+          const MavResult r = configure_control(c, from);
+          commands_.record_result(c, r, now);
+          ack(from, d.from_component, c.command, r);
         }
       },
       *d.action);
-}
-
-void GroundLink::on_manual(const msg::GimbalManagerSetManualControl& m) {
-  const auto& id = settings_.identity;
-  if (!for_us(m.target_system, m.target_component, id)) return;
-  if (m.gimbal_device_id != 0 && m.gimbal_device_id != id.gimbal_component) return;
-  static const std::string rate_param = control_param_name_of(&gimbal::ControlParams::manual_rate_rads);
-  const double full_rate = params_.value(rate_param).value_or(1.0);
-  const auto& tilt = caps_.limit(gimbal::Axis::tilt);
-  const auto& pan = caps_.limit(gimbal::Axis::pan);
-  // Unitless −1..1: angles as a share of the range on their side of zero, rates of the manual rate.
-  const auto angle = [](float u, const gimbal::AxisLimits& lim) {
-    const double v = std::clamp(static_cast<double>(u), -1.0, 1.0);
-    return v >= 0 ? v * lim.max_rad : -v * lim.min_rad;
-  };
-  ManualSetpoint sp;
-  if (auto p = finite(m.pitch)) sp.pitch_rad = angle(static_cast<float>(*p), tilt);
-  if (auto y = finite(m.yaw)) sp.yaw_rad = angle(static_cast<float>(*y), pan);
-  if (auto r = finite(m.pitch_rate)) sp.pitch_rate_rads = std::clamp(*r, -1.0, 1.0) * full_rate;
-  if (auto r = finite(m.yaw_rate)) sp.yaw_rate_rads = std::clamp(*r, -1.0, 1.0) * full_rate;
-  frames_.push(ManualRequest{sp, loop_.now()});
-}
-
-void GroundLink::on_pitchyaw(const msg::GimbalManagerSetPitchyaw& m) {
-  const auto& id = settings_.identity;
-  if (!for_us(m.target_system, m.target_component, id)) return;
-  if (m.gimbal_device_id != 0 && m.gimbal_device_id != id.gimbal_component) return;
-  ManualSetpoint sp;
-  if (auto p = finite(m.pitch)) sp.pitch_rad = *p;
-  if (auto y = finite(m.yaw)) sp.yaw_rad = *y;
-  if (auto r = finite(m.pitch_rate)) sp.pitch_rate_rads = *r;
-  if (auto r = finite(m.yaw_rate)) sp.yaw_rate_rads = *r;
-  frames_.push(ManualRequest{sp, loop_.now()});
 }
 
 void GroundLink::on_param_request_list(const ReplyTo& to) {
@@ -474,29 +451,40 @@ void GroundLink::status_text(const StatusEvent& e) {
 
 void GroundLink::send_requested(std::uint32_t message_id, const ReplyTo& to) {
   const auto snap = frames_.snapshot();
-  const auto gimbal_id = settings_.identity.gimbal_component;
+  const auto role = settings_.gimbal_role;
+  const auto device_id = device_id_in_device_messages(role);
+  const auto manager_device_id = device_id_in_manager_messages(role, settings_.identity.gimbal_component);
   switch (message_id) {
     case msg::CameraInformation::ID:
-      send(to.link, Component::camera, make_camera_information(snap, time_boot_ms(), gimbal_id));
+      send(to.link, Component::camera,
+           make_camera_information(snap, time_boot_ms(), settings_.identity.gimbal_component, settings_.video.enabled));
       break;
     case msg::GimbalManagerInformation::ID:
-      send(to.link, Component::gimbal, make_manager_information(caps_, time_boot_ms(), gimbal_id));
+      send(to.link, Component::gimbal, make_manager_information(caps_, time_boot_ms(), manager_device_id));
       break;
     case msg::GimbalDeviceInformation::ID:
-      send(to.link, Component::gimbal, make_device_information(caps_, time_boot_ms(), gimbal_id));
+      send(to.link, Component::gimbal, make_device_information(caps_, time_boot_ms(), device_id));
+      break;
+    case msg::VideoStreamInformation::ID:
+      send(to.link, Component::camera, make_video_stream_information(settings_.video));
+      break;
+    case msg::VideoStreamStatus::ID:
+      send(to.link, Component::camera, make_video_stream_status(settings_.video));
       break;
     case msg::Heartbeat::ID:
       send(to.link, Component::camera, make_heartbeat(Component::camera, snap.camera_ok));
       send(to.link, Component::gimbal, make_heartbeat(Component::gimbal, snap.health.usable()));
       break;
     case msg::GimbalDeviceAttitudeStatus::ID:
-      send(to.link, Component::gimbal, make_attitude_status(snap, time_boot_ms(), gimbal_id));
+      send(to.link, Component::gimbal, make_attitude_status(snap, time_boot_ms(), device_id));
       break;
-    case msg::GimbalManagerStatus::ID:
+    case msg::GimbalManagerStatus::ID: {
+      const auto p = arbiter_.primary();
+      const auto s = arbiter_.secondary();
       send(to.link, Component::gimbal,
-           make_manager_status(time_boot_ms(), gimbal_id, watchdog_.up() ? gcs_system_ : 0,
-                               watchdog_.up() ? gcs_component_ : 0));
+           make_manager_status(time_boot_ms(), manager_device_id, {p.system, p.component, s.system, s.component}));
       break;
+    }
     case msg::CameraTrackingImageStatus::ID:
       send(to.link, Component::camera, make_tracking_image_status(snap));
       break;
@@ -561,6 +549,7 @@ void GroundLink::tick() {
   if (watchdog_.poll(now) == LinkEvent::lost) {
     status_text(make_event(EventKind::link_lost));
     frames_.push(LinkStateRequest{false});
+    arbiter_.release(Party{gcs_system_, gcs_component_});  // a vanished station does not lock the others out
   }
   if (auto a = templates_.poll(now); a && template_from_) send(template_from_->link, Component::camera, *a);
 }
@@ -613,5 +602,9 @@ std::string GroundLink::describe_counters() const {
   }
   return out;
 }
+
+// ground_link_gimbal.cpp sends this one too.
+template void GroundLink::send<msg::GimbalDeviceAttitudeStatus>(LinkId, Component, const msg::GimbalDeviceAttitudeStatus&,
+                                                                 link::Priority);
 
 }  // namespace skytrack::payload

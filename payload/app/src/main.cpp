@@ -301,6 +301,12 @@ int main(int argc, char** argv) {
   gs.uplink_bits_per_second = config.links.uplink_bps;
   gs.template_store_path = config.mode.template_file;
   gs.selection = fs.selection;
+  gs.gimbal_role = config.gimbal_role.role;
+  gs.gimbal_manager = {static_cast<std::uint8_t>(config.gimbal_role.manager_system != 0 ? config.gimbal_role.manager_system
+                                                                                         : config.system_id),
+                       static_cast<std::uint8_t>(config.gimbal_role.manager_component)};
+  gs.video = sp::announce(config.video, info.width_px, info.height_px,
+                          config.camera.fov_h_deg > 0 ? config.camera.fov_h_deg : info.hfov_deg, "");
   sp::GroundLink ground_link{gs, loop, uplink->transport(), downlink->transport(), frames, params,
                              driver.capabilities(), key, signer ? &*signer : nullptr,
                              downlink_signer ? &*downlink_signer : nullptr, log};

@@ -56,7 +56,7 @@ std::array<float, 4> pan_tilt_quaternion(double pan_rad, double tilt_rad) {
 }
 
 msg::GimbalDeviceAttitudeStatus make_attitude_status(const LoopSnapshot& s, std::uint32_t time_boot_ms,
-                                                     std::uint8_t gimbal_component) {
+                                                     std::uint8_t device_id) {
   msg::GimbalDeviceAttitudeStatus m;
   m.time_boot_ms = time_boot_ms;
   m.q = pan_tilt_quaternion(s.attitude.pan_rad, s.attitude.tilt_rad);
@@ -70,29 +70,30 @@ msg::GimbalDeviceAttitudeStatus make_attitude_status(const LoopSnapshot& s, std:
   m.failure_flags = failures;
   m.delta_yaw = std::nanf("");
   m.delta_yaw_velocity = std::nanf("");
-  m.gimbal_device_id = 0;  // we are the device itself (compid 154)
-  (void)gimbal_component;
+  m.gimbal_device_id = device_id;
   return m;
 }
 
-msg::GimbalManagerStatus make_manager_status(std::uint32_t time_boot_ms, std::uint8_t gimbal_component,
-                                             std::uint8_t control_sysid, std::uint8_t control_compid) {
+msg::GimbalManagerStatus make_manager_status(std::uint32_t time_boot_ms, std::uint8_t device_id,
+                                             const ControlHolders& control) {
   msg::GimbalManagerStatus m;
   m.time_boot_ms = time_boot_ms;
   m.flags = bits(protocol::GimbalManagerFlags::YAW_IN_VEHICLE_FRAME);
-  m.gimbal_device_id = gimbal_component;
-  m.primary_control_sysid = control_sysid;
-  m.primary_control_compid = control_compid;
+  m.gimbal_device_id = device_id;
+  m.primary_control_sysid = control.primary_system;
+  m.primary_control_compid = control.primary_component;
+  m.secondary_control_sysid = control.secondary_system;
+  m.secondary_control_compid = control.secondary_component;
   return m;
 }
 
 msg::GimbalManagerInformation make_manager_information(const gimbal::Capabilities& caps, std::uint32_t time_boot_ms,
-                                                       std::uint8_t gimbal_component) {
+                                                       std::uint8_t device_id) {
   using F = protocol::GimbalManagerCapFlags;
   msg::GimbalManagerInformation m;
   m.time_boot_ms = time_boot_ms;
   m.cap_flags = bits(F::HAS_PITCH_AXIS) | bits(F::HAS_YAW_AXIS) | bits(F::HAS_PITCH_LOCK) | bits(F::HAS_YAW_LOCK);
-  m.gimbal_device_id = gimbal_component;
+  m.gimbal_device_id = device_id;
   m.roll_min = 0.0F;
   m.roll_max = 0.0F;
   m.pitch_min = static_cast<float>(caps.limit(gimbal::Axis::tilt).min_rad);
@@ -103,7 +104,7 @@ msg::GimbalManagerInformation make_manager_information(const gimbal::Capabilitie
 }
 
 msg::GimbalDeviceInformation make_device_information(const gimbal::Capabilities& caps, std::uint32_t time_boot_ms,
-                                                     std::uint8_t gimbal_component) {
+                                                     std::uint8_t device_id) {
   using F = protocol::GimbalDeviceCapFlags;
   msg::GimbalDeviceInformation m;
   m.time_boot_ms = time_boot_ms;
@@ -118,19 +119,19 @@ msg::GimbalDeviceInformation make_device_information(const gimbal::Capabilities&
   m.pitch_max = static_cast<float>(caps.limit(gimbal::Axis::tilt).max_rad);
   m.yaw_min = static_cast<float>(caps.limit(gimbal::Axis::pan).min_rad);
   m.yaw_max = static_cast<float>(caps.limit(gimbal::Axis::pan).max_rad);
-  m.gimbal_device_id = 0;
-  (void)gimbal_component;
+  m.gimbal_device_id = device_id;
   return m;
 }
 
 msg::CameraInformation make_camera_information(const LoopSnapshot& s, std::uint32_t time_boot_ms,
-                                               std::uint8_t gimbal_component) {
+                                               std::uint8_t gimbal_component, bool has_video) {
   using F = protocol::CameraCapFlags;
   msg::CameraInformation m;
   m.time_boot_ms = time_boot_ms;
   set_bytes(m.vendor_name, "skytrack");
   set_bytes(m.model_name, "on-board tracker");
-  m.flags = bits(F::CAPTURE_VIDEO) | bits(F::HAS_TRACKING_POINT) | bits(F::HAS_TRACKING_RECTANGLE);
+  m.flags = bits(F::CAPTURE_VIDEO) | bits(F::HAS_TRACKING_POINT) | bits(F::HAS_TRACKING_RECTANGLE) |
+            (has_video ? bits(F::HAS_VIDEO_STREAM) : 0U);
   m.resolution_h = u16(s.width);
   m.resolution_v = u16(s.height);
   m.focal_length = std::nanf("");

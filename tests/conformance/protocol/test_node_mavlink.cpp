@@ -28,16 +28,7 @@ namespace {
 using tools::Json;
 using namespace std::chrono_literals;
 
-std::optional<std::filesystem::path> find_node() {
-  const char* path = std::getenv("PATH");
-  std::stringstream dirs{path != nullptr ? path : ""};
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    const auto candidate = std::filesystem::path{dir} / "node";
-    if (!dir.empty() && ::access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return std::nullopt;
-}
+std::optional<std::filesystem::path> find_node() { return test::find_on_path("node"); }
 
 std::string hex_of(const SigningKey& key) {
   static constexpr char digits[] = "0123456789abcdef";

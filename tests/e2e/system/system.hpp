@@ -106,6 +106,7 @@ struct SystemOptions {
   std::string gimbal_yaml = "{ backend: sim }";  // the payload config's gimbal section
   std::string camera_uri;                 // "" = the sim (world_yaml); else e.g. "crop:images:DIR/img"
   bool start_payload = true;              // false: the test calls start_payload() (after binding its ground side)
+  bool signing_required = true;           // false: the payload takes unsigned frames (peers without the key)
 };
 
 class System {
@@ -142,8 +143,8 @@ class System {
         << "links:\n"
         << "  downlink: \"udp:127.0.0.1:" << payload_down_target << "\"\n"
         << "  uplink: \"udpin:127.0.0.1:" << payload_up_ << "\"\n"
-        << "signing: { key_file: \"" << key_path_.string() << "\", state_file: \""
-        << (dir_ / "payload.signing").string() << "\" }\n"
+        << "signing: { required: " << (options_.signing_required ? "true" : "false") << ", key_file: \""
+        << key_path_.string() << "\", state_file: \"" << (dir_ / "payload.signing").string() << "\" }\n"
         << "stats: { print_interval_s: 0 }\n";
     if (options_.autonomous) {
       cfg << "mode: { template: \"" << (dir_ / "template.png").string()

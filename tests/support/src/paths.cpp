@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <random>
 #include <system_error>
@@ -18,6 +19,20 @@ std::filesystem::path shared_dir() { return from_env("SKYTRACK_SHARED_DIR", SKYT
 std::filesystem::path bin_dir() { return from_env("SKYTRACK_BIN_DIR", SKYTRACK_DEFAULT_BIN_DIR); }
 std::filesystem::path source_dir() { return from_env("SKYTRACK_SOURCE_DIR", SKYTRACK_DEFAULT_SOURCE_DIR); }
 std::filesystem::path program(const std::string& name) { return bin_dir() / name; }
+
+std::optional<std::filesystem::path> find_on_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path != nullptr ? path : "";
+  std::size_t start = 0;
+  while (start <= dirs.size()) {
+    const auto end = std::min(dirs.find(':', start), dirs.size());
+    const std::string dir = dirs.substr(start, end - start);
+    const auto candidate = std::filesystem::path{dir} / name;
+    if (!dir.empty() && ::access(candidate.c_str(), X_OK) == 0) return candidate;
+    start = end + 1;
+  }
+  return std::nullopt;
+}
 
 std::optional<std::filesystem::path> shared_data(const std::string& relative) {
   auto p = shared_dir() / "data" / relative;

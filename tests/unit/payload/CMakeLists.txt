@@ -3,3 +3,7 @@ skytrack_test(NAME unit_payload
           test_commands.cpp test_watchdogs.cpp test_mode_logic.cpp test_loop_stats.cpp
   LIBS skytrack::payload_core skytrack::testsupport
   LABELS unit)
+skytrack_test(NAME unit_payload_gimbal_roles
+  SOURCES test_gimbal_roles.cpp test_command_coverage.cpp test_video_messages.cpp
+  LIBS skytrack::payload_app skytrack::testsupport
+  LABELS unit)

@@ -186,6 +186,8 @@ const std::map<std::uint32_t, Expected> reference_table{
     {130, {29, 13, 13}},  {131, {223, 255, 255}}, {253, {83, 51, 54}},  {259, {92, 235, 237}},
     {275, {126, 31, 32}}, {280, {70, 33, 33}},   {281, {48, 13, 13}},   {282, {123, 35, 35}},
     {283, {74, 144, 149}}, {285, {137, 40, 49}}, {287, {1, 23, 23}},    {288, {20, 23, 23}},
+    // node-mavlink 2.3.0's mavlink-mappings (common.js): the video stream messages and the device setpoint.
+    {269, {109, 213, 215}}, {270, {59, 19, 20}}, {284, {99, 32, 32}},
 };
 
 TEST(StandardMessages, MatchTheReferenceTable) {

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -20,6 +21,7 @@ namespace skytrack::payload {
 // MAV_RESULT (common.xml).
 enum class MavResult : std::uint8_t {
   accepted = 0, temporarily_rejected = 1, denied = 2, unsupported = 3, failed = 4, in_progress = 5,
+  not_in_control = 10,
 };
 [[nodiscard]] std::string_view to_string(MavResult r);
 
@@ -52,9 +54,12 @@ struct GimbalPitchYaw {                                                 // NaN =
   double pitch_rad, yaw_rad, pitch_rate_rads, yaw_rate_rads;
   std::uint32_t flags;
 };
-struct RequestMessage { std::uint32_t message_id = 0; };
+struct RequestMessage {
+  std::uint32_t message_id = 0;
+  float param2 = 0;                    // message-specific (VIDEO_STREAM_*: the stream id, 0 = all)
+};
 struct SetMessageInterval { std::uint32_t message_id = 0; double interval_us = 0; };
-struct GimbalConfigure {};                                              // accepted, no arbitration here
+struct GimbalConfigure {};             // the app arbitrates (ControlArbiter, params 1-4)
 using CommandAction = std::variant<TrackPoint, TrackRectangle, StopTracking, GimbalPitchYaw, RequestMessage,
                                    SetMessageInterval, GimbalConfigure>;
 
@@ -80,7 +85,10 @@ class CommandTable {
   struct Capabilities {
     std::vector<std::uint32_t> requestable;   // REQUEST_MESSAGE answers these
     std::vector<std::uint32_t> streamable;    // SET_MESSAGE_INTERVAL accepts these
+    bool gimbal_manager = true;               // false (gimbal.role device): the manager commands are not ours
   };
+  // Every MAV_CMD the payload acts on (as COMMAND_LONG and as COMMAND_INT); all others get UNSUPPORTED.
+  [[nodiscard]] static std::span<const MavCmd> handled();
   CommandTable(Identity id, Capabilities caps);
 
   [[nodiscard]] CommandDecision decide(const CommandLong& cmd, MonoTime now);

@@ -5,7 +5,8 @@
 // Layout of config/payload*.yaml (every key optional; the defaults are the issue's):
 //   system_id: 1                      camera_component: 100     gimbal_component: 154
 //   camera:    { uri: "sim:", fov_h_deg: 0, capture_timeout_ms: 1000 }
-//   gimbal:    { backend: sim, encoder_rad_per_count, pan: {min_rad, max_rad, max_rate_rads,
+//   gimbal:    { backend: sim, role: manager | device, manager: { system: 0, component: 1 },
+//                encoder_rad_per_count, pan: {min_rad, max_rad, max_rate_rads,
 //                max_accel_rads2}, tilt: {...}, sim: {...}, faulhaber: {...}, canopen: {...},
 //                control: { GMB_KP: 3.0, ... } }   (gimbal::GimbalConfig / ControlParams fields)
 //   tracker:   { preset: defaults | paper, match_threshold: 0.9, ... }  (tracking::Params fields)
@@ -84,6 +85,16 @@ struct StatsSection {
   double print_interval_s = 5.0;    // 0 = only at exit
 };
 
+// gimbal.role (gimbal_roles.hpp): manager = we are our own gimbal manager (autopilots that pass bytes through);
+// device = a gimbal device behind an autopilot's manager (ArduPilot AP_Mount MAVLink gimbal v2, PX4 gimbal).
+enum class GimbalRole : std::uint8_t { manager, device };
+
+struct GimbalRoleSection {
+  GimbalRole role = GimbalRole::manager;
+  int manager_system = 0;           // device role: whose GIMBAL_DEVICE_SET_ATTITUDE we obey; 0 = our system id
+  int manager_component = 1;        // MAV_COMP_ID_AUTOPILOT1
+};
+
 struct TrackerSection {
   std::string preset = "defaults";  // defaults | paper: the starting point the other keys modify
   tracking::Params params = tracking::Params::defaults();
@@ -103,6 +114,7 @@ struct PayloadConfig {
   FrameBufferSection frame_buffer;
   StatsSection stats;
   gimbal::GimbalConfig gimbal;
+  GimbalRoleSection gimbal_role;    // gimbal.role, gimbal.manager: { system, component }
   gimbal::ControlParams control;    // gimbal.control: the control law's tunables (GMB_* parameters)
   TrackerSection tracker;
   video::VideoConfig video;         // the live H.264 stream (off by default)

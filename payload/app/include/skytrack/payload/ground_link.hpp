@@ -21,6 +21,8 @@
 #include <skytrack/payload/commands.hpp>
 #include <skytrack/payload/config.hpp>
 #include <skytrack/payload/frame_loop.hpp>
+#include <skytrack/payload/gimbal_roles.hpp>
+#include <skytrack/payload/video_messages.hpp>
 #include <skytrack/payload/message_scheduler.hpp>
 #include <skytrack/payload/param_table.hpp>
 #include <skytrack/payload/telemetry.hpp>
@@ -61,6 +63,9 @@ struct GroundLinkSettings {
   double uplink_status_hz = 1.0;       // CAMERA_TRACKING_IMAGE_STATUS on the slow link
   std::string template_store_path;     // where SKYTRACK_TEMPLATE_FLAGS_STORE writes (empty = refuse)
   SelectionRules selection;
+  GimbalRole gimbal_role = GimbalRole::manager;
+  Party gimbal_manager{1, 1};          // device role: the autopilot's manager we obey and report to
+  VideoAnnouncement video;             // the live stream, when enabled (VIDEO_STREAM_*, CAMERA_INFORMATION)
 };
 
 class GroundLink {
@@ -87,15 +92,23 @@ class GroundLink {
   // The signature checker of a link (nullptr without a key), for keeping its replay state across restarts.
   [[nodiscard]] protocol::Verifier* verifier(LinkId link) { return verifiers_[index(link)].get(); }
   [[nodiscard]] std::string describe_counters() const;
+  [[nodiscard]] std::uint64_t refused_setpoints() const { return refused_setpoints_; }
 
  private:
   static constexpr std::size_t index(LinkId l) { return l == LinkId::uplink ? 0 : 1; }
   void on_readable(LinkId link);
   void handle(const protocol::Frame& frame, LinkId link);
   [[nodiscard]] bool passes_signing(const protocol::Frame& frame, LinkId link);
-  void on_command(const protocol::msg::CommandLong& m, const ReplyTo& from);
-  void on_manual(const protocol::msg::GimbalManagerSetManualControl& m);
-  void on_pitchyaw(const protocol::msg::GimbalManagerSetPitchyaw& m);
+  void on_command(const CommandLong& c, const ReplyTo& from);
+  // Gimbal protocol v2 (ground_link_gimbal.cpp).
+  void on_manual(const protocol::msg::GimbalManagerSetManualControl& m, const ReplyTo& from);
+  void on_pitchyaw(const protocol::msg::GimbalManagerSetPitchyaw& m, const ReplyTo& from);
+  void on_manager_set_attitude(const protocol::msg::GimbalManagerSetAttitude& m, const ReplyTo& from);
+  void on_device_set_attitude(const protocol::msg::GimbalDeviceSetAttitude& m, const ReplyTo& from);
+  [[nodiscard]] bool may_steer(const ReplyTo& from);  // manager role and the sender may (counts refusals)
+  void point(const PointingRequest& r);
+  [[nodiscard]] MavResult configure_control(const CommandLong& c, const ReplyTo& from);
+  void device_status_to_manager();
   void on_param_request_list(const ReplyTo& to);
   void on_param_request_read(const protocol::msg::ParamRequestRead& m, const ReplyTo& to);
   void on_param_set(const protocol::msg::ParamSet& m, const ReplyTo& to);
@@ -155,7 +168,13 @@ class GroundLink {
   std::deque<AnsweredSelection> selections_;
   link::TimerId tick_timer_{};
   link::TimerId uplink_timer_{};
+  link::TimerId device_timer_{};
   bool started_ = false;
+  ControlArbiter arbiter_;
+  DeviceFilter device_filter_;
+  LinkId device_manager_link_ = LinkId::uplink;  // where our manager was last heard
+  std::uint64_t refused_setpoints_ = 0;          // from parties not in control / not our manager
+  bool yaw_refusal_told_ = false;
 };
 
 }  // namespace skytrack::payload

@@ -11,6 +11,8 @@ namespace skytrack::test {
 [[nodiscard]] std::filesystem::path bin_dir();     // build/bin: the project's programs
 [[nodiscard]] std::filesystem::path source_dir();  // the checkout
 [[nodiscard]] std::filesystem::path program(const std::string& name);  // bin_dir() / name
+// An executable of that name on $PATH (e.g. "node" for the conformance peers), or nullopt.
+[[nodiscard]] std::optional<std::filesystem::path> find_on_path(const std::string& name);
 
 // ../shared/data/<relative>, or nullopt when it is absent (the caller then GTEST_SKIP()s with a message).
 [[nodiscard]] std::optional<std::filesystem::path> shared_data(const std::string& relative);

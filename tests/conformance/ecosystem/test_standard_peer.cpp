@@ -1,0 +1,141 @@
+// The real skytrack-payload against a standard MAVLink peer written with node-mavlink (standard_peer.js), the
+// independent implementation: as an autopilot's gimbal manager it drives the payload in gimbal.role: device
+// with GIMBAL_DEVICE_SET_ATTITUDE and sees the simulated gimbal get there; as a ground station's camera client
+// it starts tracking with CAMERA_TRACK_RECTANGLE (COMMAND_LONG) and CAMERA_TRACK_POINT (COMMAND_INT), sees the
+// lock in CAMERA_TRACKING_IMAGE_STATUS, and stops it with CAMERA_STOP_TRACKING.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "system.hpp"
+
+namespace skytrack::test {
+namespace {
+
+using Json = nlohmann::json;
+using namespace std::chrono_literals;
+
+struct NodePeer {
+  std::filesystem::path node;
+  std::filesystem::path script;
+};
+std::optional<NodePeer> node_peer() {
+  const auto node = find_on_path("node");
+  const auto dir = source_dir() / "tests" / "conformance";
+  if (!node || !std::filesystem::exists(dir / "node_modules" / "node-mavlink")) return std::nullopt;
+  return NodePeer{*node, dir / "ecosystem" / "standard_peer.js"};
+}
+
+std::vector<Json> lines_of(const std::string& text) {
+  std::vector<Json> out;
+  std::stringstream in{text};
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty()) out.push_back(Json::parse(line));
+  }
+  return out;
+}
+
+SystemOptions standard_peer_options(const std::string& gimbal_yaml) {
+  SystemOptions o;
+  o.uplink_through_link = false;  // the peer talks to the payload's uplink port directly
+  o.signing_required = false;     // node-mavlink's signing timestamps repeat within a millisecond
+  o.gimbal_yaml = gimbal_yaml;
+  return o;
+}
+
+TEST(StandardPeer, AutopilotGimbalManagerPointsTheDeviceRolePayload) {
+  const auto peer = node_peer();
+  if (!peer) GTEST_SKIP() << "skipped: node or tests/conformance/node_modules missing (tools/setup-debian.sh)";
+  System sys{standard_peer_options("{ backend: sim, role: device, manager: { system: 1, component: 1 } }")};
+  constexpr double pitch_deg = -20.0;
+  constexpr double yaw_deg = 30.0;
+  const auto r = run({peer->node.string(), peer->script.string(), "manager", std::to_string(sys.payload_uplink_port()),
+                      std::to_string(sys.ground_down_port()), std::to_string(pitch_deg), std::to_string(yaw_deg), "8"},
+                     30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err << "\npayload:\n" << sys.payload().stderr_text();
+  const auto got = lines_of(r.out);
+  std::vector<Json> settled;
+  bool info = false;
+  for (const auto& m : got) {
+    ASSERT_NE(m["msg"], "GIMBAL_MANAGER_STATUS") << "a device behind an autopilot is not a manager";
+    if (m["msg"] == "GIMBAL_DEVICE_INFORMATION") {
+      info = true;
+      EXPECT_EQ(m["compid"], 154);
+      EXPECT_EQ(m["device_id"], 0) << "a separate device component names itself 0";
+    }
+    if (m["msg"] == "GIMBAL_DEVICE_ATTITUDE_STATUS" && m["t"].get<double>() > 6.0) settled.push_back(m);
+  }
+  EXPECT_TRUE(info) << "no GIMBAL_DEVICE_INFORMATION for the manager's REQUEST_MESSAGE";
+  ASSERT_FALSE(settled.empty()) << r.out << "\npayload:\n" << sys.payload().stderr_text();
+  double worst_pitch = 0, worst_yaw = 0;
+  for (const auto& m : settled) {
+    EXPECT_EQ(m["device_id"], 0);
+    EXPECT_NEAR(m["pitch_deg"].get<double>(), pitch_deg, 1.0) << "at t=" << m["t"];
+    EXPECT_NEAR(m["yaw_deg"].get<double>(), yaw_deg, 1.0) << "at t=" << m["t"];
+    worst_pitch = std::max(worst_pitch, std::abs(m["pitch_deg"].get<double>() - pitch_deg));
+    worst_yaw = std::max(worst_yaw, std::abs(m["yaw_deg"].get<double>() - yaw_deg));
+  }
+  std::cout << settled.size() << " attitude statuses after 6 s: worst error pitch " << worst_pitch << " deg, yaw "
+            << worst_yaw << " deg\n";
+}
+
+TEST(StandardPeer, CameraCommandsStartAndStopTracking) {
+  const auto peer = node_peer();
+  if (!peer) GTEST_SKIP() << "skipped: node or tests/conformance/node_modules missing (tools/setup-debian.sh)";
+  System sys{standard_peer_options("{ backend: sim }")};
+  // Where the sim's car is now (its ground truth), as the normalised box an operator would draw on the video.
+  std::optional<Truth> now;
+  for (int i = 0; i < 200 && !now; ++i) {
+    std::this_thread::sleep_for(100ms);
+    const auto truth = sys.truth();
+    if (truth.size() > 20 && truth.rbegin()->second.visible) now = truth.rbegin()->second;
+  }
+  ASSERT_TRUE(now.has_value()) << sys.payload().stderr_text();
+  const double w = 640, h = 480;  // the default sim camera
+  const double pad = 4;
+  const std::vector<double> rect{(now->box_x - pad) / w, (now->box_y - pad) / h, (now->box_x + now->box_w + pad) / w,
+                                 (now->box_y + now->box_h + pad) / h};
+  std::vector<std::string> argv{peer->node.string(), peer->script.string(), "camera",
+                                std::to_string(sys.payload_uplink_port()), std::to_string(sys.ground_down_port())};
+  for (const double v : rect) argv.push_back(std::to_string(v));
+  argv.push_back("10");
+  const auto r = run(argv, 30s);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto got = lines_of(r.out);
+  std::map<int, std::vector<int>> acks;     // command -> results
+  std::map<std::string, int> active;         // phase -> statuses saying ACTIVE
+  std::map<std::string, int> last_status;    // phase -> the last status seen in it
+  std::optional<std::uint32_t> flags;
+  for (const auto& m : got) {
+    if (m["msg"] == "COMMAND_ACK") acks[m["command"].get<int>()].push_back(m["result"].get<int>());
+    if (m["msg"] == "CAMERA_INFORMATION") flags = m["flags"].get<std::uint32_t>();
+    if (m["msg"] == "CAMERA_TRACKING_IMAGE_STATUS") {
+      const int status = m["status"].get<int>();
+      const auto phase = m["phase"].get<std::string>();
+      active[phase] += (status & 1) != 0 ? 1 : 0;  // CAMERA_TRACKING_STATUS_FLAGS_ACTIVE
+      last_status[phase] = status;
+    }
+  }
+  const auto accepted = [&acks](int command) {
+    return acks.contains(command) && std::all_of(acks[command].begin(), acks[command].end(), [](int result) { return result == 0; });
+  };
+  ASSERT_TRUE(flags.has_value()) << "no CAMERA_INFORMATION";
+  EXPECT_NE(*flags & 512U, 0U) << "HAS_TRACKING_POINT";
+  EXPECT_NE(*flags & 1024U, 0U) << "HAS_TRACKING_RECTANGLE";
+  EXPECT_TRUE(accepted(2005)) << "CAMERA_TRACK_RECTANGLE (COMMAND_LONG) accepted";
+  EXPECT_TRUE(accepted(2004)) << "CAMERA_TRACK_POINT (COMMAND_INT) accepted";
+  EXPECT_TRUE(accepted(2010)) << "CAMERA_STOP_TRACKING accepted";
+  EXPECT_GT(active["rectangle"], 5) << "locked after the rectangle";
+  EXPECT_EQ(last_status["stopped_once"], 0) << "idle after the first stop";
+  EXPECT_GT(active["point"], 5) << "locked again after the point";
+  EXPECT_EQ(last_status["stopped"], 0) << "idle after the stop";
+  if (HasFailure()) std::cout << r.out << "\npayload:\n" << sys.payload().stderr_text();
+}
+
+}  // namespace
+}  // namespace skytrack::test
