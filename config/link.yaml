@@ -17,6 +17,11 @@ b: udp:127.0.0.1:14601       # payload side: skytrack-payload listens here (udpi
 framing: auto                # auto: split at MAVLink frames where found | raw: per read/datagram
 frame_timeout_ms: 250        # a partial frame held this long is passed on as raw bytes
 stats_interval_s: 0          # print counters every N s; 0 = only on SIGUSR1 and at exit
+return_path: authenticated   # a udpin side answers (and relays) only a sender whose datagram held a frame
+                             # that authenticated; others' datagrams are dropped and counted (strangers_dropped)
+                             # | any: whoever sent last, everything relayed (for bytes that are not MAVLink)
+key_file: ""                 # the ground station's signing key: with it, "authenticated" means verified
+                             # (signature and timestamp); without it, only a good MAVLink checksum
 
 link:                        # both directions; a_to_b / b_to_a below override field by field
   rate_bps: 57600            # the payload serial port (0 = unlimited)

@@ -83,7 +83,21 @@ void UdpTransport::close() {
 
 std::string UdpTransport::describe() const {
   const auto to = destination();
-  return "udp " + local_.to_string() + " -> " + (to ? to->to_string() : std::string{"(last sender)"});
+  return "udp " + local_.to_string() + " -> " + (to ? to->to_string() : std::string{"(the first authenticated sender)"});
+}
+
+bool UdpTransport::source_is_peer() const {
+  const auto to = destination();
+  return !last_source_ || (to && *to == *last_source_);
+}
+
+bool UdpTransport::adopt_source() {
+  if (remote_ || !last_source_) return false;
+  if (peer_ != last_source_) {
+    peer_ = last_source_;
+    ++peer_changes_;
+  }
+  return true;
 }
 
 expected<std::size_t, LinkError> UdpTransport::read(std::span<std::uint8_t> buffer) {
@@ -93,7 +107,7 @@ expected<std::size_t, LinkError> UdpTransport::read(std::span<std::uint8_t> buff
     socklen_t len = sizeof from;
     const ssize_t n = ::recvfrom(fd_, buffer.data(), buffer.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
     if (n >= 0) {
-      last_sender_ = UdpAddress::from_sockaddr(from);
+      last_source_ = UdpAddress::from_sockaddr(from);
       return static_cast<std::size_t>(n);
     }
     if (errno == EINTR) continue;
@@ -106,7 +120,7 @@ expected<std::size_t, LinkError> UdpTransport::read(std::span<std::uint8_t> buff
 
 expected<std::size_t, LinkError> UdpTransport::write(std::span<const std::uint8_t> bytes) {
   const auto to = destination();
-  if (!to) return unexpected(LinkError{LinkErrc::no_peer, 0, "udp write on " + local_.to_string() + ": nobody has sent yet"});
+  if (!to) return unexpected(LinkError{LinkErrc::no_peer, 0, "udp write on " + local_.to_string() + ": no authenticated sender yet"});
   return send_to(bytes, *to);
 }
 

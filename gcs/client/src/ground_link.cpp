@@ -133,11 +133,15 @@ void GroundLink::on_readable(link::Transport& t, protocol::StreamParser& parser,
     }
     if (*n == 0) return;
     error_reported = false;
+    bool authenticated = false;
     parser.feed(std::span<const std::uint8_t>{buf.data(), *n}, [&](const protocol::Frame& f) {
       if (!check_->check(path, f)) return;  // counted by the check; shown through note_rx_signing
+      if (!authenticated) (void)t.adopt_source();  // a udpin link answers only whoever passed the check
+      authenticated = true;
       if (tap_) tap_(f.raw_bytes(), false);
       if (auto m = f.decode()) station_.on_message(*m, f.sysid, f.compid);
     });
+    if (!authenticated && !t.source_is_peer()) ++datagrams_from_strangers_;
   }
 }
 

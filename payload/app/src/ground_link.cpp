@@ -129,15 +129,22 @@ std::uint32_t GroundLink::time_boot_ms() const {
 
 void GroundLink::on_readable(LinkId link) {
   auto& t = *transports_[index(link)];
+  auto& c = counters_[index(link)];
   std::array<std::uint8_t, 4096> buf{};
   for (int i = 0; i < 64; ++i) {  // bounded: other fds get their turn
     auto n = t.read(buf);
     if (!n || *n == 0) break;
-    counters_[index(link)].rx_bytes += *n;
-    parsers_[index(link)].feed({buf.data(), *n}, [this, link](const protocol::Frame& f) {
-      ++counters_[index(link)].rx_frames;
-      if (passes_signing(f, link)) handle(f, link);
+    c.rx_bytes += *n;
+    bool authenticated = false;
+    parsers_[index(link)].feed({buf.data(), *n}, [&](const protocol::Frame& f) {
+      ++c.rx_frames;
+      if (!passes_signing(f, link)) return;
+      // Answers follow only a sender whose frame passed (before handling it: the answer goes there).
+      if (!authenticated) (void)t.adopt_source();
+      authenticated = true;
+      handle(f, link);
     });
+    if (!authenticated && !t.source_is_peer()) ++c.rx_from_strangers;
   }
 }
 
@@ -587,16 +594,17 @@ std::string GroundLink::describe_counters() const {
   std::string out;
   for (LinkId l : {LinkId::uplink, LinkId::downlink}) {
     const auto& c = counters_[index(l)];
-    char buf[300];
+    char buf[400];
     std::snprintf(buf, sizeof buf,
                   "%s: rx %llu B, %llu frames, %llu accepted, refused %llu (unsigned %llu, bad signature %llu, "
-                  "replay %llu, too old %llu, no key %llu), tx %llu B",
+                  "replay %llu, too old %llu, no key %llu), %llu datagrams from strangers, tx %llu B",
                   l == LinkId::uplink ? "uplink" : "downlink", static_cast<unsigned long long>(c.rx_bytes),
                   static_cast<unsigned long long>(c.rx_frames), static_cast<unsigned long long>(c.accepted),
                   static_cast<unsigned long long>(c.refused()), static_cast<unsigned long long>(c.refused_unsigned),
                   static_cast<unsigned long long>(c.refused_bad_signature),
                   static_cast<unsigned long long>(c.refused_replay), static_cast<unsigned long long>(c.refused_too_old),
-                  static_cast<unsigned long long>(c.refused_no_key), static_cast<unsigned long long>(c.tx_bytes));
+                  static_cast<unsigned long long>(c.refused_no_key),
+                  static_cast<unsigned long long>(c.rx_from_strangers), static_cast<unsigned long long>(c.tx_bytes));
     if (!out.empty()) out += "; ";
     out += buf;
   }

@@ -147,6 +147,7 @@ void Peer::on_frame(const skytrack::protocol::Frame& f) {
       return;
     }
   }
+  (void)uplink_->adopt_source();  // like the payload: answers go to a sender whose frame passed
   if (o_.mode == "deaf") return;
   const auto m = f.decode();
   if (!m) return;

@@ -57,7 +57,10 @@ struct UdpRig {
     std::vector<std::string> argv{skytrack::test::program("skytrack-link").string(),
                                   "-a", "udpin:127.0.0.1:" + std::to_string(a_port),
                                   "-b", "udp:127.0.0.1:" + std::to_string(server->local_address().port),
-                                  "--seed", std::to_string(kSeed)};
+                                  "--seed", std::to_string(kSeed),
+                                  // The fault-model tests push synthetic frames (no valid checksum), which
+                                  // the default return path drops as a stranger's (test_link_return_path.cpp).
+                                  "--return-path", "any"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     std::cout << "seed=" << kSeed << '\n';
     link = std::make_unique<Process>("skytrack-link", argv, dir.path());
@@ -103,7 +106,7 @@ TEST(SkytrackLink, RelaysUdpBothWaysWithEveryByteWhenFaultsAreOff) {
   for (std::uint16_t i = 0; i < 200; ++i) ASSERT_EQ(got[i], frame(i)) << i;
 
   // The reply goes back to whoever sent to A.
-  const auto link_b = rig.server->last_sender();
+  const auto link_b = rig.server->last_source();
   ASSERT_TRUE(link_b);
   ASSERT_TRUE(rig.server->send_to(frame(999), *link_b));
   EXPECT_EQ(read_some(*rig.client, 5000ms), frame(999));
@@ -209,9 +212,9 @@ TEST(SkytrackLink, BridgesAPtyToUdpBinaryClean) {
   EXPECT_EQ(got, data);
 
   // And back: UDP -> pty.
-  ASSERT_TRUE((*server)->last_sender());
+  ASSERT_TRUE((*server)->last_source());
   for (std::size_t off = 0; off < data.size(); off += 512) {
-    ASSERT_TRUE((*server)->send_to(std::span<const std::uint8_t>{data}.subspan(off, 512), *(*server)->last_sender()));
+    ASSERT_TRUE((*server)->send_to(std::span<const std::uint8_t>{data}.subspan(off, 512), *(*server)->last_source()));
   }
   EXPECT_EQ(read_exactly(**port, data.size(), 10000ms), data);
 }
@@ -230,6 +233,11 @@ TEST(SkytrackLink, RefusesBadFlagsNamingThem) {
       {{"-a", "udpin:127.0.0.1:0", "-b", "udp:127.0.0.1:9", "--outage", "5"}, "--outage: '5'"},
       {{"-a", "udpin:127.0.0.1:0", "-b", "udp:127.0.0.1:9", "--rate-bps", "fast"}, "--rate-bps"},
       {{"--config", "/nonexistent.yaml"}, "/nonexistent.yaml"},
+      {{"-a", "udpin:127.0.0.1:0", "-b", "udp:127.0.0.1:9", "--return-path", "last"}, "--return-path"},
+      {{"-a", "udpin:127.0.0.1:0", "-b", "udp:127.0.0.1:9", "--key", "/nonexistent.key"},
+       "key_file /nonexistent.key: key file not found"},
+      {{"-a", "udpin:127.0.0.1:0", "-b", "udp:127.0.0.1:9", "--return-path", "any", "--key", "/nonexistent.key"},
+       "key_file: is used only with return_path: authenticated"},
   };
   for (const auto& c : cases) {
     std::vector<std::string> argv{bin};
@@ -322,7 +330,8 @@ TEST(SkytrackLink, FaultFlagsCanTargetOneDirectionAndCountersCanBePeriodic) {
   Process link{"skytrack-link",
                {skytrack::test::program("skytrack-link").string(), "-a", "udpin:127.0.0.1:" + std::to_string(a_port),
                 "-b", "udp:127.0.0.1:" + std::to_string((*server)->local_address().port) + "@" + std::to_string(b_local),
-                "--direction", "a_to_b", "--loss-pct", "100", "--stats-interval-s", "0.2", "--seed", std::to_string(kSeed)},
+                "--direction", "a_to_b", "--loss-pct", "100", "--stats-interval-s", "0.2", "--seed", std::to_string(kSeed),
+                "--return-path", "any"},  // synthetic frames (see UdpRig)
                dir.path()};
   ASSERT_TRUE(link.wait_for_output("skytrack-link ready", 20s)) << link.stderr_text();
   for (std::uint16_t i = 0; i < 5; ++i) ASSERT_TRUE((*client)->write(frame(i)));

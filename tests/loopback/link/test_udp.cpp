@@ -22,7 +22,7 @@ std::unique_ptr<UdpTransport> open_udp(UdpOptions options) {
 }
 }  // namespace
 
-TEST(UdpTransport, SendsToAFixedRemoteAndTheListenerRepliesToTheLastSender) {
+TEST(UdpTransport, SendsToAFixedRemoteAndTheListenerRepliesToTheSenderItAdopted) {
   const auto listen_port = skytrack::test::free_udp_port();
   auto listener = open_udp(UdpOptions{UdpAddress{kLoopback, listen_port}, std::nullopt, 0});
   auto sender = open_udp(UdpOptions{UdpAddress{kLoopback, 0}, UdpAddress{kLoopback, listen_port}, 0});
@@ -31,12 +31,52 @@ TEST(UdpTransport, SendsToAFixedRemoteAndTheListenerRepliesToTheLastSender) {
   const std::vector<std::uint8_t> ping{0xFD, 0x00, 0x01, 0xFF};
   ASSERT_TRUE(sender->write(ping));
   EXPECT_EQ(read_some(*listener, 5000ms), ping);
-  ASSERT_TRUE(listener->last_sender());
-  EXPECT_EQ(listener->last_sender()->port, sender->local_address().port);
+  ASSERT_TRUE(listener->last_source());
+  EXPECT_EQ(listener->last_source()->port, sender->local_address().port);
+  EXPECT_FALSE(listener->source_is_peer());  // heard, not adopted
+  ASSERT_TRUE(listener->adopt_source());
+  EXPECT_TRUE(listener->source_is_peer());
 
   const std::vector<std::uint8_t> pong{1, 2, 3};
   ASSERT_TRUE(listener->write(pong));
   EXPECT_EQ(read_some(*sender, 5000ms), pong);
+}
+
+// Issue 11: one datagram from anyone used to redirect every answer. Now only adopt_source() moves them.
+TEST(UdpTransport, AStrangersDatagramDoesNotChangeWhereAnswersGo) {
+  const auto listen_port = skytrack::test::free_udp_port();
+  auto listener = open_udp(UdpOptions{UdpAddress{kLoopback, listen_port}, std::nullopt, 0});
+  auto peer = open_udp(UdpOptions{UdpAddress{kLoopback, 0}, UdpAddress{kLoopback, listen_port}, 0});
+  auto stranger = open_udp(UdpOptions{UdpAddress{kLoopback, 0}, UdpAddress{kLoopback, listen_port}, 0});
+  ASSERT_TRUE(listener && peer && stranger);
+  ASSERT_TRUE(peer->write(std::vector<std::uint8_t>{1}));
+  EXPECT_FALSE(read_some(*listener, 5000ms).empty());
+  ASSERT_TRUE(listener->adopt_source());
+  ASSERT_TRUE(stranger->write(std::vector<std::uint8_t>{2}));
+  EXPECT_FALSE(read_some(*listener, 5000ms).empty());
+  EXPECT_EQ(listener->last_source()->port, stranger->local_address().port);
+  EXPECT_FALSE(listener->source_is_peer());
+
+  ASSERT_TRUE(listener->write(std::vector<std::uint8_t>{3}));
+  EXPECT_EQ(read_some(*peer, 5000ms), std::vector<std::uint8_t>{3});
+  EXPECT_TRUE(read_some(*stranger, 300ms).empty());
+  EXPECT_EQ(listener->peer_changes(), 1U);
+}
+
+TEST(UdpTransport, AFixedRemoteStaysFixedWhateverArrives) {
+  const auto listen_port = skytrack::test::free_udp_port();
+  auto remote = open_udp(UdpOptions{UdpAddress{kLoopback, 0}, std::nullopt, 0});
+  ASSERT_TRUE(remote);
+  auto fixed = open_udp(UdpOptions{UdpAddress{kLoopback, listen_port}, remote->local_address(), 0});
+  auto stranger = open_udp(UdpOptions{UdpAddress{kLoopback, 0}, UdpAddress{kLoopback, listen_port}, 0});
+  ASSERT_TRUE(fixed && stranger);
+  ASSERT_TRUE(stranger->write(std::vector<std::uint8_t>{2}));
+  EXPECT_FALSE(read_some(*fixed, 5000ms).empty());
+  EXPECT_FALSE(fixed->source_is_peer());
+  EXPECT_FALSE(fixed->adopt_source());
+  ASSERT_TRUE(fixed->write(std::vector<std::uint8_t>{3}));
+  EXPECT_EQ(read_some(*remote, 5000ms), std::vector<std::uint8_t>{3});
+  EXPECT_TRUE(read_some(*stranger, 300ms).empty());
 }
 
 TEST(UdpTransport, AListenerWithNoSenderYetSaysNoPeer) {

@@ -63,6 +63,7 @@ struct StrictReceiver {
         const auto id = std::tuple{f.sysid, f.compid, f.signature->link_id, f.signature->timestamp};
         if (ok) {
           accepted.insert(id);
+          (void)t.adopt_source();  // answers go to a sender whose frame verified (the payload's rule)
           on_frame(f);
         } else if (ok.error() == protocol::Rejection::replay) {
           ++(accepted.contains(id) ? copies : refused_new);

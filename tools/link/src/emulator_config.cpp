@@ -72,6 +72,9 @@ FieldErrors EmulatorConfig::validate() const {
   if (!(stats_interval_s == 0.0 || (stats_interval_s >= kMinStatsIntervalS && stats_interval_s <= 86400.0))) {
     errors.push_back({"stats_interval_s", "must be 0 (off) or in [0.1, 86400] s"});
   }
+  if (return_path == ReturnPath::any && !key_file.empty()) {
+    errors.push_back({"key_file", "is used only with return_path: authenticated"});
+  }
   append_prefixed(errors, "a_to_b", a_to_b.validate());
   append_prefixed(errors, "b_to_a", b_to_a.validate());
   return errors;
@@ -85,6 +88,9 @@ std::vector<config::ConfigError> load_emulator_config(config::Reader& reader, Em
   (void)root.read_choice("framing", cfg.framing, {{"auto", Framing::automatic}, {"raw", Framing::raw}});
   root.read("frame_timeout_ms", cfg.frame_timeout_ms);
   root.read("stats_interval_s", cfg.stats_interval_s);
+  (void)root.read_choice("return_path", cfg.return_path,
+                         {{"authenticated", ReturnPath::authenticated}, {"any", ReturnPath::any}});
+  root.read("key_file", cfg.key_file);
   read_direction(root.child("link"), cfg.a_to_b);
   read_direction(root.child("link"), cfg.b_to_a);
   read_direction(root.child("a_to_b"), cfg.a_to_b);

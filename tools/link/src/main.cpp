@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "frame_gate.hpp"
 #include "skytrack/linkemu/emulator_config.hpp"
 #include "skytrack/linkemu/relay.hpp"
 #include "skytrack/shared/clock.hpp"
@@ -32,6 +33,7 @@ namespace {
 
 using skytrack::link::emu::DirectionConfig;
 using skytrack::link::emu::EmulatorConfig;
+using skytrack::link::emu::ReturnPath;
 
 void say(const std::string& line) {
   std::cout << line << '\n' << std::flush;
@@ -69,7 +71,8 @@ int run(int argc, char** argv) {
                "autopilot pass-through (bit rate, latency, jitter, random and burst loss, duplication,\n"
                "reordering, corruption, outages, polling). With no --config and no fault flags it is a plain\n"
                "bridge. Endpoints: udp:HOST:PORT[@LPORT] (send to), udpin:ADDR:PORT (listen, reply to the\n"
-               "last sender), serial:PATH[:BAUD] (default 57600), pty:[LINK] (create a pty; its path is printed).\n"
+               "sender whose MAVLink frames authenticated: --return-path, --key), serial:PATH[:BAUD] (default\n"
+               "57600), pty:[LINK] (create a pty; its path is printed).\n"
                "Fault flags apply to --direction (both by default) and override the config file.\n"
                "Counters are printed on SIGUSR1 and at exit (SIGINT/SIGTERM)."};
   app.set_version_flag("--version", std::string{skytrack::version_string()});
@@ -91,6 +94,14 @@ int run(int argc, char** argv) {
                           ->check(CLI::IsMember({"auto", "raw"}));
   app.add_option("--direction", direction, "which directions the fault flags set: both, a_to_b, b_to_a")
       ->check(CLI::IsMember({"both", "a_to_b", "b_to_a"}));
+  std::string return_path;
+  std::string key_file;
+  auto* return_opt = app.add_option("--return-path", return_path,
+                                    "who a udpin side answers: authenticated (default: a sender whose datagram held a "
+                                    "frame that verified with --key, or without a key had a good checksum; other "
+                                    "senders' datagrams are dropped) or any (the last sender; not MAVLink)")
+                         ->check(CLI::IsMember({"authenticated", "any"}));
+  auto* key_opt = app.add_option("--key", key_file, "signing key the frames of a new sender must verify with");
   auto* stats_opt = app.add_option("--stats-interval-s", stats_interval_s, "print counters every N s (0 = off)")
                         ->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical, off")
@@ -132,6 +143,8 @@ int run(int argc, char** argv) {
   if (*seed_opt) cfg.seed = seed;
   if (*framing_opt) cfg.framing = *skytrack::link::emu::parse_framing(framing);
   if (*stats_opt) cfg.stats_interval_s = stats_interval_s;
+  if (*return_opt) cfg.return_path = return_path == "any" ? ReturnPath::any : ReturnPath::authenticated;
+  if (*key_opt) cfg.key_file = key_file;
   std::vector<skytrack::link::emu::Outage> outages;
   for (const auto& text : f.outages) {
     skytrack::link::emu::Outage o;
@@ -165,6 +178,13 @@ int run(int argc, char** argv) {
     return 2;
   }
 
+  skytrack::SystemClock clock;
+  auto gates = skytrack::link::emu::make_gates(cfg, clock);
+  if (!gates) {
+    std::cerr << "skytrack-link: " << gates.error() << '\n';
+    return 2;
+  }
+
   const std::uint64_t the_seed = cfg.seed ? *cfg.seed : (std::uint64_t{std::random_device{}()} << 32) ^ std::random_device{}();
   say("skytrack-link seed=" + std::to_string(the_seed));
 
@@ -185,13 +205,12 @@ int run(int argc, char** argv) {
         (ep->pty_path().empty() ? "" : " pty=" + ep->pty_path()));
   }
 
-  skytrack::SystemClock clock;
   auto loop = skytrack::link::EventLoop::create(clock);
   if (!loop) {
     std::cerr << "skytrack-link: " << loop.error().message() << '\n';
     return 1;
   }
-  skytrack::link::emu::Relay relay{**loop, end_a->transport(), end_b->transport(), cfg, the_seed, log};
+  skytrack::link::emu::Relay relay{**loop, end_a->transport(), end_b->transport(), cfg, the_seed, log, std::move(*gates)};
   auto signals = skytrack::link::SignalWatcher::create(**loop, {SIGINT, SIGTERM, SIGUSR1, SIGPIPE}, [&](int sig) {
     if (sig == SIGUSR1) {
       std::cout << relay.counters_text() << std::flush;

@@ -16,11 +16,13 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
 }
 
 Relay::Relay(EventLoop& loop, Transport& a, Transport& b, const EmulatorConfig& config, std::uint64_t seed,
-             std::shared_ptr<spdlog::logger> log)
+             std::shared_ptr<spdlog::logger> log, Gates gates)
     : loop_{loop},
       log_{std::move(log)},
-      paths_{Path{"a_to_b", a, b, Direction{config.a_to_b, config.framing, derive_seed(seed, 0), loop.now()}, {}, 0, {}},
-             Path{"b_to_a", b, a, Direction{config.b_to_a, config.framing, derive_seed(seed, 1), loop.now()}, {}, 0, {}}} {
+      paths_{Path{"a_to_b", a, b, Direction{config.a_to_b, config.framing, derive_seed(seed, 0), loop.now()}, {}, 0, {},
+                  std::move(gates.a), 0},
+             Path{"b_to_a", b, a, Direction{config.b_to_a, config.framing, derive_seed(seed, 1), loop.now()}, {}, 0, {},
+                  std::move(gates.b), 0}} {
   const auto timeout = std::chrono::nanoseconds{static_cast<std::int64_t>(config.frame_timeout_ms * 1e6)};
   for (auto& p : paths_) p.direction.set_frame_timeout(timeout);
 }
@@ -53,9 +55,22 @@ void Relay::on_readable(Path& p) {
       return;
     }
     if (*n == 0) break;
-    p.direction.input(std::span<const std::uint8_t>{read_buffer_.data(), *n}, p.in.is_datagram(), loop_.now());
+    const std::span<const std::uint8_t> bytes{read_buffer_.data(), *n};
+    if (!admit(p, bytes)) continue;
+    p.direction.input(bytes, p.in.is_datagram(), loop_.now());
   }
   service(p);
+}
+
+bool Relay::admit(Path& p, std::span<const std::uint8_t> datagram) {
+  if (!p.in.is_datagram()) return true;  // a stream has one peer
+  if (!p.gate || p.gate(datagram)) {
+    (void)p.in.adopt_source();  // no-op for a fixed destination
+    return true;
+  }
+  if (p.in.source_is_peer()) return true;
+  ++p.strangers_dropped;
+  return false;
 }
 
 bool Relay::flush_backlog(Path& p) {
@@ -117,7 +132,8 @@ std::string Relay::counters_text() const {
   std::string text;
   for (const auto& p : paths_) {
     text += std::string{"counters "} + p.name + ": " + p.direction.counters().to_string() +
-            " backlog_bytes=" + std::to_string(p.backlog_bytes) + "\n";
+            " backlog_bytes=" + std::to_string(p.backlog_bytes) +
+            " strangers_dropped=" + std::to_string(p.strangers_dropped) + "\n";
   }
   return text;
 }

@@ -4,7 +4,8 @@
 //   udp:HOST:PORT           send to HOST:PORT from an ephemeral local port; replies are read
 //                           (e.g. udp:127.0.0.1:14550, udp:localhost:14550)
 //   udp:HOST:PORT@LPORT     the same, bound to local port LPORT
-//   udpin:ADDR:PORT         listen on ADDR:PORT, reply to the last sender (udpin:0.0.0.0:14550)
+//   udpin:ADDR:PORT         listen on ADDR:PORT, reply to the sender whose frames authenticated
+//                           (the link layer decides: see Transport::adopt_source) (udpin:0.0.0.0:14550)
 //   serial:PATH[:BAUD]      a serial device, raw 8N1, no flow control; BAUD defaults to 57600
 //                           (serial:/dev/ttyUSB0:115200)
 //   pty:                    create a pseudo-terminal; other programs open its slave path, which

@@ -106,6 +106,8 @@ class BatchingTransport final : public Transport {
   void close() override;
   [[nodiscard]] bool is_datagram() const override { return true; }
   [[nodiscard]] std::string describe() const override { return inner_.describe() + " (batched)"; }
+  [[nodiscard]] bool source_is_peer() const override { return inner_.source_is_peer(); }
+  bool adopt_source() override { return inner_.adopt_source(); }
 
   void flush();
   [[nodiscard]] std::uint64_t datagrams_sent() const { return datagrams_sent_; }

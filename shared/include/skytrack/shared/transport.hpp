@@ -59,6 +59,15 @@ class Transport {
   [[nodiscard]] virtual bool is_datagram() const = 0;
   // For logs: "udp 127.0.0.1:40000 -> 127.0.0.1:14550", "serial /dev/ttyUSB0 57600", "pty /dev/pts/3".
   [[nodiscard]] virtual std::string describe() const = 0;
+
+  // Where answers go, for transports that hear from anyone (UDP). read() never changes it: the link
+  // layer calls adopt_source() for a datagram once a frame in it has authenticated (verified, or on an
+  // unsigned link parsed with a good checksum), so one datagram from a stranger cannot take the return
+  // path (issue 11). source_is_peer(): the datagram read() returned last came from where write() goes.
+  // adopt_source(): make its sender that destination; false when the destination is fixed (udp:HOST:PORT)
+  // or there is only ever one peer (streams, for which source_is_peer() is always true).
+  [[nodiscard]] virtual bool source_is_peer() const { return true; }
+  virtual bool adopt_source() { return false; }
 };
 
 // A Transport over one already-open, non-blocking file descriptor that it owns (serial port, pty

@@ -1,8 +1,10 @@
 #pragma once
 // UDP transport (IPv4). Two roles, chosen by UdpOptions:
-//  - `remote` set: every write() goes to that address (udp:HOST:PORT); replies from anyone are read;
-//  - `remote` unset: write() goes to whoever sent the last datagram (udpin:ADDR:PORT, "reply to the
-//    last sender"); before anyone has sent, write() fails with LinkErrc::no_peer.
+//  - `remote` set: every write() goes to that address (udp:HOST:PORT), whoever else sends to us;
+//  - `remote` unset (udpin:ADDR:PORT): write() goes to the peer the link layer adopted — the sender of
+//    a datagram that held an authenticated frame (adopt_source(), see Transport); before one has,
+//    write() fails with LinkErrc::no_peer. read() records each datagram's sender (last_source()) and
+//    changes nothing else: a stranger's datagram never redirects the answers.
 // send_to() always sends to an explicit address.
 #include <netinet/in.h>
 
@@ -48,10 +50,16 @@ class UdpTransport final : public Transport {
   [[nodiscard]] bool is_datagram() const override { return true; }
   [[nodiscard]] std::string describe() const override;
 
+  [[nodiscard]] bool source_is_peer() const override;
+  bool adopt_source() override;
+
   [[nodiscard]] UdpAddress local_address() const { return local_; }
-  [[nodiscard]] std::optional<UdpAddress> last_sender() const { return last_sender_; }
-  // Where write() sends now: the fixed remote, else the last sender, else nothing.
-  [[nodiscard]] std::optional<UdpAddress> destination() const { return remote_ ? remote_ : last_sender_; }
+  // The sender of the datagram read() returned last.
+  [[nodiscard]] std::optional<UdpAddress> last_source() const { return last_source_; }
+  // Where write() sends now: the fixed remote, else the adopted peer, else nothing.
+  [[nodiscard]] std::optional<UdpAddress> destination() const { return remote_ ? remote_ : peer_; }
+  // How often adopt_source() moved the destination to a new address.
+  [[nodiscard]] std::uint64_t peer_changes() const { return peer_changes_; }
 
  private:
   UdpTransport(int fd, UdpAddress local, std::optional<UdpAddress> remote)
@@ -59,7 +67,9 @@ class UdpTransport final : public Transport {
   int fd_;
   UdpAddress local_;
   std::optional<UdpAddress> remote_;
-  std::optional<UdpAddress> last_sender_;
+  std::optional<UdpAddress> peer_;         // udpin: adopted by the link layer
+  std::optional<UdpAddress> last_source_;
+  std::uint64_t peer_changes_ = 0;
 };
 
 }  // namespace skytrack::link

@@ -47,6 +47,9 @@ struct LinkCounters {
   std::uint64_t refused_replay = 0;
   std::uint64_t refused_too_old = 0;
   std::uint64_t refused_no_key = 0;  // signing required but no key loaded: everything is refused
+  // Datagrams with no frame that passed, from someone other than the peer answers go to (UDP): they
+  // change nothing, not even where answers go.
+  std::uint64_t rx_from_strangers = 0;
   std::uint64_t tx_bytes = 0;
   std::uint64_t tx_errors = 0;
   [[nodiscard]] std::uint64_t refused() const {

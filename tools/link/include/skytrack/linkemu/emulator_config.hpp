@@ -8,6 +8,8 @@
 //   framing: auto                   # auto: MAVLink frames where found, else per read | raw
 //   frame_timeout_ms: 250           # a partial frame held this long goes out as raw bytes
 //   stats_interval_s: 0             # print counters every N s (0 = only on SIGUSR1 and exit)
+//   return_path: authenticated      # who a udpin side answers: authenticated | any (see relay.hpp)
+//   key_file: ""                    # with authenticated: frames must verify with this signing key
 //   link: { ...DirectionConfig... } # both directions
 //   a_to_b: { ... }                 # per-direction overrides of `link`, field by field
 //   b_to_a: { ... }
@@ -26,6 +28,13 @@ namespace skytrack::link::emu {
 
 inline constexpr double kMinStatsIntervalS = 0.1;  // stats_interval_s: 0 (off) or at least this
 
+// Who a udpin side answers, and whose datagrams it relays (issue 11):
+//   authenticated  a sender whose datagram held a frame that verified with key_file (the ground
+//                  station's key), or without a key one with a good checksum; others are dropped, counted
+//   any            whoever sent last, everything relayed (byte streams that are not MAVLink; unsafe:
+//                  one datagram from anyone takes the answers)
+enum class ReturnPath : std::uint8_t { authenticated, any };
+
 struct EmulatorConfig {
   std::string a;  // endpoint strings
   std::string b;
@@ -33,6 +42,8 @@ struct EmulatorConfig {
   Framing framing = Framing::automatic;
   double frame_timeout_ms = 250.0;
   double stats_interval_s = 0.0;
+  ReturnPath return_path = ReturnPath::authenticated;
+  std::string key_file;  // the signing key frames must verify with ("" = a good checksum is enough)
   DirectionConfig a_to_b;
   DirectionConfig b_to_a;
 

@@ -45,6 +45,8 @@ class GroundLink {
   [[nodiscard]] const protocol::ParserStats& downlink_stats() const { return down_parser_.stats(); }
   [[nodiscard]] const protocol::ParserStats& uplink_stats() const { return up_parser_.stats(); }
   [[nodiscard]] std::uint64_t frames_sent() const { return sender_->frames_sent(); }
+  // Datagrams in which nothing passed the receive check, from an address that is not the link's peer.
+  [[nodiscard]] std::uint64_t datagrams_from_strangers() const { return datagrams_from_strangers_; }
   [[nodiscard]] std::string describe() const;
   // The local UDP port of the downlink (useful with udpin:...:0).
   [[nodiscard]] std::optional<std::uint16_t> downlink_port() const;
@@ -72,6 +74,7 @@ class GroundLink {
   link::TimerId bulk_timer_{};
   std::function<void(std::span<const std::uint8_t>, bool)> tap_;
   std::uint64_t send_refused_ = 0;
+  std::uint64_t datagrams_from_strangers_ = 0;
   bool down_error_reported_ = false;
   bool up_error_reported_ = false;
   bool send_error_reported_ = false;
