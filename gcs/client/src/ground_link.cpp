@@ -82,7 +82,7 @@ expected<std::unique_ptr<GroundLink>, std::string> GroundLink::open(const GcsCon
   });
   self->sender_->set_on_bulk_space([raw] { raw->pump_bulk(); });
 
-  auto watch = [&](link::Transport& t, protocol::StreamParser& parser, ReceivePath path, bool& reported,
+  auto watch = [&](link::Transport& t, protocol::PeerStreamParser& parser, ReceivePath path, bool& reported,
                    const char* name) -> expected<void, std::string> {
     auto r = loop.watch(t.fd(), link::IoEvents::readable, [raw, &t, &parser, path, &reported, name](link::IoEvents) {
       raw->on_readable(t, parser, path, reported, name);
@@ -120,7 +120,7 @@ std::optional<std::uint16_t> GroundLink::downlink_port() const {
   return std::nullopt;
 }
 
-void GroundLink::on_readable(link::Transport& t, protocol::StreamParser& parser, ReceivePath path,
+void GroundLink::on_readable(link::Transport& t, protocol::PeerStreamParser& parser, ReceivePath path,
                              bool& error_reported, const char* name) {
   std::array<std::uint8_t, 65536> buf;
   for (int i = 0; i < 64; ++i) {  // bounded: one busy link cannot starve the loop
@@ -134,14 +134,15 @@ void GroundLink::on_readable(link::Transport& t, protocol::StreamParser& parser,
     if (*n == 0) return;
     error_reported = false;
     bool authenticated = false;
-    parser.feed(std::span<const std::uint8_t>{buf.data(), *n}, [&](const protocol::Frame& f) {
+    const bool from_peer = t.source_is_peer();
+    parser.feed(std::span<const std::uint8_t>{buf.data(), *n}, from_peer, [&](const protocol::Frame& f) {
       if (!check_->check(path, f)) return;  // counted by the check; shown through note_rx_signing
       if (!authenticated) (void)t.adopt_source();  // a udpin link answers only whoever passed the check
       authenticated = true;
       if (tap_) tap_(f.raw_bytes(), false);
       if (auto m = f.decode()) station_.on_message(*m, f.sysid, f.compid);
     });
-    if (!authenticated && !t.source_is_peer()) ++datagrams_from_strangers_;
+    if (!authenticated && !from_peer) ++datagrams_from_strangers_;
   }
 }
 

@@ -136,7 +136,8 @@ void GroundLink::on_readable(LinkId link) {
     if (!n || *n == 0) break;
     c.rx_bytes += *n;
     bool authenticated = false;
-    parsers_[index(link)].feed({buf.data(), *n}, [&](const protocol::Frame& f) {
+    const bool from_peer = t.source_is_peer();
+    parsers_[index(link)].feed({buf.data(), *n}, from_peer, [&](const protocol::Frame& f) {
       ++c.rx_frames;
       if (!passes_signing(f, link)) return;
       // Answers follow only a sender whose frame passed (before handling it: the answer goes there).
@@ -144,7 +145,7 @@ void GroundLink::on_readable(LinkId link) {
       authenticated = true;
       handle(f, link);
     });
-    if (!authenticated && !t.source_is_peer()) ++c.rx_from_strangers;
+    if (!authenticated && !from_peer) ++c.rx_from_strangers;
   }
 }
 

@@ -108,9 +108,14 @@ TEST(SkytrackLinkReturnPath, WithAKeyOnlyAVerifiedSenderIsAnsweredAndStrangersAr
   ASSERT_TRUE(rig.attacker->write(plain.encode(gcs_heartbeat()).span()));
   EXPECT_TRUE(read_some(*rig.payload, 300ms).empty()) << "a stranger's datagram went through";
 
+  // A frame start just before the ground station's real frame, then more bytes: were the two senders'
+  // bytes one stream, the attacker's second datagram would complete the real frame and be credited.
+  const std::vector<std::uint8_t> start{protocol::magic_v2, 200, 0, 0, 0, 255, 190, 0, 0, 0, 1, 2, 3};
+  ASSERT_TRUE(rig.attacker->write(start));
   const auto captured = ground_enc.encode(gcs_heartbeat());
   ASSERT_TRUE(rig.ground->write(captured.span()));
   EXPECT_EQ(read_some(*rig.payload, 3000ms).size(), captured.size);
+  ASSERT_TRUE(rig.attacker->write(std::vector<std::uint8_t>(250, 0x55)));
   EXPECT_TRUE(rig.answer_reaches_ground(1));
 
   // The attacker again: garbage, unsigned, and the ground's own signed frame replayed from its address.
@@ -124,7 +129,7 @@ TEST(SkytrackLinkReturnPath, WithAKeyOnlyAVerifiedSenderIsAnsweredAndStrangersAr
   // The ground station's own datagrams always pass, even ones that do not verify (faults are the link's).
   ASSERT_TRUE(rig.ground->write(plain.encode(gcs_heartbeat()).span()));
   EXPECT_FALSE(read_some(*rig.payload, 3000ms).empty());
-  EXPECT_EQ(rig.strangers_dropped(), 23U);  // 2 x (10 garbage + 1 unsigned) + 1 replay
+  EXPECT_EQ(rig.strangers_dropped(), 25U);  // 2 x (10 garbage + 1 unsigned), the split frame's 2, 1 replay
 }
 
 TEST(SkytrackLinkReturnPath, WithoutAKeyAGoodChecksumIsWhatAuthenticates) {

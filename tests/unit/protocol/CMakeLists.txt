@@ -3,7 +3,7 @@ skytrack_test(NAME test_protocol_dialect
   LIBS skytrack::protocol skytrack::testsupport
   LABELS unit)
 skytrack_test(NAME test_protocol_framing
-  SOURCES test_frame.cpp test_parser.cpp test_signing.cpp test_tlog.cpp
+  SOURCES test_frame.cpp test_parser.cpp test_peer_parser.cpp test_signing.cpp test_tlog.cpp
   LIBS skytrack::protocol skytrack::testsupport
   LABELS unit)
 skytrack_test(NAME test_skytrack_mav

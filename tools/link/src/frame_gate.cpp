@@ -1,33 +1,33 @@
 #include "frame_gate.hpp"
 
-#include "skytrack/protocol/parser.hpp"
+#include "skytrack/protocol/peer_parser.hpp"
 #include "skytrack/protocol/signing.hpp"
 
 namespace skytrack::link::emu {
 namespace {
 
-// One side's state: its own parser (a frame may span datagrams from a byte stream) and verifier.
+// One side's state: its parser (the peer's datagrams are a stream, a stranger's stand alone) and verifier.
 class FrameGate {
  public:
   FrameGate(const std::optional<protocol::SigningKey>& key, const Clock& clock) {
     if (key) verifier_.emplace(*key, protocol::SigningPolicy::require_signed, clock);
   }
-  bool operator()(std::span<const std::uint8_t> datagram) {
+  bool operator()(std::span<const std::uint8_t> datagram, bool from_peer) {
     bool authenticated = false;
-    parser_.feed(datagram, [&](const protocol::Frame& f) {
+    parser_.feed(datagram, from_peer, [&](const protocol::Frame& f) {
       if (!verifier_ || verifier_->check(f)) authenticated = true;
     });
     return authenticated;
   }
 
  private:
-  protocol::StreamParser parser_;
+  protocol::PeerStreamParser parser_;
   std::optional<protocol::Verifier> verifier_;
 };
 
 Gate gate(const std::optional<protocol::SigningKey>& key, const Clock& clock) {
   auto g = std::make_shared<FrameGate>(key, clock);
-  return [g](std::span<const std::uint8_t> datagram) { return (*g)(datagram); };
+  return [g](std::span<const std::uint8_t> datagram, bool from_peer) { return (*g)(datagram, from_peer); };
 }
 
 }  // namespace

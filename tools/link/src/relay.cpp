@@ -64,11 +64,12 @@ void Relay::on_readable(Path& p) {
 
 bool Relay::admit(Path& p, std::span<const std::uint8_t> datagram) {
   if (!p.in.is_datagram()) return true;  // a stream has one peer
-  if (!p.gate || p.gate(datagram)) {
+  const bool from_peer = p.in.source_is_peer();
+  if (!p.gate || p.gate(datagram, from_peer)) {
     (void)p.in.adopt_source();  // no-op for a fixed destination
     return true;
   }
-  if (p.in.source_is_peer()) return true;
+  if (from_peer) return true;
   ++p.strangers_dropped;
   return false;
 }

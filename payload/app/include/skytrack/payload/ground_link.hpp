@@ -29,7 +29,7 @@
 #include <skytrack/payload/watchdogs.hpp>
 #include <skytrack/protocol/frame.hpp>
 #include <skytrack/protocol/paced_sender.hpp>
-#include <skytrack/protocol/parser.hpp>
+#include <skytrack/protocol/peer_parser.hpp>
 #include <skytrack/protocol/signing.hpp>
 #include <skytrack/shared/event_loop.hpp>
 #include <skytrack/shared/transport.hpp>
@@ -144,7 +144,7 @@ class GroundLink {
   std::shared_ptr<spdlog::logger> log_;
   MonoTime boot_;
 
-  std::array<protocol::StreamParser, 2> parsers_;
+  std::array<protocol::PeerStreamParser, 2> parsers_;
   std::array<std::unique_ptr<protocol::Verifier>, 2> verifiers_;
   bool have_key_ = false;
   protocol::Signer* uplink_signer_;

@@ -30,9 +30,10 @@ namespace skytrack::link::emu {
 // Per-direction seeds derived from the one printed seed (splitmix64), so each is replayable.
 [[nodiscard]] std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream);
 
-// Whether a datagram holds an authenticated frame. Stateful (a verifier's replay state): it sees every
-// datagram read from its side.
-using Gate = std::function<bool(std::span<const std::uint8_t> datagram)>;
+// Whether a datagram holds an authenticated frame; `from_peer`: it came from the side's peer (whose
+// datagrams form one stream, where a stranger's stands alone: protocol::PeerStreamParser). Stateful (a
+// verifier's replay state): it sees every datagram read from its side.
+using Gate = std::function<bool(std::span<const std::uint8_t> datagram, bool from_peer)>;
 struct Gates {
   Gate a;  // datagrams read from A
   Gate b;  // datagrams read from B

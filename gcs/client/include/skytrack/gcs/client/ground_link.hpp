@@ -19,7 +19,7 @@
 #include "skytrack/gcs/client/receive_check.hpp"
 #include "skytrack/protocol/frame.hpp"
 #include "skytrack/protocol/paced_sender.hpp"
-#include "skytrack/protocol/parser.hpp"
+#include "skytrack/protocol/peer_parser.hpp"
 #include "skytrack/protocol/replay_state.hpp"
 #include "skytrack/protocol/signing.hpp"
 #include "skytrack/shared/endpoint.hpp"
@@ -53,7 +53,7 @@ class GroundLink {
 
  private:
   GroundLink(const GcsConfig& config, link::EventLoop& loop, GroundStation& station);
-  void on_readable(link::Transport& t, protocol::StreamParser& parser, ReceivePath path, bool& error_reported,
+  void on_readable(link::Transport& t, protocol::PeerStreamParser& parser, ReceivePath path, bool& error_reported,
                    const char* name);
   void send(const protocol::Message& m, link::Priority p);
   void pump_bulk();
@@ -68,8 +68,8 @@ class GroundLink {
   std::optional<protocol::Signer> signer_;
   std::unique_ptr<ReceiveCheck> check_;
   std::unique_ptr<protocol::ReplayState> replay_state_;  // after check_: saved and gone before its verifiers
-  protocol::StreamParser down_parser_;
-  protocol::StreamParser up_parser_;
+  protocol::PeerStreamParser down_parser_;
+  protocol::PeerStreamParser up_parser_;
   link::TimerId tick_timer_{};
   link::TimerId bulk_timer_{};
   std::function<void(std::span<const std::uint8_t>, bool)> tap_;
