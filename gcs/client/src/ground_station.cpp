@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <type_traits>
 
 namespace skytrack::gcs {
@@ -53,6 +54,10 @@ GroundStation::GroundStation(const GcsConfig& config, const Clock& clock)
       streamer_{config.joystick.stream_rate_hz} {
   const auto start = clock_.now() - 1h;
   last_heartbeat_sent_ = last_discovery_ = last_timesync_ = start;
+  // Transfer ids must differ between ground-station processes: a second one counting from 1 had its
+  // upload answered with the first one's COMPLETE and never applied (issue 11). A random start makes a
+  // repeat unlikely; the payload also tells transfers with one id apart by their content.
+  next_transfer_id_ = static_cast<std::uint16_t>(1 + std::random_device{}() % 0xFFFF);
 }
 
 void GroundStation::event(const std::string& text) {
@@ -399,7 +404,9 @@ expected<void, std::string> GroundStation::upload_template(transfer::TemplateIma
   sc.target_component = config_.identity.camera_component;
   sc.flags = flags;
   const auto w = image.width, h = image.height;
-  auto sender = transfer::make_sender(std::move(image), next_transfer_id_++, sc, clock_.now());
+  const std::uint16_t transfer_id = next_transfer_id_;
+  next_transfer_id_ = static_cast<std::uint16_t>(transfer_id == 0xFFFF ? 1 : transfer_id + 1);  // 0 is no transfer
+  auto sender = transfer::make_sender(std::move(image), transfer_id, sc, clock_.now());
   if (!sender) return unexpected(std::string{"template refused before sending: "} + std::string{transfer::to_string(sender.error())});
   upload_.emplace(std::move(*sender));
   last_upload_state_ = transfer::UploadState::InProgress;

@@ -291,17 +291,17 @@ msg::SkytrackTemplateAck TemplateReceiver::make_final_ack(const Finished& f) con
   msg::SkytrackTemplateAck ack{};
   ack.target_system = f.sender_system;
   ack.target_component = f.sender_component;
-  ack.transfer_id = f.transfer_id;
+  ack.transfer_id = f.begin.transfer_id;
   ack.status = f.status;
-  ack.received_count = f.status == kComplete ? f.chunk_count : 0;
-  ack.base_index = f.status == kComplete ? f.chunk_count : 0;
+  ack.received_count = f.status == kComplete ? f.begin.chunk_count : 0;
+  ack.base_index = f.status == kComplete ? f.begin.chunk_count : 0;
   return ack;
 }
 
 std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_begin(const msg::SkytrackTemplateBegin& begin,
                                                                    std::uint8_t sender_system,
                                                                    std::uint8_t sender_component, MonoTime now) {
-  if (finished_ && finished_->transfer_id == begin.transfer_id) return make_final_ack(*finished_);
+  if (finished_ && same_transfer(finished_->begin, begin)) return make_final_ack(*finished_);
   if (active_ && same_transfer(active_->begin, begin)) {
     active_->last_ack = now;
     active_->since_ack = 0;
@@ -310,7 +310,7 @@ std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_begin(const msg::Sk
   if (auto reject = check_begin(begin)) {
     ++stats_.transfers_rejected;
     active_.reset();
-    finished_ = Finished{begin.transfer_id, *reject, begin.chunk_count, sender_system, sender_component};
+    finished_ = Finished{begin, *reject, sender_system, sender_component};
     return make_final_ack(*finished_);
   }
   ++stats_.transfers_started;
@@ -329,7 +329,8 @@ std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_begin(const msg::Sk
 
 std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_chunk(const msg::SkytrackTemplateChunk& chunk,
                                                                    MonoTime now) {
-  if (finished_ && finished_->transfer_id == chunk.transfer_id && !(active_ && active_->begin.transfer_id == chunk.transfer_id)) {
+  if (finished_ && finished_->begin.transfer_id == chunk.transfer_id &&
+      !(active_ && active_->begin.transfer_id == chunk.transfer_id)) {
     ++stats_.chunks_duplicate;
     return std::nullopt;  // the sender's probe (BEGIN) gets the final ACK again
   }
@@ -361,7 +362,7 @@ std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_chunk(const msg::Sk
   if (a.received == a.have.size()) {
     if (protocol::crc32(a.bytes) != a.begin.crc32) {
       ++stats_.crc_mismatches;
-      finished_ = Finished{a.begin.transfer_id, kCrcMismatch, a.begin.chunk_count, a.sender_system, a.sender_component};
+      finished_ = Finished{a.begin, kCrcMismatch, a.sender_system, a.sender_component};
       active_.reset();
       return make_final_ack(*finished_);
     }
@@ -387,7 +388,7 @@ std::optional<msg::SkytrackTemplateAck> TemplateReceiver::poll(MonoTime now) {
   if (!active_ || active_->assembled) return std::nullopt;
   Active& a = *active_;
   if (now - a.last_chunk >= config_.abandon_after) {
-    finished_ = Finished{a.begin.transfer_id, kAborted, a.begin.chunk_count, a.sender_system, a.sender_component};
+    finished_ = Finished{a.begin, kAborted, a.sender_system, a.sender_component};
     active_.reset();
     return std::nullopt;
   }
@@ -412,7 +413,7 @@ msg::SkytrackTemplateAck TemplateReceiver::finish(std::uint8_t final_status) {
     return ack;
   }
   const Active& a = *active_;
-  finished_ = Finished{a.begin.transfer_id, final_status, a.begin.chunk_count, a.sender_system, a.sender_component};
+  finished_ = Finished{a.begin, final_status, a.sender_system, a.sender_component};
   if (final_status == kComplete) {
     ++stats_.transfers_completed;
   } else {

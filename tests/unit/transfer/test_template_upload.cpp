@@ -157,6 +157,42 @@ TEST(TemplateUpload, ALargePatchOnACleanLinkNeedsNoRetransmission) {
   EXPECT_EQ(r.progress.retransmissions, 0U);
 }
 
+// Issue 11: a second ground-station process whose transfer ids started where the first one's did. A BEGIN
+// with the finished transfer's id but other content is a new transfer, applied; the same BEGIN again is
+// the finished one (its sender missed the final ACK) and gets COMPLETE again without a second apply.
+TEST(TemplateReceiver, ABeginWithAFinishedIdButOtherContentStartsANewTransfer) {
+  TemplateReceiver receiver;
+  MonoTime now{std::chrono::hours{1}};
+  const auto exchange = [&](const TemplateImage& image) {
+    auto sender = make_sender(image, 1, SenderConfig{}, now);
+    EXPECT_TRUE(sender.has_value());
+    std::optional<TemplateImage> got;
+    for (int i = 0; i < 1000 && sender->state() == UploadState::InProgress; ++i, now += 10ms) {
+      const auto m = sender->next(now);
+      if (!m) continue;
+      std::optional<msg::SkytrackTemplateAck> ack;
+      if (const auto* b = std::get_if<msg::SkytrackTemplateBegin>(&*m)) ack = receiver.on_begin(*b, 255, 190, now);
+      if (const auto* c = std::get_if<msg::SkytrackTemplateChunk>(&*m)) ack = receiver.on_chunk(*c, now);
+      if (auto done = receiver.take_completed()) {
+        got = done;
+        ack = receiver.finish(1 /* COMPLETE */);
+      }
+      if (ack) sender->on_ack(*ack, now);
+    }
+    EXPECT_EQ(sender->state(), UploadState::Complete);
+    return got;
+  };
+  const auto first = textured(36, 22, 1);
+  const auto second = textured(28, 16, 2);
+  ASSERT_TRUE(exchange(first));
+  const auto got = exchange(second);
+  ASSERT_TRUE(got) << "the second upload was answered with the first one's COMPLETE and never applied";
+  EXPECT_EQ(got->bytes, second.bytes);
+  EXPECT_EQ(receiver.stats().transfers_completed, 2U);
+  EXPECT_FALSE(exchange(second)) << "a repeat of the finished transfer was applied twice";
+  EXPECT_EQ(receiver.stats().transfers_completed, 2U);
+}
+
 TEST(TemplateUpload, CompletesOverTwentyPercentLossWithDuplicatesAndReordering) {
   const auto image = textured(64, 64, 2);
   const Faults bad{0.2, 0.05, 0.05};

@@ -9,7 +9,8 @@
 //   resends only the chunks the ACK says are missing (and old enough not to be still in flight);
 //   no ACK for a while → resends BEGIN, which doubles as "tell me what you have" (backing off during an outage)
 //                    ◀──────────────────────────    ACK(COMPLETE | CRC_MISMATCH | REJECTED_*), repeated for
-//                                                   any later BEGIN/CHUNK of that transfer (the final ACK may be lost)
+//                                                   any later BEGIN/CHUNK of that transfer (the final ACK may be lost);
+//                                                   "that transfer" = same id AND content (size, CRC, layout)
 //
 // Both sides are pure state machines: messages in, messages out, time passed in. The sender is pulled:
 // the link asks next(now) whenever its bulk queue has emptied, so nothing queues up in front of a slow link
@@ -181,10 +182,12 @@ class TemplateReceiver {
     MonoTime last_ack;
     bool assembled = false;  // all bytes in, CRC good, waiting for finish()
   };
+  // The last transfer that ended, so a sender that missed the final ACK gets it again. It is known by
+  // its BEGIN (id and content): a BEGIN with the same id but another size or CRC — another ground-station
+  // process that counted ids from the same start — is a new transfer, never answered from this one.
   struct Finished {
-    std::uint16_t transfer_id = 0;
+    msg::SkytrackTemplateBegin begin;
     std::uint8_t status = 0;
-    std::uint16_t chunk_count = 0;
     std::uint8_t sender_system = 0;
     std::uint8_t sender_component = 0;
   };

@@ -146,7 +146,7 @@ class GroundStation {
   std::uint16_t next_request_id_ = 1;
 
   std::optional<transfer::TemplateSender> upload_;
-  std::uint16_t next_transfer_id_ = 1;
+  std::uint16_t next_transfer_id_ = 1;  // random start (see the constructor)
   transfer::UploadState last_upload_state_ = transfer::UploadState::InProgress;
 
   transfer::FrameReassembler reassembler_;
