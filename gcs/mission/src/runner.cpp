@@ -12,7 +12,7 @@ std::chrono::nanoseconds seconds(double s) {
 }
 std::string fmt_s(double s) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.1f s", s);
+  std::snprintf(b, sizeof b, "%.2f s", s);
   return b;
 }
 StepResult fail(std::string why) { return StepResult{false, std::move(why), 0}; }

@@ -2,7 +2,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 skytrack_test(NAME e2e_system
   SOURCES test_tracking_e2e.cpp test_attacks_e2e.cpp test_bad_input_e2e.cpp test_demo_e2e.cpp
-          test_gcs_killed_e2e.cpp
+          test_gcs_killed_e2e.cpp test_ground_station_process_e2e.cpp
   LIBS skytrack::protocol skytrack::transfer skytrack::testsupport ${OpenCV_LIBS}
   LABELS e2e TIMEOUT 400 SERIAL)
 target_include_directories(e2e_system PRIVATE ${PROJECT_SOURCE_DIR}/tests/loopback/payload)

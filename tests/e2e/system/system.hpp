@@ -107,6 +107,8 @@ struct SystemOptions {
   std::string camera_uri;                 // "" = the sim (world_yaml); else e.g. "crop:images:DIR/img"
   bool start_payload = true;              // false: the test calls start_payload() (after binding its ground side)
   bool signing_required = true;           // false: the payload takes unsigned frames (peers without the key)
+  bool link_verifies = false;             // the skytrack-link processes get the key (--key): a new sender's
+                                          // frames must verify (without: a good checksum is enough)
 };
 
 class System {
@@ -206,6 +208,7 @@ class System {
     std::vector<std::string> argv{program("skytrack-link").string(), "--a", "udpin:127.0.0.1:" + std::to_string(a),
                                   "--b", "udp:127.0.0.1:" + std::to_string(b_target) + "@" + std::to_string(b_local),
                                   "--seed", std::to_string(options_.seed)};
+    if (options_.link_verifies) argv.insert(argv.end(), {"--key", key_path_.string()});
     argv.insert(argv.end(), flags.begin(), flags.end());
     links_[name] = std::make_unique<Process>(name, argv, dir_.path());
     if (!links_[name]->wait_for_output("skytrack-link ready", std::chrono::seconds{10}))
