@@ -14,7 +14,8 @@ else()
   set(areas
     unit/camera unit/eval unit/gcs unit/gimbal unit/link unit/payload unit/protocol unit/shared unit/sim
     unit/tracking unit/transfer unit/video
-    loopback/camera loopback/gcs loopback/gimbal loopback/link loopback/payload loopback/transfer loopback/video
+    loopback/camera loopback/gcs loopback/gimbal loopback/link loopback/payload loopback/startup
+    loopback/transfer loopback/video
     conformance/protocol conformance/ecosystem e2e/system eval/tracking
     bench/gcs bench/gimbal bench/link bench/protocol bench/sim bench/tracking bench/transfer)
 endif()

@@ -3,7 +3,6 @@
 #                            table, watchdogs, mode logic, loop counters (unit-tested without any I/O)
 #   skytrack-payload       — the program (built when the libraries it wires exist)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
-find_package(yaml-cpp REQUIRED)
 
 add_library(skytrack_payload_core STATIC
   src/config.cpp src/frame_ring.cpp src/param_table.cpp src/message_scheduler.cpp src/commands.cpp
@@ -11,9 +10,8 @@ add_library(skytrack_payload_core STATIC
 add_library(skytrack::payload_core ALIAS skytrack_payload_core)
 target_include_directories(skytrack_payload_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(skytrack_payload_core PUBLIC skytrack::shared skytrack::gimbal skytrack::tracking skytrack::video
-                      opencv_core opencv_imgproc
-                      PRIVATE yaml-cpp)
+target_link_libraries(skytrack_payload_core PUBLIC skytrack::shared skytrack::config skytrack::gimbal
+                      skytrack::tracking skytrack::video opencv_core opencv_imgproc)
 skytrack_warnings(skytrack_payload_core)
 
 # The wiring: built once the libraries it wires exist (they are written in parallel).

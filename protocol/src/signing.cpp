@@ -3,14 +3,15 @@
 #include <fcntl.h>
 #include <openssl/crypto.h>
 #include <openssl/sha.h>
+#include <skytrack/shared/file.hpp>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -22,6 +23,7 @@ std::string_view to_string(KeyError e) {
   switch (e) {
     case KeyError::not_found: return "key file not found";
     case KeyError::unreadable: return "key file cannot be read";
+    case KeyError::not_a_file: return "key file path is not a regular file (a directory, FIFO or device)";
     case KeyError::bad_format: return "key file must hold 64 hex digits or 32 raw bytes";
     case KeyError::insecure_permissions: return "key file is accessible by group or others (chmod 600 it)";
     case KeyError::write_failed: return "key file cannot be written";
@@ -32,10 +34,19 @@ std::string_view to_string(KeyError e) {
 std::string_view to_string(SignerError e) {
   switch (e) {
     case SignerError::state_unreadable: return "signing state file cannot be read";
+    case SignerError::state_not_a_file: return "signing state path is not a regular file (a directory, FIFO or device)";
     case SignerError::state_corrupt: return "signing state file does not hold a timestamp";
     case SignerError::state_write_failed: return "signing state file cannot be written";
   }
   return "unknown signer error";
+}
+
+std::string describe(SignerError e, const std::filesystem::path& file) {
+  std::string text = file.string() + ": " + std::string{to_string(e)};
+  if (e == SignerError::state_write_failed) {
+    if (const std::string why = why_not_writable(file); !why.empty()) text += " (" + why + ")";
+  }
+  return text;
 }
 
 std::string_view to_string(Rejection r) {
@@ -98,14 +109,15 @@ expected<SigningKey, KeyError> SigningKey::load(const std::filesystem::path& pat
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(st)) return unexpected(KeyError::not_found);
+  if (!std::filesystem::is_regular_file(st)) return unexpected(KeyError::not_a_file);
   using std::filesystem::perms;
   if ((st.permissions() & (perms::group_all | perms::others_all)) != perms::none) {
     return unexpected(KeyError::insecure_permissions);
   }
-  std::ifstream in{path, std::ios::binary};
-  if (!in) return unexpected(KeyError::unreadable);
-  std::vector<char> content{std::istreambuf_iterator<char>{in}, std::istreambuf_iterator<char>{}};
-  if (in.bad()) return unexpected(KeyError::unreadable);
+  // A key is 32 raw bytes or 64 hex digits with some whitespace: a larger file is not a key.
+  const auto text = read_file(path, 4096);
+  if (!text) return unexpected(text.error().reason.starts_with("is ") ? KeyError::bad_format : KeyError::unreadable);
+  const std::string& content = *text;
 
   std::array<std::uint8_t, 32> bytes{};
   if (content.size() == bytes.size() &&
@@ -166,18 +178,22 @@ expected<Signer, SignerError> Signer::create(const SigningKey& key, std::uint8_t
   if (!state_file.empty()) {
     std::error_code ec;
     if (std::filesystem::exists(state_file, ec)) {
-      std::ifstream in{state_file};
-      if (!in) return unexpected(SignerError::state_unreadable);
-      std::string text;
-      std::getline(in, text);
-      const auto* end = text.data() + text.size();
-      const auto [ptr, err] = std::from_chars(text.data(), end, stored);
+      if (!std::filesystem::is_regular_file(state_file, ec)) return unexpected(SignerError::state_not_a_file);
+      const auto content = read_file(state_file, 256);  // one decimal number and a newline
+      if (!content) return unexpected(SignerError::state_unreadable);
+      const std::string text = content->substr(0, content->find('\n'));
+      const auto [ptr, err] = std::from_chars(text.data(), text.data() + text.size(), stored);
       if (err != std::errc{} || text.empty()) return unexpected(SignerError::state_corrupt);
       (void)ptr;
     }
   }
   // The first sign() uses max(clock, stored + 1).
-  return Signer{key, link_id, clock, std::move(state_file), stored};
+  Signer signer{key, link_id, clock, std::move(state_file), stored};
+  if (auto saved = signer.save_state(); !saved) {
+    signer.state_file_.clear();  // nothing to save on destruction either
+    return unexpected(saved.error());
+  }
+  return signer;
 }
 
 Signer::Signer(const SigningKey& key, std::uint8_t link_id, const Clock& clock, std::filesystem::path state_file,
@@ -254,8 +270,10 @@ expected<void, SignerError> Verifier::save_state(const std::filesystem::path& fi
 expected<void, SignerError> Verifier::load_state(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) return {};
-  std::ifstream in{file};
-  if (!in) return unexpected(SignerError::state_unreadable);
+  if (!std::filesystem::is_regular_file(file, ec)) return unexpected(SignerError::state_not_a_file);
+  const auto content = read_file(file);
+  if (!content) return unexpected(SignerError::state_unreadable);
+  std::istringstream in{*content};
   std::map<std::uint32_t, std::uint64_t> loaded;
   std::string line;
   while (std::getline(in, line)) {
@@ -274,7 +292,6 @@ expected<void, SignerError> Verifier::load_state(const std::filesystem::path& fi
     }
     loaded[static_cast<std::uint32_t>((v[0] << 16) | (v[1] << 8) | v[2])] = v[3];
   }
-  if (in.bad()) return unexpected(SignerError::state_unreadable);
   for (const auto& [key, timestamp] : loaded) {
     auto it = streams_.find(key);
     if (it == streams_.end()) {

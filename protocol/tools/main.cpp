@@ -7,6 +7,7 @@
 #include <skytrack/protocol/signing.hpp>
 #include <skytrack/protocol/tlog.hpp>
 #include <skytrack/shared/clock.hpp>
+#include <skytrack/shared/main_guard.hpp>
 #include <skytrack/shared/version.hpp>
 
 #include <CLI/CLI.hpp>
@@ -256,4 +257,6 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace skytrack::protocol::tools
 
-int main(int argc, char** argv) { return skytrack::protocol::tools::run(argc, argv); }
+int main(int argc, char** argv) {
+  return skytrack::guarded_main("skytrack-mav", [&] { return skytrack::protocol::tools::run(argc, argv); });
+}

@@ -68,7 +68,7 @@ std::string Node::key_path(std::string_view key) const {
 
 Node Node::lookup(std::string_view key, bool opened) const {
   reader_->mark(path_, key, opened);
-  return Node{find_key(node_, key), key_path(key), reader_};
+  return Node{find_key(node_, key), key_path(key), reader_, line()};
 }
 
 Node Node::child(std::string_view key) const { return lookup(key, true); }
@@ -77,7 +77,7 @@ Node Node::at(std::size_t index) const {
   const std::string path = path_ + "[" + std::to_string(index) + "]";
   reader_->asked_.try_emplace(path);
   return Node{is_sequence() && index < node_.size() ? node_[index] : YAML::Node{YAML::NodeType::Undefined}, path,
-              reader_};
+              reader_, line()};
 }
 
 std::vector<std::string> Node::keys() const {
@@ -87,7 +87,10 @@ std::vector<std::string> Node::keys() const {
   return out;
 }
 
-int Node::line() const { return line_of_mark(node_); }
+int Node::line() const {
+  const int at = line_of_mark(node_);
+  return at > 0 ? at : line_hint_;
+}
 
 bool Node::expect_map() const {
   if (!present() || node_.IsMap()) return true;
@@ -128,10 +131,14 @@ bool Node::parse_number(const std::string& text, double& value) const {
   return true;
 }
 
-void Node::error(const std::string& message) const { reader_->add_error(path_, line(), message); }
+void Node::error(const std::string& message) const {
+  // The value as a whole is wrong (a mapping where a list belongs): its keys are not refused one by one.
+  reader_->asked_.erase(path_);
+  reader_->add_error(path_, line(), message);
+}
 
 void Node::error(std::string_view key, const std::string& message) const {
-  const Node c{find_key(node_, key), key_path(key), reader_};
+  const Node c{find_key(node_, key), key_path(key), reader_, line()};
   reader_->add_error(c.path_, c.present() ? c.line() : line(), message);
 }
 

@@ -3,8 +3,8 @@
 //   run MISSION.yaml     scripted operation; exit 0 only when every step succeeded
 //   keygen [--out FILE]  a new 32-byte signing key, mode 0600
 //   replay SESSION.tlog  telemetry CSV of a recorded session; --frames DIR re-renders frames with overlays
-// Config parsing may throw inside libraries at start-up; everything is caught here and becomes a message
-// and a non-zero exit.
+// Errors at start-up are values that name their file and line (exit 2); anything thrown that nobody
+// expected is reported by type by guarded_main (exit 70).
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -12,6 +12,7 @@
 #include "skytrack/gcs/client/station.hpp"
 #include "skytrack/gcs/console/console.hpp"
 #include "skytrack/gcs/mission/runner.hpp"
+#include "skytrack/shared/main_guard.hpp"
 #include "skytrack/shared/version.hpp"
 
 namespace {
@@ -31,7 +32,7 @@ skytrack::expected<GcsConfig, std::string> build_config(const Overrides& o) {
   if (file.empty() && std::filesystem::exists("config/gcs.yaml")) file = "config/gcs.yaml";
   if (!file.empty()) {
     auto loaded = skytrack::gcs::load_gcs_config(file);
-    if (!loaded) return skytrack::unexpected(loaded.error());
+    if (!loaded) return skytrack::unexpected(skytrack::config::to_string(loaded.error()));
     c = *loaded;
   }
   if (!o.downlink.empty()) c.links.downlink = o.downlink;
@@ -45,7 +46,10 @@ skytrack::expected<GcsConfig, std::string> build_config(const Overrides& o) {
     c.console.graphics = *g;
   }
   if (!o.session_root.empty()) c.session.root = o.session_root;
-  if (auto v = c.validate(); !v) return skytrack::unexpected(v.error());
+  if (const auto bad = c.validate(); !bad.empty()) {
+    return skytrack::unexpected("with the command-line options:\n" +
+                                skytrack::config::to_string(skytrack::config::from_field_errors(bad, "")));
+  }
   return c;
 }
 
@@ -53,7 +57,7 @@ int open_and(const Overrides& o, const std::string& kind,
              const std::function<int(skytrack::gcs::Station&, const GcsConfig&)>& body) {
   auto config = build_config(o);
   if (!config) {
-    std::cerr << "skytrack-gcs: config: " << config.error() << "\n";
+    std::cerr << "skytrack-gcs: bad configuration:\n" << config.error();
     return 2;
   }
   skytrack::SystemClock clock;
@@ -65,9 +69,7 @@ int open_and(const Overrides& o, const std::string& kind,
   return body(**station, *config);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"skytrack-gcs: the terminal ground station for the skytrack payload"};
   app.set_version_flag("--version", std::string{skytrack::version_string()});
   app.require_subcommand(1);
@@ -113,7 +115,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  try {
+  {
     if (*keygen) return skytrack::gcs::keygen(key_out, force);
     if (*replay) {
       replay_options.tlog = replay_tlog;
@@ -124,7 +126,7 @@ int main(int argc, char** argv) {
     if (*run) {
       auto mission = skytrack::gcs::load_mission(mission_file);
       if (!mission) {  // refused before anything is sent
-        std::cerr << "skytrack-gcs: mission refused: " << mission.error().to_string() << "\n";
+        std::cerr << "skytrack-gcs: mission refused:\n" << skytrack::config::to_string(mission.error());
         return 2;
       }
       return open_and(o, "run", [&](skytrack::gcs::Station& station, const GcsConfig&) {
@@ -141,9 +143,12 @@ int main(int argc, char** argv) {
         return skytrack::gcs::run_console(station, config, console_options);
       });
     }
-  } catch (const std::exception& e) {
-    std::cerr << "skytrack-gcs: " << e.what() << "\n";
-    return 2;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return skytrack::guarded_main("skytrack-gcs", [&] { return run(argc, argv); });
 }

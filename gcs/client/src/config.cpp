@@ -1,11 +1,7 @@
-// config/gcs.yaml → GcsConfig. yaml-cpp throws; start-up only, every exception becomes an error value.
+// config/gcs.yaml → GcsConfig through the one config reader (skytrack/shared/config.hpp).
 #include "skytrack/gcs/client/config.hpp"
 
-#include <yaml-cpp/yaml.h>
-
-#include <fstream>
-#include <set>
-#include <sstream>
+#include <charconv>
 
 #include "skytrack/shared/endpoint.hpp"
 
@@ -13,46 +9,111 @@ namespace skytrack::gcs {
 
 namespace {
 
-struct Bad {
-  int line;
-  std::string message;
-};
+using config::Node;
 
-int line_of(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+void read_axis(const Node& n, AxisShaping& a) {
+  if (!n.expect_map()) return;
+  n.read("axis", a.index);
+  n.read("deadband", a.deadband);
+  n.read("expo", a.expo);
+  n.read("invert", a.inverted);
+}
 
-void known_keys(const YAML::Node& map, const std::string& where, std::set<std::string> keys) {
-  if (!map) return;
-  if (!map.IsMap()) throw Bad{line_of(map), where + ": expected a map"};
-  for (const auto& kv : map) {
-    if (!keys.contains(kv.first.Scalar())) {
-      throw Bad{line_of(kv.first), where + ": unknown key '" + kv.first.Scalar() + "'"};
+// buttons: {0: track, 1: stop}: keys are SDL button numbers, values actions.
+void read_buttons(const Node& n, std::map<int, ButtonAction>& buttons) {
+  if (!n.present()) return;
+  if (!n.is_map()) {
+    n.error("expected a map of button: action");
+    return;
+  }
+  buttons.clear();
+  for (const auto& key : n.keys()) {
+    int button = -1;
+    const auto [end, ec] = std::from_chars(key.data(), key.data() + key.size(), button);
+    std::string name;
+    if (!n.read(key, name)) continue;
+    if (ec != std::errc{} || end != key.data() + key.size()) {
+      n.error(key, "'" + key + "' is not a button number");
+    } else if (const auto action = button_action_from_string(name)) {
+      buttons[button] = *action;
+    } else {
+      n.error(key, "unknown action '" + name + "' (track, stop, centre, select)");
     }
   }
 }
 
-template <class T>
-void read(const YAML::Node& map, const char* key, T& out, const std::string& where) {
-  if (!map || !map[key]) return;
-  try {
-    out = map[key].as<T>();
-  } catch (const YAML::Exception&) {
-    throw Bad{line_of(map[key]), where + "." + key + ": wrong type ('" + map[key].Scalar() + "')"};
+void read_joystick(const Node& js, JoystickConfig& j) {
+  if (!js.expect_map()) return;
+  js.read("enabled", j.enabled);
+  js.read("device", j.device);
+  js.read("stream_rate_hz", j.stream_rate_hz);
+  read_axis(js.child("yaw"), j.yaw);
+  read_axis(js.child("pitch"), j.pitch);
+  read_buttons(js.child("buttons"), j.buttons);
+}
+
+void read_console(const Node& con, ConsoleSection& c) {
+  if (!con.expect_map()) return;
+  con.read("select_box_px", c.select_box_px);
+  con.read("jog_rate", c.jog_rate);
+  con.read("jog_hold_ms", c.jog_hold_ms);
+  if (std::string mode; con.read("graphics", mode)) {
+    if (const auto g = console_graphics_from_string(mode)) {
+      c.graphics = *g;
+    } else {
+      con.error("graphics", "unknown mode '" + mode + "' (auto, symbols, sixel)");
+    }
   }
 }
 
-void read_id(const YAML::Node& map, const char* key, std::uint8_t& out) {
-  int v = out;
-  read(map, key, v, "identity");
-  if (v < 1 || v > 255) throw Bad{line_of(map[key]), std::string{"identity."} + key + ": not in [1, 255]"};
-  out = static_cast<std::uint8_t>(v);
+// Relative paths in the file are relative to the file's folder.
+void read_path_from(const Node& n, std::string_view key, std::string& out, const std::filesystem::path& base) {
+  if (n.read(key, out) && !out.empty() && std::filesystem::path{out}.is_relative()) out = (base / out).string();
 }
 
-void read_axis(const YAML::Node& n, AxisShaping& a, const std::string& where) {
-  known_keys(n, where, {"axis", "deadband", "expo", "invert"});
-  read(n, "axis", a.index, where);
-  read(n, "deadband", a.deadband, where);
-  read(n, "expo", a.expo, where);
-  read(n, "invert", a.inverted, where);
+void read_config(Node root, const std::filesystem::path& base_dir, GcsConfig& c) {
+  if (const Node id = root.child("identity"); id.expect_map()) {
+    id.read("system_id", c.identity.system_id);
+    id.read("component_id", c.identity.component_id);
+    id.read("payload_system", c.identity.payload_system);
+    id.read("camera_component", c.identity.camera_component);
+    id.read("gimbal_component", c.identity.gimbal_component);
+  }
+  if (const Node links = root.child("links"); links.expect_map()) {
+    links.read("downlink", c.links.downlink);
+    links.read("uplink", c.links.uplink);
+    links.read("uplink_bits_per_second", c.links.uplink_bits_per_second);
+  }
+  if (const Node signing = root.child("signing"); signing.expect_map()) {
+    read_path_from(signing, "key_file", c.signing.key_file, base_dir);
+    signing.read("sign_uplink", c.signing.sign_uplink);
+    signing.read("downlink_require_signed", c.signing.downlink_require_signed);
+    read_path_from(signing, "state_file", c.signing.state_file, base_dir);
+  }
+  if (const Node cmd = root.child("commands"); cmd.expect_map()) {
+    cmd.read("ack_timeout_ms", c.commands.ack_timeout_ms);
+    cmd.read("default_timeout_s", c.commands.default_timeout_s);
+  }
+  root.read("discovery_interval_ms", c.discovery_interval_ms);
+  if (const Node session = root.child("session"); session.expect_map()) {
+    session.read("root", c.session.root);
+    session.read("write_frames", c.session.write_frames);
+    session.read("write_overlays", c.session.write_overlays);
+  }
+  read_joystick(root.child("joystick"), c.joystick);
+  read_console(root.child("console"), c.console);
+}
+
+void check_id(FieldErrors& out, const char* field, std::uint8_t v) {
+  if (v < 1) out.push_back({std::string{"identity."} + field, "must be in [1, 255], got 0"});
+}
+
+expected<GcsConfig, config::ConfigErrors> read(expected<config::Reader, config::ConfigError> reader,
+                                               const std::filesystem::path& base_dir) {
+  if (!reader) return unexpected(config::ConfigErrors{reader.error()});
+  GcsConfig c;
+  read_config(reader->root(), base_dir, c);
+  return reader->finish(std::move(c));
 }
 
 }  // namespace
@@ -73,119 +134,35 @@ std::optional<ConsoleGraphics> console_graphics_from_string(std::string_view s) 
   return std::nullopt;
 }
 
-expected<void, std::string> GcsConfig::validate() const {
-  if (auto r = link::parse_endpoint(links.downlink); !r) return unexpected("links.downlink: " + r.error().message);
-  if (auto r = link::parse_endpoint(links.uplink); !r) return unexpected("links.uplink: " + r.error().message);
-  if (!(links.uplink_bits_per_second >= 300)) return unexpected(std::string{"links.uplink_bits_per_second: < 300"});
+FieldErrors GcsConfig::validate() const {
+  FieldErrors out;
+  check_id(out, "system_id", identity.system_id);
+  check_id(out, "component_id", identity.component_id);
+  check_id(out, "payload_system", identity.payload_system);
+  check_id(out, "camera_component", identity.camera_component);
+  check_id(out, "gimbal_component", identity.gimbal_component);
+  if (auto r = link::parse_endpoint(links.downlink); !r) out.push_back({"links.downlink", r.error().message});
+  if (auto r = link::parse_endpoint(links.uplink); !r) out.push_back({"links.uplink", r.error().message});
+  if (!(links.uplink_bits_per_second >= 300)) out.push_back({"links.uplink_bits_per_second", "must be >= 300"});
   if (commands.ack_timeout_ms < 10 || commands.ack_timeout_ms > 120000) {
-    return unexpected(std::string{"commands.ack_timeout_ms: not in [10, 120000]"});
+    out.push_back({"commands.ack_timeout_ms", "not in [10, 120000]"});
   }
-  if (!(commands.default_timeout_s > 0)) return unexpected(std::string{"commands.default_timeout_s: must be > 0"});
-  if (discovery_interval_ms < 50) return unexpected(std::string{"discovery_interval_ms: < 50"});
-  if (console.select_box_px < 4) return unexpected(std::string{"console.select_box_px: < 4"});
-  if (!(console.jog_rate >= 0 && console.jog_rate <= 1)) return unexpected(std::string{"console.jog_rate: not in [0, 1]"});
-  if (console.jog_hold_ms < 20) return unexpected(std::string{"console.jog_hold_ms: < 20"});
-  return joystick.validate();
+  if (!(commands.default_timeout_s > 0)) out.push_back({"commands.default_timeout_s", "must be > 0"});
+  if (discovery_interval_ms < 50) out.push_back({"discovery_interval_ms", "must be >= 50"});
+  if (console.select_box_px < 4) out.push_back({"console.select_box_px", "must be >= 4"});
+  if (!(console.jog_rate >= 0 && console.jog_rate <= 1)) out.push_back({"console.jog_rate", "not in [0, 1]"});
+  if (console.jog_hold_ms < 20) out.push_back({"console.jog_hold_ms", "must be >= 20"});
+  append_prefixed(out, "joystick", joystick.validate());
+  return out;
 }
 
-expected<GcsConfig, std::string> parse_gcs_config(const std::string& text, const std::filesystem::path& base_dir) {
-  GcsConfig c;
-  try {
-    const YAML::Node root = YAML::Load(text);
-    if (root.IsNull()) return c;
-    known_keys(root, "gcs.yaml", {"identity", "links", "signing", "commands", "discovery_interval_ms", "session",
-                                  "joystick", "console"});
-    const auto id = root["identity"];
-    known_keys(id, "identity", {"system_id", "component_id", "payload_system", "camera_component", "gimbal_component"});
-    read_id(id, "system_id", c.identity.system_id);
-    read_id(id, "component_id", c.identity.component_id);
-    read_id(id, "payload_system", c.identity.payload_system);
-    read_id(id, "camera_component", c.identity.camera_component);
-    read_id(id, "gimbal_component", c.identity.gimbal_component);
-    const auto links = root["links"];
-    known_keys(links, "links", {"downlink", "uplink", "uplink_bits_per_second"});
-    read(links, "downlink", c.links.downlink, "links");
-    read(links, "uplink", c.links.uplink, "links");
-    read(links, "uplink_bits_per_second", c.links.uplink_bits_per_second, "links");
-    const auto signing = root["signing"];
-    known_keys(signing, "signing", {"key_file", "sign_uplink", "downlink_require_signed", "state_file"});
-    read(signing, "key_file", c.signing.key_file, "signing");
-    read(signing, "sign_uplink", c.signing.sign_uplink, "signing");
-    read(signing, "downlink_require_signed", c.signing.downlink_require_signed, "signing");
-    read(signing, "state_file", c.signing.state_file, "signing");
-    if (!c.signing.state_file.empty() && std::filesystem::path{c.signing.state_file}.is_relative()) {
-      c.signing.state_file = (base_dir / c.signing.state_file).string();
-    }
-    if (!c.signing.key_file.empty() && std::filesystem::path{c.signing.key_file}.is_relative()) {
-      c.signing.key_file = (base_dir / c.signing.key_file).string();
-    }
-    const auto cmd = root["commands"];
-    known_keys(cmd, "commands", {"ack_timeout_ms", "default_timeout_s"});
-    read(cmd, "ack_timeout_ms", c.commands.ack_timeout_ms, "commands");
-    read(cmd, "default_timeout_s", c.commands.default_timeout_s, "commands");
-    read(root, "discovery_interval_ms", c.discovery_interval_ms, "gcs.yaml");
-    const auto session = root["session"];
-    known_keys(session, "session", {"root", "write_frames", "write_overlays"});
-    std::string session_root = c.session.root.string();
-    read(session, "root", session_root, "session");
-    c.session.root = std::filesystem::path{session_root};
-    read(session, "write_frames", c.session.write_frames, "session");
-    read(session, "write_overlays", c.session.write_overlays, "session");
-    const auto js = root["joystick"];
-    known_keys(js, "joystick", {"enabled", "device", "stream_rate_hz", "yaw", "pitch", "buttons"});
-    read(js, "enabled", c.joystick.enabled, "joystick");
-    read(js, "device", c.joystick.device, "joystick");
-    read(js, "stream_rate_hz", c.joystick.stream_rate_hz, "joystick");
-    if (js) {
-      read_axis(js["yaw"], c.joystick.yaw, "joystick.yaw");
-      read_axis(js["pitch"], c.joystick.pitch, "joystick.pitch");
-      if (const auto b = js["buttons"]) {
-        if (!b.IsMap()) throw Bad{line_of(b), "joystick.buttons: expected a map of button: action"};
-        c.joystick.buttons.clear();
-        for (const auto& kv : b) {
-          int button = -1;
-          if (!YAML::convert<int>::decode(kv.first, button)) {
-            throw Bad{line_of(kv.first), "joystick.buttons: '" + kv.first.Scalar() + "' is not a button number"};
-          }
-          auto action = button_action_from_string(kv.second.Scalar());
-          if (!action) {
-            throw Bad{line_of(kv.second),
-                      "joystick.buttons: unknown action '" + kv.second.Scalar() + "' (track, stop, centre, select)"};
-          }
-          c.joystick.buttons[button] = *action;
-        }
-      }
-    }
-    const auto con = root["console"];
-    known_keys(con, "console", {"select_box_px", "jog_rate", "jog_hold_ms", "graphics"});
-    read(con, "select_box_px", c.console.select_box_px, "console");
-    read(con, "jog_rate", c.console.jog_rate, "console");
-    read(con, "jog_hold_ms", c.console.jog_hold_ms, "console");
-    if (con && con["graphics"]) {
-      const auto g = console_graphics_from_string(con["graphics"].Scalar());
-      if (!g) {
-        throw Bad{line_of(con["graphics"]),
-                  "console.graphics: unknown mode '" + con["graphics"].Scalar() + "' (auto, symbols, sixel)"};
-      }
-      c.console.graphics = *g;
-    }
-  } catch (const Bad& b) {
-    return unexpected("line " + std::to_string(b.line) + ": " + b.message);
-  } catch (const YAML::Exception& e) {
-    return unexpected("line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-  if (auto v = c.validate(); !v) return unexpected(v.error());
-  return c;
+expected<GcsConfig, config::ConfigErrors> parse_gcs_config(const std::string& text, const std::filesystem::path& base_dir,
+                                                           const std::string& origin) {
+  return read(config::Reader::from_string(text, origin), base_dir);
 }
 
-expected<GcsConfig, std::string> load_gcs_config(const std::filesystem::path& file) {
-  std::ifstream in{file};
-  if (!in) return unexpected(file.string() + ": cannot read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  auto r = parse_gcs_config(ss.str(), file.parent_path());
-  if (!r) return unexpected(file.string() + ": " + r.error());
-  return r;
+expected<GcsConfig, config::ConfigErrors> load_gcs_config(const std::filesystem::path& file) {
+  return read(config::Reader::from_file(file), file.parent_path());
 }
 
 }  // namespace skytrack::gcs

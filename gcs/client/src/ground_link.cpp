@@ -51,7 +51,7 @@ expected<std::unique_ptr<GroundLink>, std::string> GroundLink::open(const GcsCon
   if (key && config.signing.sign_uplink) {
     auto signer = protocol::Signer::create(*key, kUplinkSigningLinkId, loop.clock(), state);
     if (!signer) {
-      return unexpected("signing state " + state.string() + ": " + std::string{protocol::to_string(signer.error())});
+      return unexpected("signing state " + protocol::describe(signer.error(), state));
     }
     self->signer_.emplace(std::move(*signer));
   }

@@ -24,35 +24,27 @@ std::optional<ButtonAction> button_action_from_string(std::string_view name) {
 }
 
 namespace {
-expected<void, std::string> validate_axis(const AxisShaping& a, std::string_view name) {
-  if (a.index < 0 || a.index > 31) {
-    return unexpected(fmt::format("joystick.{}.axis: {} not in [0, 31]", name, a.index));
-  }
+void validate_axis(FieldErrors& out, const AxisShaping& a, const std::string& name) {
+  if (a.index < 0 || a.index > 31) out.push_back({name + ".axis", fmt::format("{} not in [0, 31]", a.index)});
   if (!(a.deadband >= 0.0 && a.deadband <= 0.9)) {
-    return unexpected(fmt::format("joystick.{}.deadband: {} not in [0, 0.9]", name, a.deadband));
+    out.push_back({name + ".deadband", fmt::format("{} not in [0, 0.9]", a.deadband)});
   }
-  if (!(a.expo >= 0.0 && a.expo <= 1.0)) {
-    return unexpected(fmt::format("joystick.{}.expo: {} not in [0, 1]", name, a.expo));
-  }
-  return {};
+  if (!(a.expo >= 0.0 && a.expo <= 1.0)) out.push_back({name + ".expo", fmt::format("{} not in [0, 1]", a.expo)});
 }
 }  // namespace
 
-expected<void, std::string> JoystickConfig::validate() const {
-  if (auto r = validate_axis(yaw, "yaw"); !r) return r;
-  if (auto r = validate_axis(pitch, "pitch"); !r) return r;
-  if (yaw.index == pitch.index) {
-    return unexpected(fmt::format("joystick.pitch.axis: {} is also the yaw axis", pitch.index));
-  }
+FieldErrors JoystickConfig::validate() const {
+  FieldErrors out;
+  validate_axis(out, yaw, "yaw");
+  validate_axis(out, pitch, "pitch");
+  if (yaw.index == pitch.index) out.push_back({"pitch.axis", fmt::format("{} is also the yaw axis", pitch.index)});
   if (!(stream_rate_hz >= 1.0 && stream_rate_hz <= 100.0)) {
-    return unexpected(fmt::format("joystick.stream_rate_hz: {} not in [1, 100]", stream_rate_hz));
+    out.push_back({"stream_rate_hz", fmt::format("{} not in [1, 100]", stream_rate_hz)});
   }
   for (const auto& [button, action] : buttons) {
-    if (button < 0 || button > 63) {
-      return unexpected(fmt::format("joystick.buttons: button {} not in [0, 63]", button));
-    }
+    if (button < 0 || button > 63) out.push_back({"buttons", fmt::format("button {} not in [0, 63]", button)});
   }
-  return {};
+  return out;
 }
 
 double normalise_raw_axis(std::int16_t raw) {

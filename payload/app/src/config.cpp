@@ -1,20 +1,16 @@
 #include <skytrack/payload/config.hpp>
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
-#include <fstream>
-#include <set>
 #include <sstream>
 
 #include <skytrack/gimbal/params.hpp>
 #include <skytrack/payload/tunables.hpp>
-
-#include "endpoint_syntax.hpp"
-#include "yaml_reader.hpp"
+#include <skytrack/shared/endpoint.hpp>
 
 namespace skytrack::payload {
 namespace {
+
+using config::Node;
 
 std::string fmt_num(double v) {
   std::ostringstream os;
@@ -22,266 +18,201 @@ std::string fmt_num(double v) {
   return os.str();
 }
 
-void check_range(std::vector<ConfigProblem>& out, const std::string& field, double value, double lo,
-                 double hi) {
+void check_range(FieldErrors& out, const std::string& field, double value, double lo, double hi) {
   if (!(value >= lo && value <= hi)) {
-    out.push_back({field, "must be between " + fmt_num(lo) + " and " + fmt_num(hi) + " (got " +
-                              fmt_num(value) + ")"});
+    out.push_back({field, "must be between " + fmt_num(lo) + " and " + fmt_num(hi) + " (got " + fmt_num(value) + ")"});
   }
 }
 
-
-void fill_axis_limits(const YAML::Node& node, const std::string& prefix, gimbal::AxisLimits& a,
-                      std::vector<ConfigProblem>& problems) {
-  MapReader r{node, prefix, problems};
-  r.read_double("min_rad", a.min_rad);
-  r.read_double("max_rad", a.max_rad);
-  r.read_double("max_rate_rads", a.max_rate_rads);
-  r.read_double("max_accel_rads2", a.max_accel_rads2);
+void read_axis_limits(const Node& n, gimbal::AxisLimits& a) {
+  if (!n.expect_map()) return;
+  n.read("min_rad", a.min_rad);
+  n.read("max_rad", a.max_rad);
+  n.read("max_rate_rads", a.max_rate_rads);
+  n.read("max_accel_rads2", a.max_accel_rads2);
 }
 
 template <class AxisConfig>
-void fill_node_axis(const YAML::Node& node, const std::string& prefix, AxisConfig& a,
-                    std::vector<ConfigProblem>& problems) {
-  MapReader r{node, prefix, problems};
-  r.read_int("node", a.node);
-  r.read_bool("invert", a.invert);
-  r.read("zero_count", a.zero_count, "an integer");
+void read_node_axis(const Node& n, AxisConfig& a) {
+  if (!n.expect_map()) return;
+  n.read("node", a.node);
+  n.read("invert", a.invert);
+  n.read("zero_count", a.zero_count);
 }
 
-void fill_gimbal(const YAML::Node& node, PayloadConfig& c, std::vector<ConfigProblem>& problems) {
-  MapReader r{node, "gimbal.", problems};
+void read_faulhaber(const Node& n, gimbal::FaulhaberConfig& x) {
+  if (!n.expect_map()) return;
+  n.read("device", x.device);
+  n.read("baud", x.baud);
+  read_node_axis(n.child("pan"), x.pan);
+  read_node_axis(n.child("tilt"), x.tilt);
+  n.read("reply_timeout_ms", x.reply_timeout_ms);
+  n.read("lost_after_timeouts", x.lost_after_timeouts);
+  n.read("cycle_ms", x.cycle_ms);
+  n.read("retry_ms", x.retry_ms);
+  n.read("status_every", x.status_every);
+}
+
+void read_canopen(const Node& n, gimbal::CanopenConfig& x) {
+  if (!n.expect_map()) return;
+  n.read("interface", x.interface);
+  read_node_axis(n.child("pan"), x.pan);
+  read_node_axis(n.child("tilt"), x.tilt);
+  n.read("sdo_timeout_ms", x.sdo_timeout_ms);
+  n.read("lost_after_timeouts", x.lost_after_timeouts);
+  n.read("heartbeat_period_ms", x.heartbeat_period_ms);
+  n.read("heartbeat_timeout_ms", x.heartbeat_timeout_ms);
+  n.read("tpdo", x.tpdo);
+  n.read("cycle_ms", x.cycle_ms);
+  n.read("profile_velocity_cps", x.profile_velocity_cps);
+  n.read("profile_accel_cps2", x.profile_accel_cps2);
+}
+
+// gimbal.control: GMB_* parameter names as keys, each checked against the parameter table.
+void read_control(const Node& n, gimbal::ControlParams& control) {
+  if (!n.expect_map()) return;
+  for (const auto& name : n.keys()) {
+    double v = 0;
+    if (!n.read(name, v)) continue;  // a wrong type is an error already
+    if (!gimbal::find_param(name)) {
+      n.error(name, "unknown control parameter");
+    } else if (auto set = gimbal::set_param(control, name, v); !set) {
+      n.error(name, std::string{gimbal::to_string(set.error())});
+    }
+  }
+}
+
+void read_gimbal(const Node& n, PayloadConfig& c) {
+  if (!n.expect_map()) return;
   auto& g = c.gimbal;
-  std::string backend{gimbal::to_string(g.backend)};
-  r.read_string("backend", backend);
-  if (auto b = gimbal::parse_backend(backend)) {
-    g.backend = *b;
-  } else {
-    r.problem("backend", "must be sim, faulhaber-serial or canopen (got \"" + backend + "\")");
+  (void)n.read_choice("backend", g.backend,
+                      {{"sim", gimbal::Backend::sim},
+                       {"faulhaber-serial", gimbal::Backend::faulhaber_serial},
+                       {"canopen", gimbal::Backend::canopen}});
+  n.read("encoder_rad_per_count", g.encoder_rad_per_count);
+  (void)n.read_choice("role", c.gimbal_role.role, {{"manager", GimbalRole::manager}, {"device", GimbalRole::device}});
+  if (const Node m = n.child("manager"); m.expect_map()) {
+    m.read("system", c.gimbal_role.manager_system);
+    m.read("component", c.gimbal_role.manager_component);
   }
-  r.read_double("encoder_rad_per_count", g.encoder_rad_per_count);
-  std::string role = c.gimbal_role.role == GimbalRole::manager ? "manager" : "device";
-  r.read_string("role", role);
-  if (role == "manager" || role == "device") {
-    c.gimbal_role.role = role == "manager" ? GimbalRole::manager : GimbalRole::device;
-  } else {
-    r.problem("role", "must be manager or device (got \"" + role + "\")");
+  read_axis_limits(n.child("pan"), g.pan);
+  read_axis_limits(n.child("tilt"), g.tilt);
+  if (const Node s = n.child("sim"); s.expect_map()) {
+    s.read("command_delay_s", g.sim.command_delay_s);
+    s.read("measurement_delay_s", g.sim.measurement_delay_s);
+    s.read("initial_pan_rad", g.sim.initial_pan_rad);
+    s.read("initial_tilt_rad", g.sim.initial_tilt_rad);
   }
-  {
-    MapReader m{r.child("manager"), "gimbal.manager.", problems};
-    m.read_int("system", c.gimbal_role.manager_system);
-    m.read_int("component", c.gimbal_role.manager_component);
+  read_faulhaber(n.child("faulhaber"), g.faulhaber);
+  read_canopen(n.child("canopen"), g.canopen);
+  read_control(n.child("control"), c.control);
+}
+
+// tracker: a preset, then any tracking::Params field by its tunable key.
+void read_tracker(const Node& n, TrackerSection& t) {
+  if (!n.expect_map()) return;
+  if (n.read_choice("preset", t.preset, {{"defaults", std::string{"defaults"}}, {"paper", std::string{"paper"}}})) {
+    t.params = t.preset == "paper" ? tracking::Params::paper() : tracking::Params::defaults();
   }
-  fill_axis_limits(r.child("pan"), "gimbal.pan.", g.pan, problems);
-  fill_axis_limits(r.child("tilt"), "gimbal.tilt.", g.tilt, problems);
-  {
-    MapReader s{r.child("sim"), "gimbal.sim.", problems};
-    s.read_double("command_delay_s", g.sim.command_delay_s);
-    s.read_double("measurement_delay_s", g.sim.measurement_delay_s);
-    s.read_double("initial_pan_rad", g.sim.initial_pan_rad);
-    s.read_double("initial_tilt_rad", g.sim.initial_tilt_rad);
-  }
-  {
-    MapReader f{r.child("faulhaber"), "gimbal.faulhaber.", problems};
-    auto& x = g.faulhaber;
-    f.read_string("device", x.device);
-    f.read_int("baud", x.baud);
-    fill_node_axis(f.child("pan"), "gimbal.faulhaber.pan.", x.pan, problems);
-    fill_node_axis(f.child("tilt"), "gimbal.faulhaber.tilt.", x.tilt, problems);
-    f.read_int("reply_timeout_ms", x.reply_timeout_ms);
-    f.read_int("lost_after_timeouts", x.lost_after_timeouts);
-    f.read_int("cycle_ms", x.cycle_ms);
-    f.read_int("retry_ms", x.retry_ms);
-    f.read_int("status_every", x.status_every);
-  }
-  {
-    MapReader k{r.child("canopen"), "gimbal.canopen.", problems};
-    auto& x = g.canopen;
-    k.read_string("interface", x.interface);
-    fill_node_axis(k.child("pan"), "gimbal.canopen.pan.", x.pan, problems);
-    fill_node_axis(k.child("tilt"), "gimbal.canopen.tilt.", x.tilt, problems);
-    k.read_int("sdo_timeout_ms", x.sdo_timeout_ms);
-    k.read_int("lost_after_timeouts", x.lost_after_timeouts);
-    k.read_int("heartbeat_period_ms", x.heartbeat_period_ms);
-    k.read_int("heartbeat_timeout_ms", x.heartbeat_timeout_ms);
-    k.read_int("tpdo", x.tpdo);
-    k.read_int("cycle_ms", x.cycle_ms);
-    k.read("profile_velocity_cps", x.profile_velocity_cps, "a positive integer");
-    k.read("profile_accel_cps2", x.profile_accel_cps2, "a positive integer");
-  }
-  {
-    MapReader k{r.child("control"), "gimbal.control.", problems};
-    for (const auto& name : k.keys()) {
-      double v = std::nan("");
-      k.read_double(name, v);  // a wrong type is a problem already, and v stays NaN
-      if (std::isnan(v)) continue;
-      if (!gimbal::find_param(name)) {
-        k.problem(name, "unknown control parameter");
-      } else if (auto set = gimbal::set_param(c.control, name, v); !set) {
-        k.problem(name, std::string{gimbal::to_string(set.error())});
-      }
+  for (const auto& tunable : tracker_tunables()) {
+    const std::string_view key = tunable.key;
+    if (std::holds_alternative<int tracking::Params::*>(tunable.member)) {
+      if (int v = 0; n.read(key, v)) set(t.params, tunable, v);
+    } else if (double v = 0; n.read(key, v)) {
+      set(t.params, tunable, v);
     }
   }
 }
 
-void fill_tracker(const YAML::Node& node, PayloadConfig& c, std::vector<ConfigProblem>& problems) {
-  MapReader r{node, "tracker.", problems};
-  r.read_string("preset", c.tracker.preset);
-  if (c.tracker.preset == "paper") {
-    c.tracker.params = tracking::Params::paper();
-  } else if (c.tracker.preset == "defaults") {
-    c.tracker.params = tracking::Params::defaults();
-  } else {
-    r.problem("preset", "must be defaults or paper (got \"" + c.tracker.preset + "\")");
+void read_links_and_signing(const Node& root, PayloadConfig& c) {
+  if (const Node r = root.child("links"); r.expect_map()) {
+    r.read("downlink", c.links.downlink);
+    r.read("uplink", c.links.uplink);
+    r.read("uplink_bps", c.links.uplink_bps);
   }
-  for (const auto& t : tracker_tunables()) {
-    const std::string key{t.key};
-    double v = get(c.tracker.params, t);
-    const bool integer = std::holds_alternative<int tracking::Params::*>(t.member);
-    if (integer) {
-      int iv = static_cast<int>(v);
-      r.read_int(key, iv);
-      v = iv;
-    } else {
-      r.read_double(key, v);
-    }
-    set(c.tracker.params, t, v);
+  if (const Node r = root.child("signing"); r.expect_map()) {
+    r.read("required", c.signing.required);
+    r.read("key_file", c.signing.key_file);
+    r.read("state_file", c.signing.state_file);
   }
 }
 
-// Lines of each field as read, so validate()'s problems can carry them too.
-using LineMap = std::vector<std::pair<std::string, int>>;
+void read_telemetry(const Node& r, TelemetrySection& t) {
+  if (!r.expect_map()) return;
+  r.read("heartbeat_hz", t.heartbeat_hz);
+  r.read("attitude_hz", t.attitude_hz);
+  r.read("manager_status_hz", t.manager_status_hz);
+  r.read("tracking_status_hz", t.tracking_status_hz);
+  r.read("tracker_status_hz", t.tracker_status_hz);
+  r.read("frames_hz", t.frames_hz);
+  r.read("frame_jpeg_quality", t.frame_jpeg_quality);
+  r.read("frame_max_width", t.frame_max_width);
+}
 
-void fill_video(const YAML::Node& node, video::VideoConfig& v, std::vector<ConfigProblem>& problems, LineMap& lines) {
-  MapReader r{node, "video.", problems};
-  r.read_bool("enabled", v.enabled);
-  std::string transport{video::to_string(v.transport)};
-  r.read_string("transport", transport);
-  if (transport == "udp" || transport == "rtsp") {
-    v.transport = transport == "udp" ? video::Transport::udp : video::Transport::rtsp;
-  } else {
-    r.problem("transport", "must be udp or rtsp (got \"" + transport + "\")");
+void read_video(const Node& r, video::VideoConfig& v) {
+  if (!r.expect_map()) return;
+  r.read("enabled", v.enabled);
+  (void)r.read_choice("transport", v.transport, {{"udp", video::Transport::udp}, {"rtsp", video::Transport::rtsp}});
+  r.read("udp_host", v.udp_host);
+  r.read("udp_port", v.udp_port);
+  r.read("rtsp_address", v.rtsp_address);
+  r.read("rtsp_port", v.rtsp_port);
+  r.read("rtsp_path", v.rtsp_path);
+  r.read("rtsp_max_clients", v.rtsp_max_clients);
+  r.read("width", v.width_px);
+  r.read("height", v.height_px);
+  r.read("fps", v.fps);
+  r.read("bitrate_kbps", v.bitrate_kbps);
+  r.read("keyframe_interval_s", v.keyframe_interval_s);
+  r.read("burn_in", v.burn_in);
+}
+
+void read_config(Node root, PayloadConfig& c) {
+  root.read("system_id", c.system_id);
+  root.read("camera_component", c.camera_component);
+  root.read("gimbal_component", c.gimbal_component);
+  read_gimbal(root.child("gimbal"), c);
+  read_tracker(root.child("tracker"), c.tracker);
+  if (const Node r = root.child("camera"); r.expect_map()) {
+    r.read("uri", c.camera.uri);
+    r.read("fov_h_deg", c.camera.fov_h_deg);
+    r.read("capture_timeout_ms", c.camera.capture_timeout_ms);
   }
-  r.read_string("udp_host", v.udp_host);
-  r.read_int("udp_port", v.udp_port);
-  r.read_string("rtsp_address", v.rtsp_address);
-  r.read_int("rtsp_port", v.rtsp_port);
-  r.read_string("rtsp_path", v.rtsp_path);
-  r.read_int("rtsp_max_clients", v.rtsp_max_clients);
-  r.read_int("width", v.width_px);
-  r.read_int("height", v.height_px);
-  r.read_double("fps", v.fps);
-  r.read_int("bitrate_kbps", v.bitrate_kbps);
-  r.read_double("keyframe_interval_s", v.keyframe_interval_s);
-  r.read_bool("burn_in", v.burn_in);
-  for (const char* k : {"enabled", "transport", "udp_host", "udp_port", "rtsp_address", "rtsp_port", "rtsp_path",
-                        "rtsp_max_clients", "width", "height", "fps", "bitrate_kbps", "keyframe_interval_s", "burn_in"}) {
-    lines.emplace_back(r.prefix() + k, r.line_of(k));
+  if (const Node r = root.child("mode"); r.expect_map()) {
+    r.read("template", c.mode.template_file);
+    r.read("autostart", c.mode.autostart);
+    r.read("generate_template_from_sim", c.mode.generate_template_from_sim);
+  }
+  read_links_and_signing(root, c);
+  read_telemetry(root.child("telemetry"), c.telemetry);
+  if (const Node r = root.child("watchdogs"); r.expect_map()) {
+    r.read("gcs_timeout_ms", c.watchdogs.gcs_timeout_ms);
+    r.read("setpoint_timeout_ms", c.watchdogs.setpoint_timeout_ms);
+  }
+  if (const Node r = root.child("frame_buffer"); r.expect_map()) {
+    r.read("frames", c.frame_buffer.frames);
+    r.read("max_target_speed_px_s", c.frame_buffer.max_target_speed_px_s);
+    r.read("min_window_px", c.frame_buffer.min_window_px);
+  }
+  read_video(root.child("video"), c.video);
+  if (const Node r = root.child("stats"); r.expect_map()) r.read("print_interval_s", c.stats.print_interval_s);
+}
+
+// udp:/udpin: anywhere; serial:/pty: only where `may_be_serial` (the downlink carries datagrams).
+void check_endpoint(FieldErrors& out, const std::string& field, const std::string& text, bool may_be_serial) {
+  const auto spec = link::parse_endpoint(text);
+  if (!spec) {
+    out.push_back({field, spec.error().message});
+  } else if (!may_be_serial && (spec->kind == link::EndpointKind::serial || spec->kind == link::EndpointKind::pty)) {
+    out.push_back({field, "this link must be UDP (got \"" + text + "\")"});
   }
 }
 
-void fill(const YAML::Node& root, PayloadConfig& c, std::vector<ConfigProblem>& problems,
-          LineMap& lines) {
-  MapReader top{root, "", problems};
-  top.read_int("system_id", c.system_id);
-  top.read_int("camera_component", c.camera_component);
-  top.read_int("gimbal_component", c.gimbal_component);
-  fill_gimbal(top.child("gimbal"), c, problems);
-  fill_tracker(top.child("tracker"), c, problems);
-  const auto note = [&lines](const MapReader& r, const std::string& key) {
-    lines.emplace_back(r.prefix() + key, r.line_of(key));
-  };
-  for (const char* k : {"system_id", "camera_component", "gimbal_component"}) note(top, k);
-  {
-    MapReader r{top.child("camera"), "camera.", problems};
-    r.read_string("uri", c.camera.uri);
-    r.read_double("fov_h_deg", c.camera.fov_h_deg);
-    r.read_int("capture_timeout_ms", c.camera.capture_timeout_ms);
-    for (const char* k : {"uri", "fov_h_deg", "capture_timeout_ms"}) note(r, k);
-  }
-  {
-    MapReader r{top.child("mode"), "mode.", problems};
-    r.read_string("template", c.mode.template_file);
-    r.read_bool("autostart", c.mode.autostart);
-    r.read_bool("generate_template_from_sim", c.mode.generate_template_from_sim);
-    for (const char* k : {"template", "autostart", "generate_template_from_sim"}) note(r, k);
-  }
-  {
-    MapReader r{top.child("links"), "links.", problems};
-    r.read_string("downlink", c.links.downlink);
-    r.read_string("uplink", c.links.uplink);
-    r.read_double("uplink_bps", c.links.uplink_bps);
-    for (const char* k : {"downlink", "uplink", "uplink_bps"}) note(r, k);
-  }
-  {
-    MapReader r{top.child("signing"), "signing.", problems};
-    r.read_bool("required", c.signing.required);
-    r.read_string("key_file", c.signing.key_file);
-    r.read_string("state_file", c.signing.state_file);
-    for (const char* k : {"required", "key_file", "state_file"}) note(r, k);
-  }
-  {
-    MapReader r{top.child("telemetry"), "telemetry.", problems};
-    auto& t = c.telemetry;
-    r.read_double("heartbeat_hz", t.heartbeat_hz);
-    r.read_double("attitude_hz", t.attitude_hz);
-    r.read_double("manager_status_hz", t.manager_status_hz);
-    r.read_double("tracking_status_hz", t.tracking_status_hz);
-    r.read_double("tracker_status_hz", t.tracker_status_hz);
-    r.read_double("frames_hz", t.frames_hz);
-    r.read_int("frame_jpeg_quality", t.frame_jpeg_quality);
-    r.read_int("frame_max_width", t.frame_max_width);
-    for (const char* k : {"heartbeat_hz", "attitude_hz", "manager_status_hz", "tracking_status_hz",
-                          "tracker_status_hz", "frames_hz", "frame_jpeg_quality", "frame_max_width"})
-      note(r, k);
-  }
-  {
-    MapReader r{top.child("watchdogs"), "watchdogs.", problems};
-    r.read_int("gcs_timeout_ms", c.watchdogs.gcs_timeout_ms);
-    r.read_int("setpoint_timeout_ms", c.watchdogs.setpoint_timeout_ms);
-    for (const char* k : {"gcs_timeout_ms", "setpoint_timeout_ms"}) note(r, k);
-  }
-  {
-    MapReader r{top.child("frame_buffer"), "frame_buffer.", problems};
-    r.read_int("frames", c.frame_buffer.frames);
-    r.read_double("max_target_speed_px_s", c.frame_buffer.max_target_speed_px_s);
-    r.read_int("min_window_px", c.frame_buffer.min_window_px);
-    for (const char* k : {"frames", "max_target_speed_px_s", "min_window_px"}) note(r, k);
-  }
-  fill_video(top.child("video"), c.video, problems, lines);
-  {
-    MapReader r{top.child("stats"), "stats.", problems};
-    r.read_double("print_interval_s", c.stats.print_interval_s);
-    note(r, "print_interval_s");
-  }
-}
-
-// The line of a dotted path in the document, or of its deepest present parent.
-int line_of_path(const YAML::Node& root, const std::string& path) {
-  YAML::Node node = root;
-  int line = 0;
-  std::stringstream parts{path};
-  std::string part;
-  while (std::getline(parts, part, '.')) {
-    if (!node.IsMap()) break;
-    const YAML::Node next = node[part];
-    if (!next) break;
-    node = next;
-    line = MapReader::line(node);
-  }
-  return line;
-}
-
-}  // namespace
-
-std::vector<ConfigProblem> validate(const PayloadConfig& c) {
-  std::vector<ConfigProblem> p;
+void validate_identity_camera_mode(const PayloadConfig& c, FieldErrors& p) {
   check_range(p, "system_id", c.system_id, 1, 254);
   check_range(p, "camera_component", c.camera_component, 1, 254);
   check_range(p, "gimbal_component", c.gimbal_component, 1, 254);
-  if (c.camera_component == c.gimbal_component) {
-    p.push_back({"gimbal_component", "must differ from camera_component"});
-  }
+  if (c.camera_component == c.gimbal_component) p.push_back({"gimbal_component", "must differ from camera_component"});
   if (c.camera.uri.empty()) p.push_back({"camera.uri", "must not be empty"});
   if (c.camera.fov_h_deg != 0.0) check_range(p, "camera.fov_h_deg", c.camera.fov_h_deg, 1, 170);
   check_range(p, "camera.capture_timeout_ms", c.camera.capture_timeout_ms, 10, 60000);
@@ -291,10 +222,11 @@ std::vector<ConfigProblem> validate(const PayloadConfig& c) {
   if (c.mode.generate_template_from_sim && c.camera.uri.rfind("sim:", 0) != 0) {
     p.push_back({"mode.generate_template_from_sim", "only with a sim: camera"});
   }
-  if (auto why = endpoint_syntax_problem(c.links.downlink, false)) {
-    p.push_back({"links.downlink", *why});
-  }
-  if (auto why = endpoint_syntax_problem(c.links.uplink, true)) p.push_back({"links.uplink", *why});
+}
+
+void validate_links_and_rates(const PayloadConfig& c, FieldErrors& p) {
+  check_endpoint(p, "links.downlink", c.links.downlink, false);
+  check_endpoint(p, "links.uplink", c.links.uplink, true);
   check_range(p, "links.uplink_bps", c.links.uplink_bps, 300, 100e6);
   const auto& t = c.telemetry;
   check_range(p, "telemetry.heartbeat_hz", t.heartbeat_hz, 0.1, 10);
@@ -311,74 +243,47 @@ std::vector<ConfigProblem> validate(const PayloadConfig& c) {
   check_range(p, "frame_buffer.max_target_speed_px_s", c.frame_buffer.max_target_speed_px_s, 0, 10000);
   check_range(p, "frame_buffer.min_window_px", c.frame_buffer.min_window_px, 0, 4096);
   check_range(p, "stats.print_interval_s", c.stats.print_interval_s, 0, 3600);
-  for (const auto& e : c.gimbal.problems()) p.push_back({e.field, e.message});
-  for (const auto& e : c.video.problems()) p.push_back({e.field, e.message});
+}
+
+void validate_gimbal_role(const PayloadConfig& c, FieldErrors& p) {
   check_range(p, "gimbal.manager.system", c.gimbal_role.manager_system, 0, 254);
   check_range(p, "gimbal.manager.component", c.gimbal_role.manager_component, 1, 254);
   if (c.gimbal_role.role == GimbalRole::device && c.gimbal_role.manager_component == c.gimbal_component &&
       (c.gimbal_role.manager_system == 0 || c.gimbal_role.manager_system == c.system_id)) {
     p.push_back({"gimbal.manager.component", "is the gimbal itself: the manager is another component"});
   }
-  if (auto bad = gimbal::validate(c.control); !bad) {
-    auto field = bad.error().field;
-    if (field.rfind("control.", 0) == 0) field = "gimbal." + field;
-    p.push_back({field, bad.error().message});
-  }
-  if (auto bad = c.tracker.params.validate()) {
-    const auto colon = bad->find(':');
-    if (colon != std::string::npos) {
-      p.push_back({"tracker." + bad->substr(0, colon), bad->substr(std::min(bad->size(), colon + 2))});
-    } else {
-      p.push_back({"tracker", *bad});
-    }
-  }
+}
+
+}  // namespace
+
+FieldErrors PayloadConfig::validate() const {
+  FieldErrors p;
+  validate_identity_camera_mode(*this, p);
+  validate_links_and_rates(*this, p);
+  validate_gimbal_role(*this, p);
+  append_prefixed(p, "gimbal", gimbal.validate());
+  append_prefixed(p, "gimbal.control", control.validate());
+  append_prefixed(p, "tracker", tracker.params.validate());
+  append_prefixed(p, "video", video.validate());
   return p;
 }
 
-std::string describe(const std::vector<ConfigProblem>& problems, const std::filesystem::path& file) {
-  std::string out;
-  for (const auto& pr : problems) {
-    if (!file.empty()) out += file.string() + ":";
-    if (pr.line > 0) out += std::to_string(pr.line) + ":";
-    if (!out.empty() && out.back() == ':') out += " ";
-    out += pr.field + ": " + pr.message + "\n";
-  }
-  return out;
-}
-
-expected<PayloadConfig, std::vector<ConfigProblem>> parse_config(const std::string& yaml_text,
-                                                                 const std::filesystem::path& origin) {
+expected<PayloadConfig, config::ConfigErrors> parse_config(const std::string& yaml_text, const std::string& origin) {
+  auto reader = config::Reader::from_string(yaml_text, origin);
+  if (!reader) return unexpected(config::ConfigErrors{reader.error()});
   PayloadConfig c;
   c.source = origin;
-  std::vector<ConfigProblem> problems;
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    problems.push_back({"(syntax)", e.msg, e.mark.line >= 0 ? e.mark.line + 1 : 0});
-    return unexpected(problems);
-  }
-  LineMap lines;
-  fill(root, c, problems, lines);
-  for (auto pr : validate(c)) {
-    for (const auto& [field, line] : lines) {
-      if (field == pr.field) pr.line = line;
-    }
-    if (pr.line == 0) pr.line = line_of_path(root, pr.field);
-    problems.push_back(pr);
-  }
-  if (!problems.empty()) return unexpected(problems);
-  return c;
+  read_config(reader->root(), c);
+  return reader->finish(std::move(c));
 }
 
-expected<PayloadConfig, std::vector<ConfigProblem>> load_config(const std::filesystem::path& file) {
-  std::ifstream in{file};
-  if (!in) {
-    return unexpected(std::vector<ConfigProblem>{{"(file)", "cannot open " + file.string()}});
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_config(text.str(), file);
+expected<PayloadConfig, config::ConfigErrors> load_config(const std::filesystem::path& file) {
+  auto reader = config::Reader::from_file(file);
+  if (!reader) return unexpected(config::ConfigErrors{reader.error()});
+  PayloadConfig c;
+  c.source = file;
+  read_config(reader->root(), c);
+  return reader->finish(std::move(c));
 }
 
 }  // namespace skytrack::payload

@@ -25,6 +25,7 @@
 #include <skytrack/shared/endpoint.hpp>
 #include <skytrack/shared/event_loop.hpp>
 #include <skytrack/shared/logging.hpp>
+#include <skytrack/shared/main_guard.hpp>
 #include <skytrack/shared/version.hpp>
 #include <skytrack/sim/simulator.hpp>
 #include <skytrack/video/stream.hpp>
@@ -54,7 +55,7 @@ std::optional<std::string> generate_sim_template(const sp::PayloadConfig& c) {
   skytrack::sim::SimConfig sim = skytrack::sim::default_sim_config();
   if (!parsed->body.empty()) {
     auto loaded = skytrack::sim::load_sim_config(parsed->body);
-    if (!loaded) return "sim config " + parsed->body + ": " + loaded.error().message();
+    if (!loaded) return "bad sim config:\n" + skytrack::config::to_string(loaded.error());
     sim = *loaded;
   }
   skytrack::sim::SimError err;
@@ -67,9 +68,7 @@ std::optional<std::string> generate_sim_template(const sp::PayloadConfig& c) {
   return std::nullopt;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   // Block the stop signals before any thread exists (OpenCV starts its pool as soon as an image is
   // processed, e.g. the stored template made from the sim): every thread inherits the mask, so SIGINT and
   // SIGTERM reach only the event loop's signalfd and the payload stops cleanly instead of dying.
@@ -95,11 +94,12 @@ int main(int argc, char** argv) {
   sp::PayloadConfig config;
   if (!opt.config_file.empty()) {
     auto loaded = sp::load_config(opt.config_file);
-    if (!loaded) return fail("bad configuration:\n" + sp::describe(loaded.error(), opt.config_file));
+    if (!loaded) return fail("bad configuration:\n" + skytrack::config::to_string(loaded.error()));
     config = *loaded;
   }
   if (auto problems = sp::apply_options(opt, config); !problems.empty()) {
-    return fail("bad configuration:\n" + sp::describe(problems, opt.config_file));
+    return fail("bad configuration (with the command-line options):\n" +
+                skytrack::config::to_string(skytrack::config::from_field_errors(problems, "")));
   }
   auto level = skytrack::config::parse_log_level(opt.log_level);
   auto log = skytrack::config::make_console_logger("payload", level ? *level : spdlog::level::info);
@@ -159,11 +159,11 @@ int main(int argc, char** argv) {
   std::optional<skytrack::protocol::Signer> downlink_signer;
   if (key) {
     auto s = skytrack::protocol::Signer::create(*key, 0, clock, state);
-    if (!s) return fail("signing.state_file " + state.string() + ": " + std::string{skytrack::protocol::to_string(s.error())});
+    if (!s) return fail("signing.state_file " + skytrack::protocol::describe(s.error(), state));
     signer.emplace(std::move(*s));
     const std::filesystem::path down_state = state.string() + ".downlink";
     auto d = skytrack::protocol::Signer::create(*key, 1, clock, down_state);
-    if (!d) return fail("signing state " + down_state.string() + ": " + std::string{skytrack::protocol::to_string(d.error())});
+    if (!d) return fail("signing state " + skytrack::protocol::describe(d.error(), down_state));
     downlink_signer.emplace(std::move(*d));
   }
 
@@ -360,8 +360,10 @@ int main(int argc, char** argv) {
                  v.offered > 0 ? static_cast<double>(v.offer_ns_total) / static_cast<double>(v.offered) / 1e3 : 0.0,
                  static_cast<double>(v.offer_ns_max) / 1e3);
   }
-  if (signer) (void)signer->save_state();
-  if (downlink_signer) (void)downlink_signer->save_state();
+  if (signer && !signer->save_state()) log->warn("signing state {} could not be saved at exit", state.string());
+  if (downlink_signer && !downlink_signer->save_state()) {
+    log->warn("signing state {}.downlink could not be saved at exit", state.string());
+  }
   if (replay_state) {
     replay_state->save();
     if (replay_state->failed_saves() > 0) {
@@ -370,4 +372,10 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return skytrack::guarded_main("skytrack-payload", [&] { return run(argc, argv); });
 }

@@ -53,7 +53,7 @@ ParsedOptions parse_options(int argc, const char* const* argv) {
   return out;
 }
 
-std::vector<ConfigProblem> apply_options(const Options& o, PayloadConfig& c) {
+FieldErrors apply_options(const Options& o, PayloadConfig& c) {
   if (o.camera) c.camera.uri = *o.camera;
   if (o.uplink) c.links.uplink = *o.uplink;
   if (o.downlink) c.links.downlink = *o.downlink;
@@ -68,7 +68,7 @@ std::vector<ConfigProblem> apply_options(const Options& o, PayloadConfig& c) {
   if (o.frames_hz) c.telemetry.frames_hz = *o.frames_hz;
   if (o.stats_interval_s) c.stats.print_interval_s = *o.stats_interval_s;
   if (o.uplink_bps) c.links.uplink_bps = *o.uplink_bps;
-  return validate(c);
+  return c.validate();
 }
 
 }  // namespace skytrack::payload

@@ -38,6 +38,6 @@ struct ParsedOptions {
 
 [[nodiscard]] ParsedOptions parse_options(int argc, const char* const* argv);
 // Applies the overrides; returns the config's problems afterwards (empty = valid).
-[[nodiscard]] std::vector<ConfigProblem> apply_options(const Options& o, PayloadConfig& config);
+[[nodiscard]] FieldErrors apply_options(const Options& o, PayloadConfig& config);
 
 }  // namespace skytrack::payload

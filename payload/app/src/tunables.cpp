@@ -80,7 +80,7 @@ std::optional<std::string> add_tunables(ParamTable& table, const gimbal::Control
         [shared, &t, on_tracker](const std::string&, double v) {
           tracking::Params next = *shared;
           set(next, t, v);
-          if (next.validate()) return false;
+          if (!next.validate().empty()) return false;
           *shared = next;
           if (on_tracker) on_tracker(next);
           return true;

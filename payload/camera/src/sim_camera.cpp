@@ -66,7 +66,11 @@ expected<std::unique_ptr<Camera>, CameraError> make_sim_camera(std::string uri,
           CameraError{CameraErrc::missing_source, uri, "sim config " + config_path + " does not exist"});
     }
     auto loaded = sim::load_sim_config(config_path);
-    if (!loaded) return unexpected(CameraError{CameraErrc::sim_config, uri, loaded.error().message()});
+    if (!loaded) {
+      std::string why = config::to_string(loaded.error());
+      if (!why.empty()) why.pop_back();  // the last line's '\n'
+      return unexpected(CameraError{CameraErrc::sim_config, uri, why});
+    }
     config = std::move(*loaded);
   }
   if (options.sim_seed) config.seed = *options.sim_seed;

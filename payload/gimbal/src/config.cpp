@@ -27,8 +27,8 @@ namespace {
 
 class Checker {
  public:
-  explicit Checker(std::vector<ConfigError>& out) : out_{out} {}
-  void fail(std::string field, std::string message) { out_.push_back({"gimbal." + std::move(field), std::move(message)}); }
+  explicit Checker(FieldErrors& out) : out_{out} {}
+  void fail(std::string field, std::string message) { out_.push_back({std::move(field), std::move(message)}); }
   void finite_positive(const std::string& field, double v) {
     if (!std::isfinite(v) || v <= 0.0) fail(field, "must be a positive number, got " + num(v));
   }
@@ -42,7 +42,7 @@ class Checker {
   static std::string num(double v) { return std::isfinite(v) ? std::to_string(v) : "a non-finite value"; }
 
  private:
-  std::vector<ConfigError>& out_;
+  FieldErrors& out_;
 };
 
 void check_axis(Checker& c, const std::string& name, const AxisLimits& a) {
@@ -87,8 +87,8 @@ void check_canopen(Checker& c, const CanopenConfig& o) {
 
 }  // namespace
 
-std::vector<ConfigError> GimbalConfig::problems() const {
-  std::vector<ConfigError> out;
+FieldErrors GimbalConfig::validate() const {
+  FieldErrors out;
   Checker c{out};
   if (!std::isfinite(encoder_rad_per_count) || encoder_rad_per_count <= 0.0 || encoder_rad_per_count > 0.1)
     c.fail("encoder_rad_per_count", "must be in (0, 0.1] rad per count, got " + Checker::num(encoder_rad_per_count));
@@ -109,12 +109,6 @@ std::vector<ConfigError> GimbalConfig::problems() const {
     case Backend::canopen: check_canopen(c, canopen); break;
   }
   return out;
-}
-
-expected<void, ConfigError> GimbalConfig::validate() const {
-  auto all = problems();
-  if (!all.empty()) return unexpected(all.front());
-  return {};
 }
 
 }  // namespace skytrack::gimbal

@@ -14,12 +14,12 @@ constexpr double kDefaultStepS = 1.0 / 30.0;
 
 double CameraModel::focal_px() const { return (width_px / 2.0) / std::tan(hfov_rad / 2.0); }
 
-expected<void, ConfigError> CameraModel::validate() const {
-  if (width_px < 2 || width_px > 20000) return unexpected(ConfigError{"camera.width_px", "must be in 2…20000, got " + std::to_string(width_px)});
-  if (height_px < 2 || height_px > 20000) return unexpected(ConfigError{"camera.height_px", "must be in 2…20000, got " + std::to_string(height_px)});
-  if (!std::isfinite(hfov_rad) || hfov_rad <= 0.0 || hfov_rad >= std::numbers::pi)
-    return unexpected(ConfigError{"camera.hfov_rad", "must be in (0, π) rad"});
-  return {};
+FieldErrors CameraModel::validate() const {
+  FieldErrors bad;
+  if (width_px < 2 || width_px > 20000) bad.push_back({"width_px", "must be in 2…20000, got " + std::to_string(width_px)});
+  if (height_px < 2 || height_px > 20000) bad.push_back({"height_px", "must be in 2…20000, got " + std::to_string(height_px)});
+  if (!std::isfinite(hfov_rad) || hfov_rad <= 0.0 || hfov_rad >= std::numbers::pi) bad.push_back({"hfov_rad", "must be in (0, π) rad"});
+  return bad;
 }
 
 std::array<double, kAxisCount> pixel_to_angle_error(const CameraModel& cam, PixelPoint p) {

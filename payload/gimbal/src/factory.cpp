@@ -9,7 +9,11 @@
 namespace skytrack::gimbal {
 
 expected<std::unique_ptr<GimbalDriver>, FactoryError> make_driver(const GimbalConfig& config, MonoTime now) {
-  if (auto ok = config.validate(); !ok) return unexpected(FactoryError{ok.error().to_string()});
+  if (const auto bad = config.validate(); !bad.empty()) {
+    FieldErrors named;
+    append_prefixed(named, "gimbal", bad);
+    return unexpected(FactoryError{to_string(named)});
+  }
   switch (config.backend) {
     case Backend::sim: return std::unique_ptr<GimbalDriver>{std::make_unique<SimGimbal>(config, now)};
     case Backend::faulhaber_serial: {

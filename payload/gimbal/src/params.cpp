@@ -58,15 +58,15 @@ expected<void, ParamError> set_param(ControlParams& p, std::string_view name, do
   return {};
 }
 
-expected<void, ConfigError> validate(const ControlParams& p) {
+FieldErrors ControlParams::validate() const {
+  FieldErrors bad;
   for (const auto& s : kTable) {
-    const double v = p.*(s.member);
+    const double v = this->*(s.member);
     if (!std::isfinite(v) || v < s.min || v > s.max)
-      return unexpected(ConfigError{"control." + std::string{s.name},
-                                    "must be in " + std::to_string(s.min) + "…" + std::to_string(s.max) +
-                                        (std::isfinite(v) ? ", got " + std::to_string(v) : ", got a non-finite value")});
+      bad.push_back({std::string{s.name}, "must be in " + std::to_string(s.min) + "…" + std::to_string(s.max) +
+                                              (std::isfinite(v) ? ", got " + std::to_string(v) : ", got a non-finite value")});
   }
-  return {};
+  return bad;
 }
 
 }  // namespace skytrack::gimbal

@@ -204,7 +204,7 @@ Simulator& Simulator::operator=(Simulator&&) noexcept = default;
 Simulator::~Simulator() = default;
 
 expected<Simulator, SimError> Simulator::create(const SimConfig& config) {
-  if (auto v = config.validate(); !v) return unexpected(SimError{SimErrc::bad_config, v.error().message()});
+  if (const auto bad = config.validate(); !bad.empty()) return unexpected(SimError{SimErrc::bad_config, to_string(bad)});
   auto impl = std::make_unique<Impl>(config);
   const auto& cam = config.camera;
   impl->f_px = cam.width_px / 2.0 / std::tan(cam.hfov_deg * std::numbers::pi / 360.0);

@@ -3,12 +3,15 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
+#include <skytrack/shared/main_guard.hpp>
 #include <skytrack/shared/version.hpp>
 #include <skytrack/sim/config.hpp>
 #include <skytrack/sim/simulator.hpp>
 #include <string>
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"Write the simulated target as a template PNG (what the camera sees, centred, no noise)"};
   std::string config_file;
   std::string out = "sim-template.png";
@@ -40,7 +43,7 @@ int main(int argc, char** argv) {
   if (!config_file.empty()) {
     auto loaded = skytrack::sim::load_sim_config(config_file);
     if (!loaded) {
-      std::cerr << "skytrack-sim-snapshot: " << loaded.error().message() << "\n";
+      std::cerr << "skytrack-sim-snapshot: bad sim config:\n" << skytrack::config::to_string(loaded.error());
       return 2;
     }
     config = *loaded;
@@ -70,4 +73,10 @@ int main(int argc, char** argv) {
   }
   std::cout << "wrote " << out << " (" << patch.cols << "x" << patch.rows << ")\n";
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return skytrack::guarded_main("skytrack-sim-snapshot", [&] { return run(argc, argv); });
 }

@@ -72,67 +72,68 @@ Params Params::defaults() {
   return p;
 }
 
-std::optional<std::string> Params::validate() const {
-  auto bad = [](const char* field, const char* why) { return std::string(field) + ": " + why; };
+FieldErrors Params::validate() const {
+  FieldErrors out;
+  auto bad = [&out](const char* field, const char* why) { out.push_back({field, why}); };
   auto finite = [](double v) { return std::isfinite(v); };
   if (!finite(match_threshold) || match_threshold < -1.0 || match_threshold > 1.0)
-    return bad("match_threshold", "must be in [-1, 1]");
+    bad("match_threshold", "must be in [-1, 1]");
   if (!finite(relative_ratio) || relative_ratio <= 0.0 || relative_ratio > 1.0)
-    return bad("relative_ratio", "must be in (0, 1]");
-  if (score_history < 1) return bad("score_history", "must be >= 1");
-  if (!finite(min_peak_sharpness) || min_peak_sharpness < 0.0) return bad("min_peak_sharpness", "must be >= 0");
-  if (min_template_px < 2) return bad("min_template_px", "must be >= 2");
-  if (zncc_blocks < 1 || zncc_blocks > 4) return bad("zncc_blocks", "must be in [1, 4]");
+    bad("relative_ratio", "must be in (0, 1]");
+  if (score_history < 1) bad("score_history", "must be >= 1");
+  if (!finite(min_peak_sharpness) || min_peak_sharpness < 0.0) bad("min_peak_sharpness", "must be >= 0");
+  if (min_template_px < 2) bad("min_template_px", "must be >= 2");
+  if (zncc_blocks < 1 || zncc_blocks > 4) bad("zncc_blocks", "must be in [1, 4]");
   if (!finite(model_area_px) || model_area_px < 0.0 || (model_area_px > 0.0 && model_area_px < 16.0))
-    return bad("model_area_px", "must be 0 (off) or >= 16");
+    bad("model_area_px", "must be 0 (off) or >= 16");
   if (!finite(template_inner_fraction) || template_inner_fraction < 0.2 || template_inner_fraction > 1.0)
-    return bad("template_inner_fraction", "must be in [0.2, 1]");
-  if (rotation_copies < 1 || rotation_copies > 360) return bad("rotation_copies", "must be in [1, 360]");
+    bad("template_inner_fraction", "must be in [0.2, 1]");
+  if (rotation_copies < 1 || rotation_copies > 360) bad("rotation_copies", "must be in [1, 360]");
   if (!finite(track_rotation_span_deg) || track_rotation_span_deg < 0.0 || track_rotation_span_deg > 180.0)
-    return bad("track_rotation_span_deg", "must be in [0, 180]");
+    bad("track_rotation_span_deg", "must be in [0, 180]");
   if (!finite(track_rotation_step_deg) || track_rotation_step_deg <= 0.0 || track_rotation_step_deg > 180.0)
-    return bad("track_rotation_step_deg", "must be in (0, 180]");
-  if (scale_count < 1 || scale_count % 2 == 0 || scale_count > 15) return bad("scale_count", "must be odd, 1..15");
-  if (!finite(scale_step) || scale_step <= 1.0 || scale_step > 2.0) return bad("scale_step", "must be in (1, 2]");
-  if (!finite(scale_penalty) || scale_penalty < 0.0) return bad("scale_penalty", "must be >= 0");
+    bad("track_rotation_step_deg", "must be in (0, 180]");
+  if (scale_count < 1 || scale_count % 2 == 0 || scale_count > 15) bad("scale_count", "must be odd, 1..15");
+  if (!finite(scale_step) || scale_step <= 1.0 || scale_step > 2.0) bad("scale_step", "must be in (1, 2]");
+  if (!finite(scale_penalty) || scale_penalty < 0.0) bad("scale_penalty", "must be >= 0");
   if (!finite(scale_min) || !finite(scale_max) || scale_min <= 0.0 || scale_max < scale_min)
-    return bad("scale_min/scale_max", "need 0 < scale_min <= scale_max");
+    bad("scale_max", "needs 0 < scale_min <= scale_max");
   if (!finite(template_update_rate) || template_update_rate < 0.0 || template_update_rate > 1.0)
-    return bad("template_update_rate", "must be in [0, 1]");
+    bad("template_update_rate", "must be in [0, 1]");
   if (!finite(anchor_weight) || anchor_weight < 0.0 || anchor_weight > 1.0)
-    return bad("anchor_weight", "must be in [0, 1]");
+    bad("anchor_weight", "must be in [0, 1]");
   if (!finite(scale_learning_rate) || scale_learning_rate <= 0.0 || scale_learning_rate > 1.0)
-    return bad("scale_learning_rate", "must be in (0, 1]");
+    bad("scale_learning_rate", "must be in (0, 1]");
   if (!finite(template_update_min_ratio) || template_update_min_ratio < 0.0)
-    return bad("template_update_min_ratio", "must be >= 0");
+    bad("template_update_min_ratio", "must be >= 0");
   if (!finite(anchor_min_zncc) || anchor_min_zncc < -1.0 || anchor_min_zncc > 1.0)
-    return bad("anchor_min_zncc", "must be in [-1, 1]");
-  if (!finite(kalman_sigma) || kalman_sigma <= 0.0) return bad("kalman_sigma", "must be > 0");
-  if (!finite(kalman_time_unit_s) || kalman_time_unit_s <= 0.0) return bad("kalman_time_unit_s", "must be > 0");
-  if (!finite(measurement_var_px2) || measurement_var_px2 <= 0.0) return bad("measurement_var_px2", "must be > 0");
+    bad("anchor_min_zncc", "must be in [-1, 1]");
+  if (!finite(kalman_sigma) || kalman_sigma <= 0.0) bad("kalman_sigma", "must be > 0");
+  if (!finite(kalman_time_unit_s) || kalman_time_unit_s <= 0.0) bad("kalman_time_unit_s", "must be > 0");
+  if (!finite(measurement_var_px2) || measurement_var_px2 <= 0.0) bad("measurement_var_px2", "must be > 0");
   if (!finite(initial_position_var_px2) || initial_position_var_px2 <= 0.0)
-    return bad("initial_position_var_px2", "must be > 0");
-  if (!finite(initial_velocity_var) || initial_velocity_var < 0.0) return bad("initial_velocity_var", "must be >= 0");
-  if (!finite(gate_chi2) || gate_chi2 < 0.0) return bad("gate_chi2", "must be >= 0 (0 = off)");
-  if (!finite(gate_bypass_ratio) || gate_bypass_ratio < 0.0) return bad("gate_bypass_ratio", "must be >= 0");
+    bad("initial_position_var_px2", "must be > 0");
+  if (!finite(initial_velocity_var) || initial_velocity_var < 0.0) bad("initial_velocity_var", "must be >= 0");
+  if (!finite(gate_chi2) || gate_chi2 < 0.0) bad("gate_chi2", "must be >= 0 (0 = off)");
+  if (!finite(gate_bypass_ratio) || gate_bypass_ratio < 0.0) bad("gate_bypass_ratio", "must be >= 0");
   if (!finite(consistent_ratio) || consistent_ratio < 0.0 || consistent_ratio > 1.0)
-    return bad("consistent_ratio", "must be in [0, 1] (0 = off)");
-  if (!finite(consistent_chi2) || consistent_chi2 <= 0.0) return bad("consistent_chi2", "must be > 0");
-  if (consistent_max_run < 1) return bad("consistent_max_run", "must be >= 1");
-  if (!finite(window_sigmas) || window_sigmas <= 0.0) return bad("window_sigmas", "must be > 0");
-  if (!finite(window_min_margin_px) || window_min_margin_px < 0.0) return bad("window_min_margin_px", "must be >= 0");
+    bad("consistent_ratio", "must be in [0, 1] (0 = off)");
+  if (!finite(consistent_chi2) || consistent_chi2 <= 0.0) bad("consistent_chi2", "must be > 0");
+  if (consistent_max_run < 1) bad("consistent_max_run", "must be >= 1");
+  if (!finite(window_sigmas) || window_sigmas <= 0.0) bad("window_sigmas", "must be > 0");
+  if (!finite(window_min_margin_px) || window_min_margin_px < 0.0) bad("window_min_margin_px", "must be >= 0");
   if (!finite(window_min_margin_rel) || window_min_margin_rel < 0.0)
-    return bad("window_min_margin_rel", "must be >= 0");
+    bad("window_min_margin_rel", "must be >= 0");
   if (!(window_max_margin_rel >= window_min_margin_rel) || window_max_margin_rel <= 0.0)
-    return bad("window_max_margin_rel", "must be > 0 and >= window_min_margin_rel");
-  if (lost_after_misses < 1) return bad("lost_after_misses", "must be >= 1");
-  if (pyramid_levels < 0 || pyramid_levels > 6) return bad("pyramid_levels", "must be in [0, 6]");
-  if (pyramid_min_template_px < 2) return bad("pyramid_min_template_px", "must be >= 2");
-  if (redetect_candidates < 1 || redetect_candidates > 32) return bad("redetect_candidates", "must be in [1, 32]");
+    bad("window_max_margin_rel", "must be > 0 and >= window_min_margin_rel");
+  if (lost_after_misses < 1) bad("lost_after_misses", "must be >= 1");
+  if (pyramid_levels < 0 || pyramid_levels > 6) bad("pyramid_levels", "must be in [0, 6]");
+  if (pyramid_min_template_px < 2) bad("pyramid_min_template_px", "must be >= 2");
+  if (redetect_candidates < 1 || redetect_candidates > 32) bad("redetect_candidates", "must be in [1, 32]");
   if (!finite(redetect_ratio) || redetect_ratio <= 0.0 || redetect_ratio > 1.5)
-    return bad("redetect_ratio", "must be in (0, 1.5]");
-  if (pyramid_levels > 0 && !warp_window) return bad("pyramid_levels", "needs warp_window (coarse-to-fine refines by warping)");
-  return std::nullopt;
+    bad("redetect_ratio", "must be in (0, 1.5]");
+  if (pyramid_levels > 0 && !warp_window) bad("pyramid_levels", "needs warp_window (coarse-to-fine refines by warping)");
+  return out;
 }
 
 }  // namespace skytrack::tracking

@@ -114,7 +114,7 @@ cv::Size2d TrackerImpl::target_size_px() const { return {box_size_.width * scale
 
 skytrack::expected<void, TrackError> TrackerImpl::init(const cv::Mat& frame, const cv::Rect& box, double t_s) {
   initialised_ = false;
-  if (params.validate()) return skytrack::unexpected(TrackError::InvalidParams);
+  if (!params.validate().empty()) return skytrack::unexpected(TrackError::InvalidParams);
   if (!std::isfinite(t_s)) return skytrack::unexpected(TrackError::NonFiniteInput);
   if (auto ok = check_frame(frame, true); !ok) return ok;
   if (box.width <= 0 || box.height <= 0) return skytrack::unexpected(TrackError::EmptyTemplate);
@@ -158,7 +158,7 @@ skytrack::expected<void, TrackError> TrackerImpl::init(const cv::Mat& frame, con
 
 skytrack::expected<void, TrackError> TrackerImpl::init_from_template(const cv::Mat& patch, double t_s) {
   initialised_ = false;
-  if (params.validate()) return skytrack::unexpected(TrackError::InvalidParams);
+  if (!params.validate().empty()) return skytrack::unexpected(TrackError::InvalidParams);
   if (!std::isfinite(t_s)) return skytrack::unexpected(TrackError::NonFiniteInput);
   if (patch.empty()) return skytrack::unexpected(TrackError::EmptyTemplate);
   if (patch.type() != CV_8UC1 && patch.type() != CV_8UC3) return skytrack::unexpected(TrackError::FrameTypeMismatch);

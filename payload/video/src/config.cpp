@@ -22,37 +22,37 @@ bool ipv4(const std::string& s) {
 
 std::string_view to_string(Transport t) { return t == Transport::udp ? "udp" : "rtsp"; }
 
-std::vector<VideoConfig::Problem> VideoConfig::problems() const {
-  std::vector<Problem> p;
+FieldErrors VideoConfig::validate() const {
+  FieldErrors p;
   const auto range = [&p](const char* field, double v, double lo, double hi) {
     if (!(v >= lo && v <= hi)) {
       p.push_back({field, "must be between " + num(lo) + " and " + num(hi) + " (got " + num(v) + ")"});
     }
   };
-  if (!ipv4(udp_host)) p.push_back({"video.udp_host", "must be an IPv4 address (got \"" + udp_host + "\")"});
-  range("video.udp_port", udp_port, 1, 65535);
+  if (!ipv4(udp_host)) p.push_back({"udp_host", "must be an IPv4 address (got \"" + udp_host + "\")"});
+  range("udp_port", udp_port, 1, 65535);
   if (!ipv4(rtsp_address)) {
-    p.push_back({"video.rtsp_address", "must be an IPv4 address (got \"" + rtsp_address + "\")"});
+    p.push_back({"rtsp_address", "must be an IPv4 address (got \"" + rtsp_address + "\")"});
   }
-  range("video.rtsp_port", rtsp_port, 1, 65535);
+  range("rtsp_port", rtsp_port, 1, 65535);
   if (rtsp_path.size() < 2 || rtsp_path[0] != '/' ||
       rtsp_path.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789/_-.") !=
           std::string::npos) {
-    p.push_back({"video.rtsp_path", "must start with / and hold only letters, digits, / _ - . (got \"" + rtsp_path +
+    p.push_back({"rtsp_path", "must start with / and hold only letters, digits, / _ - . (got \"" + rtsp_path +
                                         "\")"});
   }
-  range("video.rtsp_max_clients", rtsp_max_clients, 1, 64);
-  for (const auto& [field, v] : {std::pair{"video.width", width_px}, std::pair{"video.height", height_px}}) {
+  range("rtsp_max_clients", rtsp_max_clients, 1, 64);
+  for (const auto& [field, v] : {std::pair{"width", width_px}, std::pair{"height", height_px}}) {
     if (v == 0) continue;
     range(field, v, 16, 4096);
     if (v % 2 != 0) p.push_back({field, "must be even (H.264 4:2:0 chroma), got " + std::to_string(v)});
   }
   if ((width_px == 0) != (height_px == 0)) {
-    p.push_back({"video.height", "give both video.width and video.height, or neither (the camera's size)"});
+    p.push_back({"height", "give both width and height, or neither (the camera's size)"});
   }
-  range("video.fps", fps, 1, 60);
-  range("video.bitrate_kbps", bitrate_kbps, 100, 50000);
-  range("video.keyframe_interval_s", keyframe_interval_s, 0.1, 10);
+  range("fps", fps, 1, 60);
+  range("bitrate_kbps", bitrate_kbps, 100, 50000);
+  range("keyframe_interval_s", keyframe_interval_s, 0.1, 10);
   return p;
 }
 

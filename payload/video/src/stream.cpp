@@ -37,7 +37,11 @@ VideoStream::VideoStream(std::unique_ptr<Impl> impl) : impl_{std::move(impl)} {}
 
 expected<std::unique_ptr<VideoStream>, std::string> VideoStream::open(const VideoConfig& config,
                                                                       cv::Size camera_size, const Clock& clock) {
-  if (auto bad = config.problems(); !bad.empty()) return unexpected(bad.front().field + ": " + bad.front().message);
+  if (auto bad = config.validate(); !bad.empty()) {
+    FieldErrors named;
+    append_prefixed(named, "video", bad);
+    return unexpected(to_string(named));
+  }
   if (auto ok = videolink::init_gstreamer(); !ok) return unexpected(ok.error());
   const bool udp = config.transport == Transport::udp;
   auto missing = videolink::missing_elements(

@@ -64,17 +64,20 @@ std::string_view to_string(SenderError e) {
   return "?";
 }
 
-std::optional<std::string_view> SenderConfig::validate() const {
-  if (chunk_size == 0 || chunk_size > kChunkData) return "chunk_size: must be in [1, 200]";
-  if (initial_rtt.count() <= 0) return "initial_rtt: must be positive";
-  if (max_probe_interval < initial_rtt) return "max_probe_interval: must be at least initial_rtt";
-  if (give_up_after <= max_probe_interval) return "give_up_after: must be longer than max_probe_interval";
-  return std::nullopt;
+FieldErrors SenderConfig::validate() const {
+  FieldErrors bad;
+  if (chunk_size == 0 || chunk_size > kChunkData) bad.push_back({"chunk_size", "must be in [1, 200]"});
+  if (initial_rtt.count() <= 0) bad.push_back({"initial_rtt", "must be positive"});
+  if (max_probe_interval < initial_rtt) bad.push_back({"max_probe_interval", "must be at least initial_rtt"});
+  if (give_up_after <= max_probe_interval) {
+    bad.push_back({"give_up_after", "must be longer than max_probe_interval"});
+  }
+  return bad;
 }
 
 skytrack::expected<TemplateSender, SenderError> make_sender(TemplateImage image, std::uint16_t transfer_id,
                                                             SenderConfig config, MonoTime now) {
-  if (config.validate()) return skytrack::unexpected(SenderError::BadConfig);
+  if (!config.validate().empty()) return skytrack::unexpected(SenderError::BadConfig);
   const auto bpp = bytes_per_pixel(static_cast<std::uint8_t>(image.format));
   if (!bpp) return skytrack::unexpected(SenderError::BadFormat);
   if (image.width == 0 || image.height == 0 || image.bytes.empty()) return skytrack::unexpected(SenderError::EmptyImage);

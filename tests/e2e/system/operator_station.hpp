@@ -40,7 +40,9 @@ inline gcs::GcsConfig operator_config(const System& sys) {
 class OperatorStation {
  public:
   explicit OperatorStation(const gcs::GcsConfig& config) {
-    if (auto ok = config.validate(); !ok) throw std::runtime_error("ground station config: " + ok.error());
+    if (const auto bad = config.validate(); !bad.empty()) {
+      throw std::runtime_error("ground station config: " + skytrack::to_string(bad));
+    }
     auto s = gcs::Station::open(config, clock_, "e2e");
     if (!s) throw std::runtime_error("ground station: " + s.error());
     station_ = std::move(*s);

@@ -106,7 +106,7 @@ TEST(MissionRun, BadMissionIsRefusedBeforeAnythingIsSent) {
   const auto m = write_mission(h, "bad.yaml", "steps:\n  - wait_for_payload: {timeout_s: 3}\n  - fly: {}\n");
   const auto r = run_mission(h, m);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("bad.yaml:3: unknown step 'fly'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad.yaml:3: steps[1]: unknown step 'fly'"), std::string::npos) << r.err;
   std::this_thread::sleep_for(1500ms);
   EXPECT_EQ(h.peer_log().find("HEARTBEAT from"), std::string::npos) << "something was sent";
 }

@@ -28,7 +28,7 @@ class CanopenLoop : public ::testing::Test {
     cfg_.canopen.tilt.node = 4;
     cfg_.canopen.tpdo = tpdo;
     cfg_.canopen.profile_velocity_cps = 20000;  // 2 rad/s at 100 µrad per count
-    ASSERT_TRUE(cfg_.validate());
+    ASSERT_TRUE(cfg_.validate().empty()) << skytrack::to_string(cfg_.validate());
     pan_ = std::make_unique<Cia402SimDrive>(net_.open_endpoint(), Cia402SimOptions{3, tpdo, 10, 0, 1e6}, now_);
     tilt_ = std::make_unique<Cia402SimDrive>(net_.open_endpoint(), Cia402SimOptions{4, tpdo, 10, 0, 1e6}, now_);
     driver_ = std::make_unique<CanopenDriver>(cfg_, net_.open_endpoint(), now_);

@@ -40,7 +40,7 @@ class FaulhaberLoop : public ::testing::Test {
     cfg_.faulhaber.lost_after_timeouts = 3;
     cfg_.faulhaber.retry_ms = 200;
     cfg_.faulhaber.status_every = 5;
-    ASSERT_TRUE(cfg_.validate());
+    ASSERT_TRUE(cfg_.validate().empty()) << skytrack::to_string(cfg_.validate());
     sim_ = std::make_unique<FaulhaberSimLine>(std::move(pty_.device),
                                               std::vector<FaulhaberSimNode>{{1, 30000.0, 0, 1}, {2, 30000.0, 100, 1}},
                                               echo, seed, clock_.now());

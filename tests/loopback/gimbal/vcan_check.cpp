@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   cfg.canopen.sdo_timeout_ms = 300;
   cfg.canopen.heartbeat_period_ms = 100;
   cfg.canopen.heartbeat_timeout_ms = 600;
-  if (auto ok = cfg.validate(); !ok) return fail(ok.error().to_string());
+  if (auto bad = cfg.validate(); !bad.empty()) return fail(skytrack::to_string(bad));
 
   testing::Cia402SimDrive pan{std::move(*b_pan), {5, 2, 10, 0, 1e6}, clock.now()};
   testing::Cia402SimDrive tilt{std::move(*b_tilt), {6, 2, 10, 0, 1e6}, clock.now()};

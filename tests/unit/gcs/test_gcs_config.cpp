@@ -6,9 +6,11 @@
 namespace skytrack::gcs {
 namespace {
 
+std::string text_of(const config::ConfigErrors& e) { return config::to_string(e); }
+
 TEST(GcsConfig, TheRepositoryFileLoadsWithTheDocumentedDefaults) {
   auto c = load_gcs_config(skytrack::test::source_dir() / "config" / "gcs.yaml");
-  ASSERT_TRUE(c.has_value()) << c.error();
+  ASSERT_TRUE(c.has_value()) << text_of(c.error());
   EXPECT_EQ(c->identity.system_id, 255);
   EXPECT_EQ(c->identity.camera_component, 100);
   EXPECT_EQ(c->identity.gimbal_component, 154);
@@ -22,45 +24,49 @@ TEST(GcsConfig, TheRepositoryFileLoadsWithTheDocumentedDefaults) {
 TEST(GcsConfig, ErrorsNameTheLineAndField) {
   auto c = parse_gcs_config("links:\n  uplink: \"udp:nowhere\"\n", ".");
   ASSERT_FALSE(c.has_value());
-  EXPECT_NE(c.error().find("links.uplink"), std::string::npos) << c.error();
+  EXPECT_NE(text_of(c.error()).find("(text):2: links.uplink: endpoint 'udp:nowhere'"), std::string::npos) << text_of(c.error());
   c = parse_gcs_config("joystick:\n  pitch: {axis: 1, deadband: 2}\n", ".");
   ASSERT_FALSE(c.has_value());
-  EXPECT_NE(c.error().find("joystick.pitch.deadband"), std::string::npos) << c.error();
+  EXPECT_NE(text_of(c.error()).find("(text):2: joystick.pitch.deadband: 2 not in [0, 0.9]"), std::string::npos) << text_of(c.error());
   c = parse_gcs_config("identity:\n  system_id: 300\n", ".");
   ASSERT_FALSE(c.has_value());
-  EXPECT_NE(c.error().find("line 2"), std::string::npos) << c.error();
+  EXPECT_NE(text_of(c.error()).find("(text):2: identity.system_id: value 300 out of range [0, 255]"), std::string::npos)
+      << text_of(c.error());
   c = parse_gcs_config("linkz: {}\n", ".");
   ASSERT_FALSE(c.has_value());
-  EXPECT_NE(c.error().find("unknown key 'linkz'"), std::string::npos) << c.error();
+  EXPECT_NE(text_of(c.error()).find("(text):1: linkz: unknown key"), std::string::npos) << text_of(c.error());
   c = parse_gcs_config("joystick:\n  buttons: {0: fire}\n", ".");
   ASSERT_FALSE(c.has_value());
-  EXPECT_NE(c.error().find("unknown action 'fire'"), std::string::npos) << c.error();
+  EXPECT_NE(text_of(c.error()).find("(text):2: joystick.buttons.0: unknown action 'fire'"), std::string::npos) << text_of(c.error());
   c = parse_gcs_config("commands: {ack_timeout_ms: soon}\n", ".");
   ASSERT_FALSE(c.has_value());
-  EXPECT_NE(c.error().find("commands.ack_timeout_ms"), std::string::npos) << c.error();
+  EXPECT_NE(text_of(c.error()).find("(text):1: commands.ack_timeout_ms: expected an integer, got 'soon'"), std::string::npos)
+      << text_of(c.error());
 }
 
 TEST(GcsConfig, DownlinkSigningPolicyAndConsoleGraphicsAreRead) {
   auto c = parse_gcs_config("", ".");
-  ASSERT_TRUE(c.has_value()) << c.error();
+  ASSERT_TRUE(c.has_value()) << text_of(c.error());
   EXPECT_TRUE(c->signing.downlink_require_signed);
   EXPECT_EQ(c->console.graphics, ConsoleGraphics::auto_detect);
   c = parse_gcs_config("signing: {downlink_require_signed: false}\nconsole: {graphics: sixel}\n", ".");
-  ASSERT_TRUE(c.has_value()) << c.error();
+  ASSERT_TRUE(c.has_value()) << text_of(c.error());
   EXPECT_FALSE(c->signing.downlink_require_signed);
   EXPECT_EQ(c->console.graphics, ConsoleGraphics::sixel);
   c = parse_gcs_config("console:\n  graphics: kitty\n", ".");
   ASSERT_FALSE(c.has_value());
-  EXPECT_NE(c.error().find("line 2: console.graphics: unknown mode 'kitty' (auto, symbols, sixel)"), std::string::npos)
-      << c.error();
+  EXPECT_NE(text_of(c.error()).find("(text):2: console.graphics: unknown mode 'kitty' (auto, symbols, sixel)"), std::string::npos)
+      << text_of(c.error());
   c = parse_gcs_config("signing: {downlink_require_signed: maybe}\n", ".");
   ASSERT_FALSE(c.has_value());
-  EXPECT_NE(c.error().find("signing.downlink_require_signed"), std::string::npos) << c.error();
+  EXPECT_NE(text_of(c.error()).find("(text):1: signing.downlink_require_signed: expected true or false, got 'maybe'"),
+            std::string::npos)
+      << text_of(c.error());
 }
 
 TEST(GcsConfig, KeyFileIsRelativeToTheConfigFile) {
   auto c = parse_gcs_config("signing: {key_file: k.key}\n", "/etc/skytrack");
-  ASSERT_TRUE(c.has_value()) << c.error();
+  ASSERT_TRUE(c.has_value()) << text_of(c.error());
   EXPECT_EQ(c->signing.key_file, "/etc/skytrack/k.key");
 }
 

@@ -8,18 +8,23 @@
 namespace skytrack::gcs {
 namespace {
 
-expected<Mission, MissionError> parse(const std::string& text, const std::filesystem::path& base = ".") {
+expected<Mission, config::ConfigErrors> parse(const std::string& text, const std::filesystem::path& base = ".") {
   return parse_mission(text, "m.yaml", base);
 }
 
-// The error must be on `line` and mention `words`.
+// An error must be on `line` and mention `words` ("m.yaml:LINE: ...words..."); every error names the file.
 void expect_error(const std::string& text, int line, const std::string& words) {
   auto r = parse(text);
   ASSERT_FALSE(r.has_value()) << "accepted:\n" << text;
-  EXPECT_EQ(r.error().line, line) << r.error().to_string();
-  EXPECT_NE(r.error().message.find(words), std::string::npos) << r.error().to_string();
-  EXPECT_EQ(r.error().to_string().rfind("m.yaml:" + std::to_string(line) + ": ", 0), 0u)
-      << r.error().to_string();
+  const std::string all = config::to_string(r.error());
+  bool found = false;
+  for (const auto& e : r.error()) {
+    EXPECT_EQ(e.file, "m.yaml") << all;
+    const std::string one = e.to_string();
+    found = found || (e.line == line && one.rfind("m.yaml:" + std::to_string(line) + ": ", 0) == 0 &&
+                      one.find(words) != std::string::npos);
+  }
+  EXPECT_TRUE(found) << "no error on line " << line << " with '" << words << "' in:\n" << all;
 }
 
 TEST(MissionParse, AcceptsEveryStepKind) {
@@ -41,7 +46,7 @@ steps:
   - hold: {duration_s: 1.5}
   - assert_telemetry: {max_error_px: 20, min_percent: 75}
 )", dir.path());
-  ASSERT_TRUE(r.has_value()) << r.error().to_string();
+  ASSERT_TRUE(r.has_value()) << config::to_string(r.error());
   ASSERT_EQ(r->steps.size(), 13u);
   EXPECT_EQ(r->name, "all");
   EXPECT_EQ(r->steps[0].line, 3);
@@ -62,7 +67,7 @@ TEST(MissionParse, UnknownStepNamesItsLine) {
 }
 
 TEST(MissionParse, WrongTypeNamesTheValueLine) {
-  expect_error("steps:\n  - hold:\n      duration_s: ten\n", 3, "hold.duration_s: expected a number");
+  expect_error("steps:\n  - hold:\n      duration_s: ten\n", 3, "steps[0].hold.duration_s: expected a number, got 'ten'");
 }
 
 TEST(MissionParse, MissingFileNamesItsLine) {
@@ -71,15 +76,17 @@ TEST(MissionParse, MissingFileNamesItsLine) {
 }
 
 TEST(MissionParse, MissingFieldNamesTheStepLine) {
-  expect_error("steps:\n  - set_param: {value: 3}\n", 2, "missing field 'name'");
+  expect_error("steps:\n  - set_param: {value: 3}\n", 2, "steps[0].set_param.name: missing");
 }
 
 TEST(MissionParse, UnknownFieldIsRefused) {
-  expect_error("steps:\n  - hold: {duration_s: 1,\n           duraton: 3}\n", 3, "unknown field 'duraton'");
+  expect_error("steps:\n  - hold: {duration_s: 1,\n           duraton: 3}\n", 3,
+               "steps[0].hold.duraton: unknown key (known here: duration_s)");
 }
 
 TEST(MissionParse, OutOfRangeIsRefused) {
-  expect_error("steps:\n  - assert_telemetry: {max_error_px: 10, min_percent: 150}\n", 2, "not in [0, 100]");
+  expect_error("steps:\n  - assert_telemetry: {max_error_px: 10, min_percent: 150}\n", 2,
+               "steps[0].assert_telemetry.min_percent: 150 not in [0, 100]");
 }
 
 TEST(MissionParse, UnknownStateIsRefused) {
@@ -93,17 +100,17 @@ TEST(MissionParse, ConflictingGimbalTargetsAreRefused) {
 
 TEST(MissionParse, BadSelectIsRefused) {
   expect_error("steps:\n  - select: {x: 1, y: 2, w: 2, h: 10}\n", 2, "select.w");
-  expect_error("steps:\n  - select: {x: 1, w: 20, h: 10}\n", 2, "missing field 'y'");
+  expect_error("steps:\n  - select: {x: 1, w: 20, h: 10}\n", 2, "steps[0].select.y: missing");
 }
 
 TEST(MissionParse, SyntaxErrorNamesItsLine) {
   auto r = parse("steps:\n  - hold: {duration_s: 1\n  - hold: [\n");
   ASSERT_FALSE(r.has_value());
-  EXPECT_GT(r.error().line, 1) << r.error().to_string();
+  EXPECT_GT(r.error().front().line, 1) << config::to_string(r.error());
 }
 
 TEST(MissionParse, StructureErrors) {
-  expect_error("stepz:\n  - hold: {duration_s: 1}\n", 1, "unknown top-level key 'stepz'");
+  expect_error("stepz:\n  - hold: {duration_s: 1}\n", 1, "stepz: unknown key (known here: name, steps)");
   expect_error("steps: []\n", 1, "non-empty");
   expect_error("steps:\n  - {hold: {duration_s: 1}, stop_tracking: {}}\n", 2, "one key");
 }
@@ -111,7 +118,7 @@ TEST(MissionParse, StructureErrors) {
 TEST(MissionParse, UnreadableFileIsAnError) {
   auto r = load_mission("/nonexistent/mission.yaml");
   ASSERT_FALSE(r.has_value());
-  EXPECT_NE(r.error().to_string().find("cannot read"), std::string::npos);
+  EXPECT_EQ(config::to_string(r.error()), "/nonexistent/mission.yaml: no such file\n");
 }
 
 TEST(MissionParse, ExampleMissionsInTheRepositoryAreValid) {
@@ -120,7 +127,7 @@ TEST(MissionParse, ExampleMissionsInTheRepositoryAreValid) {
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".yaml") continue;
     auto r = load_mission(entry.path());
-    EXPECT_TRUE(r.has_value()) << r.error().to_string();
+    EXPECT_TRUE(r.has_value()) << config::to_string(r.error());
     ++count;
   }
   EXPECT_GE(count, 3);

@@ -41,19 +41,21 @@ TEST(AxisShaping, RawAxisNormalisesAndClamps) {
 
 TEST(JoystickConfig, ValidateNamesTheBadField) {
   JoystickConfig c;
-  EXPECT_TRUE(c.validate().has_value());
+  EXPECT_TRUE(c.validate().empty());
   c.pitch.deadband = 1.2;
   auto r = c.validate();
-  ASSERT_FALSE(r.has_value());
-  EXPECT_NE(r.error().find("joystick.pitch.deadband"), std::string::npos) << r.error();
+  ASSERT_EQ(r.size(), 1U) << skytrack::to_string(r);
+  EXPECT_EQ(r.front().field, "pitch.deadband") << skytrack::to_string(r);
   c = JoystickConfig{};
   c.yaw.index = c.pitch.index;
   r = c.validate();
-  ASSERT_FALSE(r.has_value());
-  EXPECT_NE(r.error().find("yaw axis"), std::string::npos) << r.error();
+  ASSERT_EQ(r.size(), 1U) << skytrack::to_string(r);
+  EXPECT_NE(r.front().message.find("yaw axis"), std::string::npos) << skytrack::to_string(r);
   c = JoystickConfig{};
   c.stream_rate_hz = 0;
-  EXPECT_FALSE(c.validate().has_value());
+  r = c.validate();
+  ASSERT_EQ(r.size(), 1U) << skytrack::to_string(r);
+  EXPECT_EQ(r.front().field, "stream_rate_hz");
 }
 
 TEST(ButtonAction, NamesRoundTrip) {

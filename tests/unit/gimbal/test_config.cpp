@@ -25,7 +25,7 @@ TEST(GimbalConfig, DefaultsAreValidForEveryBackend) {
   for (const Backend b : {Backend::sim, Backend::faulhaber_serial, Backend::canopen}) {
     GimbalConfig c;
     c.backend = b;
-    EXPECT_TRUE(c.validate()) << to_string(b) << ": " << c.problems().front().to_string();
+    EXPECT_TRUE(c.validate().empty()) << to_string(b) << ": " << skytrack::to_string(c.validate());
   }
 }
 
@@ -34,9 +34,9 @@ TEST_P(GimbalConfigField, IsNamed) {
   c.backend = GetParam().backend;
   GetParam().spoil(c);
   const auto r = c.validate();
-  ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().field, "gimbal." + GetParam().field) << r.error().to_string();
-  EXPECT_FALSE(r.error().message.empty());
+  ASSERT_FALSE(r.empty());
+  EXPECT_EQ(r.front().field, GetParam().field) << skytrack::to_string(r);
+  EXPECT_FALSE(r.front().message.empty());
 }
 
 const std::vector<Case> kCases{
@@ -78,17 +78,17 @@ INSTANTIATE_TEST_SUITE_P(EveryField, GimbalConfigField, ::testing::ValuesIn(kCas
   return n;
 });
 
-TEST(GimbalConfig, ProblemsListsEveryBadField) {
+TEST(GimbalConfig, ValidateListsEveryBadField) {
   GimbalConfig c;
   c.backend = Backend::canopen;
   c.canopen.pan.node = 0;
   c.canopen.tpdo = 9;
   c.pan.max_rate_rads = 0.0;
-  const auto all = c.problems();
+  const auto all = c.validate();
   ASSERT_EQ(all.size(), 3u);
-  EXPECT_EQ(all[0].field, "gimbal.pan.max_rate_rads");
-  EXPECT_EQ(all[1].field, "gimbal.canopen.pan.node");
-  EXPECT_EQ(all[2].field, "gimbal.canopen.tpdo");
+  EXPECT_EQ(all[0].field, "pan.max_rate_rads");
+  EXPECT_EQ(all[1].field, "canopen.pan.node");
+  EXPECT_EQ(all[2].field, "canopen.tpdo");
 }
 
 TEST(GimbalConfig, BackendNames) {
@@ -101,11 +101,13 @@ TEST(GimbalConfig, BackendNames) {
 TEST(CameraModel, ValidateNamesTheField) {
   CameraModel cam;
   cam.hfov_rad = 4.0;
-  EXPECT_EQ(cam.validate().error().field, "camera.hfov_rad");
+  ASSERT_EQ(cam.validate().size(), 1U);
+  EXPECT_EQ(cam.validate().front().field, "hfov_rad");
   cam = CameraModel{};
   cam.width_px = 0;
-  EXPECT_EQ(cam.validate().error().field, "camera.width_px");
-  EXPECT_TRUE(CameraModel{}.validate());
+  ASSERT_EQ(cam.validate().size(), 1U);
+  EXPECT_EQ(cam.validate().front().field, "width_px");
+  EXPECT_TRUE(CameraModel{}.validate().empty());
 }
 
 TEST(Factory, BuildsTheSimBackend) {

@@ -22,7 +22,7 @@ TEST(ControlParamTable, NamesUniqueShortAndDefaultsMatchTheStruct) {
     EXPECT_GE(s.max, s.default_value) << s.name;
     EXPECT_FALSE(s.description.empty()) << s.name;
   }
-  EXPECT_TRUE(validate(defaults));
+  EXPECT_TRUE(defaults.validate().empty());
 }
 
 TEST(ControlParamTable, SetAndGetThroughTheTable) {
@@ -46,9 +46,9 @@ TEST(ControlParamTable, RefusesOutOfRangeUnknownAndNonFinite) {
 TEST(ControlParamTable, ValidateNamesTheBadField) {
   ControlParams p;
   p.deadband_px = -1.0;
-  const auto r = validate(p);
-  ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().field, "control.GMB_DEADBAND_PX");
+  const auto r = p.validate();
+  ASSERT_EQ(r.size(), 1U);
+  EXPECT_EQ(r.front().field, "GMB_DEADBAND_PX");
 }
 
 }  // namespace

@@ -8,16 +8,18 @@
 namespace skytrack::payload {
 namespace {
 
-bool names(const std::vector<ConfigProblem>& problems, const std::string& field) {
+template <class Errors>
+bool names(const Errors& problems, const std::string& field) {
   for (const auto& p : problems) {
     if (p.field == field) return true;
   }
   return false;
 }
+std::string text_of(const config::ConfigErrors& e) { return config::to_string(e); }
 
 TEST(PayloadConfig, DefaultsAreValidAndTheIssues) {
   const PayloadConfig c;
-  EXPECT_TRUE(validate(c).empty());
+  EXPECT_TRUE(c.validate().empty());
   EXPECT_EQ(c.links.downlink, "udp:127.0.0.1:14550");
   EXPECT_EQ(c.links.uplink, "udpin:0.0.0.0:14555");
   EXPECT_EQ(c.watchdogs.gcs_timeout_ms, 3000);
@@ -41,21 +43,21 @@ TEST(PayloadConfig, ValidateNamesEveryBadField) {
   c.watchdogs.gcs_timeout_ms = 0;
   c.watchdogs.setpoint_timeout_ms = -5;
   c.frame_buffer.frames = 0;
-  const auto p = validate(c);
+  const auto p = c.validate();
   for (const char* f : {"system_id", "camera.fov_h_deg", "camera.uri", "mode.autostart", "links.downlink",
                         "links.uplink", "telemetry.frames_hz", "telemetry.frame_jpeg_quality",
                         "watchdogs.gcs_timeout_ms", "watchdogs.setpoint_timeout_ms", "frame_buffer.frames"}) {
     EXPECT_TRUE(names(p, f)) << "not named: " << f;
   }
-  EXPECT_EQ(p.size(), 11U) << describe(p, "x.yaml");
+  EXPECT_EQ(p.size(), 11U) << to_string(p);
 }
 
 TEST(PayloadConfig, SerialUplinkIsValidButNotAsDownlink) {
   PayloadConfig c;
   c.links.uplink = "serial:/dev/ttyUSB0:57600";
-  EXPECT_TRUE(validate(c).empty());
+  EXPECT_TRUE(c.validate().empty());
   c.links.downlink = "serial:/dev/ttyUSB0:57600";
-  EXPECT_TRUE(names(validate(c), "links.downlink"));
+  EXPECT_TRUE(names(c.validate(), "links.downlink"));
 }
 
 TEST(PayloadConfig, ParsesEveryKey) {
@@ -75,7 +77,7 @@ gimbal:
   control: { GMB_KP: 2.5 }
 tracker: { preset: paper, match_threshold: 0.85, rotation_copies: 72 }
 )");
-  ASSERT_TRUE(c.has_value()) << describe(c.error(), "");
+  ASSERT_TRUE(c.has_value()) << text_of(c.error());
   EXPECT_EQ(c->system_id, 3);
   EXPECT_EQ(c->camera.uri, "file:/tmp/x.avi");
   EXPECT_DOUBLE_EQ(c->camera.fov_h_deg, 45);
@@ -110,7 +112,7 @@ TEST(PayloadConfig, UnknownKeysWrongTypesAndRangesCarryTheirLine) {
                               "bad.yaml");
   ASSERT_FALSE(c.has_value());
   const auto& p = c.error();
-  ASSERT_EQ(p.size(), 4U) << describe(p, "bad.yaml");
+  ASSERT_EQ(p.size(), 4U) << text_of(p);
   const auto line_of = [&p](const std::string& f) {
     for (const auto& x : p) {
       if (x.field == f) return x.line;
@@ -121,8 +123,8 @@ TEST(PayloadConfig, UnknownKeysWrongTypesAndRangesCarryTheirLine) {
   EXPECT_EQ(line_of("camera.colour"), 4);
   EXPECT_EQ(line_of("telemetry.frames_hz"), 6);
   EXPECT_EQ(line_of("bogus"), 7);
-  const auto text = describe(p, "bad.yaml");
-  EXPECT_NE(text.find("bad.yaml:3: camera.fov_h_deg: must be a number"), std::string::npos) << text;
+  const auto text = text_of(p);
+  EXPECT_NE(text.find("bad.yaml:3: camera.fov_h_deg: expected a number, got 'wide'"), std::string::npos) << text;
   EXPECT_NE(text.find("bad.yaml:7: bogus: unknown key"), std::string::npos) << text;
 }
 
@@ -139,9 +141,9 @@ TEST(PayloadConfig, GimbalAndTrackerSectionsAreCheckedToo) {
   const auto& p = c.error();
   for (const char* f : {"gimbal.backend", "gimbal.faulhaber.baud", "gimbal.control.GMB_KP", "gimbal.control.GMB_NOPE",
                         "tracker.preset", "tracker.match_threshold"}) {
-    EXPECT_TRUE(names(p, f)) << "not named: " << f << "\n" << describe(p, "g.yaml");
+    EXPECT_TRUE(names(p, f)) << "not named: " << f << "\n" << text_of(p);
   }
-  const auto text = describe(p, "g.yaml");
+  const auto text = text_of(p);
   EXPECT_NE(text.find("g.yaml:2: gimbal.backend"), std::string::npos) << text;
   EXPECT_NE(text.find("g.yaml:7: tracker.match_threshold"), std::string::npos) << text;
 }
@@ -149,7 +151,7 @@ TEST(PayloadConfig, GimbalAndTrackerSectionsAreCheckedToo) {
 TEST(PayloadConfig, VideoSectionIsReadAndChecked) {
   const auto ok = parse_config("video: { enabled: true, transport: rtsp, rtsp_port: 8600, fps: 25, width: 320,"
                                " height: 240, burn_in: false }\n");
-  ASSERT_TRUE(ok.has_value()) << describe(ok.error(), "v.yaml");
+  ASSERT_TRUE(ok.has_value()) << text_of(ok.error());
   EXPECT_TRUE(ok->video.enabled);
   EXPECT_EQ(ok->video.transport, video::Transport::rtsp);
   EXPECT_EQ(ok->video.rtsp_port, 8600);
@@ -157,7 +159,7 @@ TEST(PayloadConfig, VideoSectionIsReadAndChecked) {
   EXPECT_FALSE(ok->video.burn_in);
   const auto bad = parse_config("video:\n  transport: rtp\n  fps: 0\n  udp_host: ground\n  colour: true\n", "v.yaml");
   ASSERT_FALSE(bad.has_value());
-  const auto text = describe(bad.error(), "v.yaml");
+  const auto text = text_of(bad.error());
   for (const char* f : {"video.transport", "video.fps", "video.udp_host", "video.colour"}) {
     EXPECT_TRUE(names(bad.error(), f)) << "not named: " << f << "\n" << text;
   }
@@ -167,10 +169,12 @@ TEST(PayloadConfig, VideoSectionIsReadAndChecked) {
 TEST(PayloadConfig, SyntaxErrorAndMissingFileAreNamed) {
   const auto bad = parse_config("camera: [unclosed\n", "broken.yaml");
   ASSERT_FALSE(bad.has_value());
-  EXPECT_EQ(bad.error().front().field, "(syntax)");
+  EXPECT_EQ(bad.error().front().to_string().rfind("broken.yaml:", 0), 0U) << text_of(bad.error());
+  EXPECT_NE(bad.error().front().message.find("YAML syntax error"), std::string::npos) << text_of(bad.error());
+  EXPECT_GT(bad.error().front().line, 0) << text_of(bad.error());
   const auto missing = load_config("/nonexistent/payload.yaml");
   ASSERT_FALSE(missing.has_value());
-  EXPECT_NE(missing.error().front().message.find("/nonexistent/payload.yaml"), std::string::npos);
+  EXPECT_EQ(text_of(missing.error()), "/nonexistent/payload.yaml: no such file\n");
   const auto not_a_map = parse_config("camera: 5\n");
   ASSERT_FALSE(not_a_map.has_value());
   EXPECT_EQ(not_a_map.error().front().field, "camera");
@@ -180,7 +184,7 @@ TEST(PayloadConfig, RepositoryConfigsLoad) {
   for (const char* name : {"payload.yaml", "payload-sim.yaml", "payload-sim-autonomous.yaml"}) {
     const auto path = test::source_dir() / "config" / name;
     const auto c = load_config(path);
-    EXPECT_TRUE(c.has_value()) << name << ": " << (c ? "" : describe(c.error(), path));
+    EXPECT_TRUE(c.has_value()) << name << ": " << (c ? "" : text_of(c.error()));
   }
 }
 

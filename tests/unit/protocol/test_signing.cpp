@@ -98,15 +98,34 @@ TEST(Signer, SavesAtLeastOnceAMinuteWhileSigning) {
   FakeClock clock;
   auto signer = Signer::create(SigningKey::from_passphrase("k"), 0, clock, state);
   ASSERT_TRUE(signer.has_value());
+  const auto stored = [&state] {
+    std::ifstream in{state};
+    std::uint64_t v = 1;
+    in >> v;
+    return v;
+  };
+  EXPECT_EQ(stored(), 0U);  // written on creation: a state that cannot be kept is refused at start-up
   (void)signer->sign(std::vector<std::uint8_t>(12, 0));
-  EXPECT_FALSE(std::filesystem::exists(state));
+  EXPECT_EQ(stored(), 0U);  // not on every frame
   clock.advance(61s);
   (void)signer->sign(std::vector<std::uint8_t>(12, 0));
-  ASSERT_TRUE(std::filesystem::exists(state));
-  std::ifstream in{state};
-  std::uint64_t stored = 0;
-  in >> stored;
-  EXPECT_EQ(stored, signer->last_timestamp());
+  EXPECT_EQ(stored(), signer->last_timestamp());
+}
+
+TEST(Signer, AStateThatCannotBeKeptIsRefusedOnCreation) {
+  test::TempDir dir;
+  FakeClock clock;
+  const auto key = SigningKey::from_passphrase("k");
+  const auto missing_folder = dir / "no-such-folder" / "signing.state";
+  auto signer = Signer::create(key, 0, clock, missing_folder);
+  ASSERT_FALSE(signer.has_value());
+  EXPECT_EQ(signer.error(), SignerError::state_write_failed);
+  EXPECT_EQ(describe(signer.error(), missing_folder),
+            missing_folder.string() + ": signing state file cannot be written (its folder " +
+                (dir / "no-such-folder").string() + ": No such file or directory)");
+  signer = Signer::create(key, 0, clock, dir.path());  // a directory: never read as a file
+  ASSERT_FALSE(signer.has_value());
+  EXPECT_EQ(signer.error(), SignerError::state_not_a_file);
 }
 
 TEST(Signer, CorruptStateIsAClearError) {
@@ -308,6 +327,12 @@ TEST(SigningKey, LoadErrorsSayWhatIsWrong) {
   EXPECT_EQ(SigningKey::load(nothex).error(), KeyError::bad_format);
 
   EXPECT_EQ(SigningKey::from_passphrase("x").save(dir / "no/such/dir/k").error(), KeyError::write_failed);
+
+  const auto folder = dir / "key-folder";  // mode 0700: no permission check stops it before it is read
+  std::filesystem::create_directory(folder);
+  std::filesystem::permissions(folder, std::filesystem::perms::owner_all);
+  EXPECT_EQ(SigningKey::load(folder).error(), KeyError::not_a_file);
+  EXPECT_EQ(SigningKey::load("/proc/self/mem").error(), KeyError::unreadable);  // a 0600 file whose read fails
 }
 
 TEST(SigningKey, LoadsThirtyTwoRawBytes) {

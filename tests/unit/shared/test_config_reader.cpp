@@ -41,6 +41,7 @@ expected<Sample, ConfigErrors> load(const std::string& text) {
     inner.read("count", s.inner.count);
   }
   const Node items = root.child("items");
+  if (items.present() && !items.is_sequence()) items.error("must be a list");
   for (std::size_t i = 0; i < items.size(); ++i) {
     Inner it;
     items.at(i).read("count", it.count);
@@ -60,12 +61,13 @@ TEST(ConfigReader, KeysNobodyReadAreRefusedWithTheirLineAndTheKnownKeys) {
 }
 
 TEST(ConfigReader, ASectionOfTheWrongTypeIsOneErrorNotOnePerKey) {
-  const auto r = load("inner: [1, 2]\nname: {a: 1, b: 2}\n");
+  const auto r = load("inner: [1, 2]\nname: {a: 1, b: 2}\nitems: {count: 1}\n");
   ASSERT_FALSE(r);
   const std::string text = to_string(r.error());
   EXPECT_NE(text.find("s.yaml:1: inner: expected a mapping, got a list"), std::string::npos) << text;
   EXPECT_NE(text.find("s.yaml:2: name: expected a value, got a mapping"), std::string::npos) << text;
-  EXPECT_EQ(r.error().size(), 2U) << text;
+  EXPECT_NE(text.find("s.yaml:3: items: must be a list"), std::string::npos) << text;
+  EXPECT_EQ(r.error().size(), 3U) << text;  // not also "items.count: unknown key"
 }
 
 TEST(ConfigReader, IntegersAreDecimalOrHexNeverOctal) {

@@ -19,13 +19,19 @@ struct BadCase {
   std::function<void(SimConfig&)> spoil;
 };
 
-TEST(SimConfig, DefaultIsValid) { EXPECT_TRUE(skytrack::sim::default_sim_config().validate()); }
+TEST(SimConfig, DefaultIsValid) { EXPECT_TRUE(skytrack::sim::default_sim_config().validate().empty()); }
 
 TEST(SimConfig, ValidateNamesEveryBadField) {
   using skytrack::sim::PathKind;
   const std::vector<BadCase> cases{
       {"camera.width_px", [](SimConfig& c) { c.camera.width_px = 0; }},
       {"camera.height_px", [](SimConfig& c) { c.camera.height_px = 100000; }},
+      {"camera.width_px", [](SimConfig& c) { c.camera.width_px = 8192; }},  // the issue's 8192 x 8192 camera
+      {"camera.height_px",  // each side within the limit, the frame not
+       [](SimConfig& c) {
+         c.camera.width_px = 4096;
+         c.camera.height_px = 4096;
+       }},
       {"camera.hfov_deg", [](SimConfig& c) { c.camera.hfov_deg = 0.0; }},
       {"camera.fps", [](SimConfig& c) { c.camera.fps = -1; }},
       {"aircraft.altitude_m", [](SimConfig& c) { c.aircraft.altitude_m = 0.5; }},
@@ -114,16 +120,16 @@ TEST(SimConfig, ValidateNamesEveryBadField) {
     SimConfig c = skytrack::sim::default_sim_config();
     bad.spoil(c);
     const auto r = c.validate();
-    ASSERT_FALSE(r) << bad.field << " was accepted";
-    EXPECT_EQ(r.error().field, bad.field) << r.error().message();
-    EXPECT_FALSE(r.error().reason.empty());
+    ASSERT_EQ(r.size(), 1U) << bad.field << ": " << skytrack::to_string(r);
+    EXPECT_EQ(r.front().field, bad.field) << skytrack::to_string(r);
+    EXPECT_FALSE(r.front().message.empty());
   }
 }
 
 TEST(SimConfig, EmbeddedDefaultEqualsTheDocumentedFile) {
   const auto file = skytrack::test::source_dir() / "config" / "sim-default.yaml";
   const auto loaded = skytrack::sim::load_sim_config(file);
-  ASSERT_TRUE(loaded) << loaded.error().message();
+  ASSERT_TRUE(loaded) << skytrack::config::to_string(loaded.error());
   EXPECT_TRUE(*loaded == skytrack::sim::default_sim_config());
 }
 
@@ -146,7 +152,7 @@ effects:
   occluders: [{window: {start_s: 5, duration_s: 2}, radius_m: 6}]
 )",
                                                  "/cfg");
-  ASSERT_TRUE(c) << c.error().message();
+  ASSERT_TRUE(c) << skytrack::config::to_string(c.error());
   EXPECT_EQ(c->seed, 42U);
   EXPECT_EQ(c->camera.width_px, 320);
   EXPECT_EQ(c->camera.height_px, 480);  // untouched default
@@ -178,19 +184,21 @@ TEST(SimConfig, YamlRefusesUnknownKeysAndBadValuesByName) {
       {"seed: [1]", "seed"},
   };
   for (const auto& [text, field] : cases) {
-    const auto c = skytrack::sim::parse_sim_config(text, ".");
+    const auto c = skytrack::sim::parse_sim_config(text, ".", "sim.yaml");
     ASSERT_FALSE(c) << text;
-    EXPECT_EQ(c.error().field, field) << text << " -> " << c.error().message();
+    ASSERT_EQ(c.error().size(), 1U) << text << " -> " << skytrack::config::to_string(c.error());
+    EXPECT_EQ(c.error().front().field, field) << text << " -> " << skytrack::config::to_string(c.error());
+    EXPECT_EQ(c.error().front().to_string().rfind("sim.yaml:1: " + field + ": ", 0), 0U) << c.error().front().to_string();
   }
 }
 
 TEST(SimConfig, MalformedYamlAndMissingFileAreErrors) {
   const auto broken = skytrack::sim::parse_sim_config("camera: {width_px: 3", ".");
   ASSERT_FALSE(broken);
-  EXPECT_EQ(broken.error().field, "(yaml)");
+  EXPECT_NE(broken.error().front().message.find("YAML syntax error"), std::string::npos);
   const auto missing = skytrack::sim::load_sim_config("/nonexistent/sim.yaml");
   ASSERT_FALSE(missing);
-  EXPECT_NE(missing.error().message().find("/nonexistent/sim.yaml"), std::string::npos);
+  EXPECT_EQ(skytrack::config::to_string(missing.error()), "/nonexistent/sim.yaml: no such file\n");
 }
 
 }  // namespace

@@ -21,8 +21,8 @@ using test::SyntheticScene;
 constexpr double kFrameS = 1.0 / 30.0;
 
 TEST(Params, PresetsValidate) {
-  EXPECT_EQ(Params::paper().validate(), std::nullopt);
-  EXPECT_EQ(Params::defaults().validate(), std::nullopt);
+  EXPECT_TRUE(Params::paper().validate().empty()) << skytrack::to_string(Params::paper().validate());
+  EXPECT_TRUE(Params::defaults().validate().empty()) << skytrack::to_string(Params::defaults().validate());
 }
 
 TEST(Params, PaperPresetIsThePaper) {
@@ -43,15 +43,18 @@ TEST(Params, PaperPresetIsThePaper) {
 
 TEST(Params, ValidateNamesTheBadField) {
   Params p = Params::defaults();
+  const auto only = [](const Params& q, const std::string& field) {
+    const auto bad = q.validate();
+    return bad.size() == 1 && bad.front().field == field;
+  };
   p.scale_count = 2;
-  ASSERT_TRUE(p.validate().has_value());
-  EXPECT_NE(p.validate()->find("scale_count"), std::string::npos);
+  EXPECT_TRUE(only(p, "scale_count")) << skytrack::to_string(p.validate());
   p = Params::defaults();
   p.kalman_sigma = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(p.validate().value_or("").find("kalman_sigma"), std::string::npos);
+  EXPECT_TRUE(only(p, "kalman_sigma")) << skytrack::to_string(p.validate());
   p = Params::paper();
   p.pyramid_levels = 2;  // needs warp_window
-  EXPECT_NE(p.validate().value_or("").find("pyramid_levels"), std::string::npos);
+  EXPECT_TRUE(only(p, "pyramid_levels")) << skytrack::to_string(p.validate());
 }
 
 TEST(TrackerInput, EveryBadInputIsAClearError) {

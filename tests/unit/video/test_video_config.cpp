@@ -1,4 +1,4 @@
-// video::VideoConfig::problems(): each bad field named, the defaults valid.
+// video::VideoConfig::validate(): each bad field named (by its key in the video section), the defaults valid.
 #include <gtest/gtest.h>
 
 #include <skytrack/video/config.hpp>
@@ -7,43 +7,43 @@ namespace skytrack::video {
 namespace {
 
 bool names(const VideoConfig& c, const std::string& field) {
-  for (const auto& p : c.problems()) {
+  for (const auto& p : c.validate()) {
     if (p.field == field) return true;
   }
   return false;
 }
 
-TEST(VideoConfig, DefaultsAreValid) { EXPECT_TRUE(VideoConfig{}.problems().empty()); }
+TEST(VideoConfig, DefaultsAreValid) { EXPECT_TRUE(VideoConfig{}.validate().empty()); }
 
 TEST(VideoConfig, EachBadFieldIsNamed) {
   VideoConfig c;
   c.udp_host = "ground.local";
-  EXPECT_TRUE(names(c, "video.udp_host"));
+  EXPECT_TRUE(names(c, "udp_host"));
   c = {};
   c.udp_port = 0;
-  EXPECT_TRUE(names(c, "video.udp_port"));
+  EXPECT_TRUE(names(c, "udp_port"));
   c = {};
   c.rtsp_path = "skytrack";
-  EXPECT_TRUE(names(c, "video.rtsp_path"));
+  EXPECT_TRUE(names(c, "rtsp_path"));
   c = {};
   c.rtsp_path = "/a b";
-  EXPECT_TRUE(names(c, "video.rtsp_path"));
+  EXPECT_TRUE(names(c, "rtsp_path"));
   c = {};
   c.width_px = 641;
   c.height_px = 480;
-  EXPECT_TRUE(names(c, "video.width"));
+  EXPECT_TRUE(names(c, "width"));
   c = {};
   c.width_px = 640;
-  EXPECT_TRUE(names(c, "video.height"));
+  EXPECT_TRUE(names(c, "height"));
   c = {};
   c.fps = 0;
-  EXPECT_TRUE(names(c, "video.fps"));
+  EXPECT_TRUE(names(c, "fps"));
   c = {};
   c.bitrate_kbps = 10;
-  EXPECT_TRUE(names(c, "video.bitrate_kbps"));
+  EXPECT_TRUE(names(c, "bitrate_kbps"));
   c = {};
   c.rtsp_max_clients = 0;
-  EXPECT_TRUE(names(c, "video.rtsp_max_clients"));
+  EXPECT_TRUE(names(c, "rtsp_max_clients"));
 }
 
 TEST(VideoConfig, UriSaysWhereViewersLook) {

@@ -21,6 +21,7 @@
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CLI/CLI.hpp>
+#include <skytrack/shared/main_guard.hpp>
 #pragma GCC diagnostic pop
 #include <fmt/format.h>
 #include <opencv2/core/utility.hpp>
@@ -268,5 +269,5 @@ int main(int argc, char** argv) {
   app.add_option("--cv-out", o.cv_out, "write the cross-validation table as CSV here");
   CLI11_PARSE(app, argc, argv);
   o.trackers_given = app.count("--trackers") > 0;
-  return run(o);
+  return skytrack::guarded_main("skytrack-eval", [&] { return run(o); });
 }

@@ -141,7 +141,7 @@ std::vector<Preset> presets() {
                           {"paper", "the paper's method exactly (Params::paper())", paper}};
   for (const auto& ablation : ablations()) {
     Params p = defaults;
-    if (!ablation.apply(p, paper) || p.validate()) continue;  // same as the defaults, or not a valid mix
+    if (!ablation.apply(p, paper) || !p.validate().empty()) continue;  // same as the defaults, or not a valid mix
     out.push_back({"skytrack-" + ablation.suffix, "skytrack minus one addition: " + ablation.what, p});
   }
   return out;
@@ -226,7 +226,7 @@ expected<TrackerSpec, std::string> skytrack_with_overrides(std::string_view name
     if (auto ok = set_field(params, rest.substr(0, next)); !ok) return skytrack::unexpected(ok.error());
     rest = next == std::string_view::npos ? std::string_view{} : rest.substr(next + 1);
   }
-  if (auto bad = params.validate()) return skytrack::unexpected("'" + std::string{name} + "': " + *bad);
+  if (auto bad = params.validate(); !bad.empty()) return skytrack::unexpected("'" + std::string{name} + "': " + to_string(bad));
   return spec(std::string{name}, it->description + " with " + std::string{name.substr(colon + 1)}, params);
 }
 

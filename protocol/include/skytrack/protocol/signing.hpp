@@ -27,6 +27,7 @@ inline constexpr std::uint64_t signing_new_stream_limit = 60ULL * 100000;  // 60
 enum class KeyError : std::uint8_t {
   not_found,              // no such file
   unreadable,             // exists but cannot be read
+  not_a_file,             // a directory, FIFO or device
   bad_format,             // neither 64 hex digits nor 32 raw bytes
   insecure_permissions,   // readable or writable by group/others: chmod 600
   write_failed,           // cannot create/write the file
@@ -56,12 +57,16 @@ class SigningKey {
                                                            std::span<const std::uint8_t> frame,
                                                            std::uint8_t link_id, std::uint64_t timestamp);
 
-enum class SignerError : std::uint8_t { state_unreadable, state_corrupt, state_write_failed };
+enum class SignerError : std::uint8_t { state_unreadable, state_not_a_file, state_corrupt, state_write_failed };
 [[nodiscard]] std::string_view to_string(SignerError e);
+// "FILE: signing state file cannot be written (its folder /x: No such file or directory)": the path, the
+// error and, for a failed write, what stops it.
+[[nodiscard]] std::string describe(SignerError e, const std::filesystem::path& file);
 
-// Signs what one link sends. The last timestamp is kept in `state_file` (if given): written at least once a
-// minute of monotonic time while signing, by save_state(), and on destruction; on creation the first
-// timestamp is max(clock, stored + 1), so a restart never reuses a timestamp.
+// Signs what one link sends. The last timestamp is kept in `state_file` (if given): written on creation (so
+// a state that cannot be kept is refused at start-up, not lost at exit), at least once a minute of monotonic
+// time while signing, by save_state(), and on destruction; on creation the first timestamp is
+// max(clock, stored + 1), so a restart never reuses a timestamp.
 class Signer {
  public:
   [[nodiscard]] static expected<Signer, SignerError> create(const SigningKey& key, std::uint8_t link_id,

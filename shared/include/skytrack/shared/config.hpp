@@ -67,7 +67,7 @@ class Node {
   // Keys of a mapping in file order (for sections whose keys are names: parameters, buttons).
   [[nodiscard]] std::vector<std::string> keys() const;
   [[nodiscard]] const std::string& path() const { return path_; }
-  [[nodiscard]] int line() const;
+  [[nodiscard]] int line() const;  // of the value; for an absent key, of the section it is missing from
   [[nodiscard]] std::string scalar() const { return is_scalar() ? node_.Scalar() : std::string{}; }
 
   // Sets `out` from the key when present (bool, integers, double, std::string, std::filesystem::path);
@@ -87,14 +87,15 @@ class Node {
   // Records an error unless this node is absent or a mapping ("expected a mapping, got a list").
   bool expect_map() const;
 
-  // Records an error at this node (or at `key` below it, or at this node's line when `key` is absent).
+  // Records an error at this node (its keys are then not refused one by one), or at `key` below it (at
+  // this node's line when `key` is absent).
   void error(const std::string& message) const;
   void error(std::string_view key, const std::string& message) const;
 
  private:
   friend class Reader;
-  Node(YAML::Node node, std::string path, Reader* reader)
-      : node_{std::move(node)}, path_{std::move(path)}, reader_{reader} {}
+  Node(YAML::Node node, std::string path, Reader* reader, int line_hint = 0)
+      : node_{std::move(node)}, path_{std::move(path)}, reader_{reader}, line_hint_{line_hint} {}
   [[nodiscard]] std::string key_path(std::string_view key) const;
   // The value under `key`, its key counted as asked for; `opened`: as a section whose keys are checked.
   [[nodiscard]] Node lookup(std::string_view key, bool opened) const;
@@ -105,6 +106,7 @@ class Node {
   YAML::Node node_;
   std::string path_;
   Reader* reader_;
+  int line_hint_ = 0;  // where an absent node's errors point: the line of the node it was looked up in
 };
 
 class Reader {

@@ -1,6 +1,6 @@
 #pragma once
 // The payload's typed configuration (STYLE.md 8): plain structs, a validate() that names every bad
-// field, and a YAML loader that fills them and reports file:line:field for what it cannot read.
+// field, and a YAML loader that fills them and reports file:line: field: problem for what it cannot read.
 //
 // Layout of config/payload*.yaml (every key optional; the defaults are the issue's):
 //   system_id: 1                      camera_component: 100     gimbal_component: 154
@@ -28,7 +28,9 @@
 
 #include <skytrack/gimbal/config.hpp>
 #include <skytrack/gimbal/control_law.hpp>
+#include <skytrack/shared/config.hpp>
 #include <skytrack/shared/expected.hpp>
+#include <skytrack/shared/validation.hpp>
 #include <skytrack/tracking/tracker.hpp>
 #include <skytrack/video/config.hpp>
 
@@ -118,29 +120,18 @@ struct PayloadConfig {
   gimbal::ControlParams control;    // gimbal.control: the control law's tunables (GMB_* parameters)
   TrackerSection tracker;
   video::VideoConfig video;         // the live H.264 stream (off by default)
+
+  // Every bad field, by its dotted path in the YAML ("telemetry.frames_hz"). Empty = valid.
+  [[nodiscard]] FieldErrors validate() const;
 };
 
-// One problem found in a configuration: the dotted field name and what is wrong with it.
-struct ConfigProblem {
-  std::string field;                // e.g. "telemetry.frames_hz"
-  std::string message;              // e.g. "must be between 0 and 50 (got 80)"
-  int line = 0;                     // 1-based line in the file, 0 when not from a file
-};
-
-// Every bad field, not just the first. Empty = valid.
-[[nodiscard]] std::vector<ConfigProblem> validate(const PayloadConfig& config);
-
-// "config/payload.yaml:12: telemetry.frames_hz: must be ..." — one line per problem.
-[[nodiscard]] std::string describe(const std::vector<ConfigProblem>& problems,
-                                   const std::filesystem::path& file);
-
-// Reads and validates a YAML file. Unknown keys and wrong types are problems too. Relative paths in
-// the file (template, key and state files) are kept as written: they are relative to the working
-// directory, which for the example configs is the repository root.
-[[nodiscard]] expected<PayloadConfig, std::vector<ConfigProblem>> load_config(
-    const std::filesystem::path& file);
-// The same from YAML text (tests); `origin` only names it in messages.
-[[nodiscard]] expected<PayloadConfig, std::vector<ConfigProblem>> parse_config(
-    const std::string& yaml_text, const std::filesystem::path& origin = {});
+// Reads and validates a YAML file through the one config reader (skytrack/shared/config.hpp): unknown
+// keys, wrong types and every field validate() refuses come back as "file:line: field: problem". Relative
+// paths in the file (template, key and state files) are kept as written: they are relative to the
+// working directory, which for the example configs is the repository root.
+[[nodiscard]] expected<PayloadConfig, config::ConfigErrors> load_config(const std::filesystem::path& file);
+// The same from YAML text (tests); `origin` names it in messages.
+[[nodiscard]] expected<PayloadConfig, config::ConfigErrors> parse_config(const std::string& yaml_text,
+                                                                        const std::string& origin = "(text)");
 
 }  // namespace skytrack::payload

@@ -1,7 +1,7 @@
 #pragma once
 // Typed configuration of the gimbal driver (STYLE.md 8). The YAML loader fills GimbalConfig; the
-// backend is chosen from it in one place (factory.hpp). validate() names the first bad field with
-// its full path (e.g. "gimbal.faulhaber.tilt.node"); problems() lists all of them.
+// backend is chosen from it in one place (factory.hpp). validate() names every bad field by its path
+// inside the gimbal section (e.g. "faulhaber.tilt.node"); whoever holds the section prefixes it.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -10,6 +10,7 @@
 
 #include <skytrack/gimbal/types.hpp>
 #include <skytrack/shared/expected.hpp>
+#include <skytrack/shared/validation.hpp>
 
 namespace skytrack::gimbal {
 
@@ -62,12 +63,6 @@ struct CanopenConfig {
   std::uint32_t profile_accel_cps2 = 100000;   // 0x6083/0x6084, counts/s²
 };
 
-struct ConfigError {
-  std::string field;    // "gimbal.canopen.heartbeat_timeout_ms"
-  std::string message;  // "must be longer than heartbeat_period_ms (100)"
-  [[nodiscard]] std::string to_string() const { return field + ": " + message; }
-};
-
 struct GimbalConfig {
   Backend backend = Backend::sim;
   double encoder_rad_per_count = 1e-4;  // 100 µrad per count (paper III.B)
@@ -77,9 +72,8 @@ struct GimbalConfig {
   FaulhaberConfig faulhaber;
   CanopenConfig canopen;
   [[nodiscard]] const AxisLimits& limits(Axis a) const { return a == Axis::pan ? pan : tilt; }
-  // Only the settings of the chosen backend are checked (an unused backend's may be anything).
-  [[nodiscard]] std::vector<ConfigError> problems() const;
-  [[nodiscard]] expected<void, ConfigError> validate() const;
+  // Every bad field; only the settings of the chosen backend are checked (an unused backend's may be anything).
+  [[nodiscard]] FieldErrors validate() const;
 };
 
 

@@ -34,7 +34,7 @@ struct CameraModel {
   int height_px = 480;
   double hfov_rad = 1.0471975511965976;  // 60°
   [[nodiscard]] double focal_px() const;  // (width/2) / tan(hfov/2)
-  [[nodiscard]] expected<void, ConfigError> validate() const;  // fields named "camera.*"
+  [[nodiscard]] FieldErrors validate() const;  // every bad field: width_px, height_px, hfov_rad
 };
 
 struct PixelPoint {
@@ -63,6 +63,8 @@ struct ControlParams {
   double manual_rate_rads = 1.0;  // joystick full deflection
   double manual_timeout_s = 0.5;  // a joystick setpoint older than this means zero rate
   double angle_output = 0.0;      // 1: angle setpoints (current + error); 0: rate setpoints
+  // Every field outside its range in the parameter table (params.hpp), named by its parameter ("GMB_KP").
+  [[nodiscard]] FieldErrors validate() const;
 };
 
 struct TrackInput {

@@ -37,7 +37,5 @@ enum class ParamError : std::uint8_t { unknown_name, out_of_range, not_finite };
 
 [[nodiscard]] expected<double, ParamError> get_param(const ControlParams& p, std::string_view name);
 [[nodiscard]] expected<void, ParamError> set_param(ControlParams& p, std::string_view name, double value);
-// Every field within its table range; the error names the field ("control.GMB_KP").
-[[nodiscard]] expected<void, ConfigError> validate(const ControlParams& p);
 
 }  // namespace skytrack::gimbal

@@ -9,12 +9,19 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <skytrack/shared/config.hpp>
 #include <skytrack/shared/expected.hpp>
+#include <skytrack/shared/validation.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace skytrack::sim {
+
+// The simulated camera's size is bounded before a frame is rendered: 8192 x 8192 BGR frames are 192 MiB
+// each, and the payload keeps a ring of them.
+inline constexpr int kMaxSimCameraSidePx = 4096;
+inline constexpr long long kMaxSimCameraPixels = 4096LL * 3072;  // 12.6 Mpx, 36 MiB per BGR frame
 
 struct CameraModel {
   int width_px = 640;
@@ -124,12 +131,6 @@ struct EffectsConfig {
   bool operator==(const EffectsConfig&) const = default;
 };
 
-struct SimConfigError {
-  std::string field;  // dotted path, e.g. "effects.noise_sigma" or "decoys[1].tint_bgr"
-  std::string reason;
-  [[nodiscard]] std::string message() const { return field + ": " + reason; }
-};
-
 struct SimConfig {
   std::uint64_t seed = 1;  // every random choice (map, noise, drops, bursts, cloud) derives from it
   CameraModel camera;
@@ -140,16 +141,19 @@ struct SimConfig {
   EffectsConfig effects;
   bool operator==(const SimConfig&) const = default;
 
-  [[nodiscard]] expected<void, SimConfigError> validate() const;
+  // Every bad field by its dotted path, e.g. "effects.noise_sigma" or "decoys[1].tint_bgr".
+  [[nodiscard]] FieldErrors validate() const;
 };
 
 // The embedded default: procedural ground and car, an elliptic loop inside the gimbal's reach.
 [[nodiscard]] SimConfig default_sim_config();
 
-// YAML text to config. Fields left out keep their defaults; unknown keys are refused by name.
-// Relative image paths are resolved against base_dir (the config file's folder when loading a file).
-[[nodiscard]] expected<SimConfig, SimConfigError> parse_sim_config(std::string_view yaml_text,
-                                                                   const std::filesystem::path& base_dir);
-[[nodiscard]] expected<SimConfig, SimConfigError> load_sim_config(const std::filesystem::path& file);
+// YAML text to config through the one config reader: fields left out keep their defaults; unknown keys,
+// wrong types and what validate() refuses come back as "file:line: field: problem". Relative image paths
+// are resolved against base_dir (the config file's folder when loading a file); `origin` names the text.
+[[nodiscard]] expected<SimConfig, config::ConfigErrors> parse_sim_config(std::string_view yaml_text,
+                                                                         const std::filesystem::path& base_dir,
+                                                                         const std::string& origin = "(sim config)");
+[[nodiscard]] expected<SimConfig, config::ConfigErrors> load_sim_config(const std::filesystem::path& file);
 
 }  // namespace skytrack::sim

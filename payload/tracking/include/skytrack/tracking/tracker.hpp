@@ -16,6 +16,7 @@
 #include <string_view>
 
 #include <skytrack/shared/expected.hpp>
+#include <skytrack/shared/validation.hpp>
 
 namespace skytrack::tracking {
 
@@ -141,7 +142,7 @@ struct Params {
 
   static Params paper();     // the paper, exactly
   static Params defaults();  // what works on real footage (tracker-anchors.md)
-  [[nodiscard]] std::optional<std::string> validate() const;  // names the bad field, or nullopt
+  [[nodiscard]] FieldErrors validate() const;  // every bad field (empty = valid)
 };
 
 struct KalmanSnapshot {

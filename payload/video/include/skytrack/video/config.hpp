@@ -4,6 +4,8 @@
 #include <string_view>
 #include <vector>
 
+#include <skytrack/shared/validation.hpp>
+
 namespace skytrack::video {
 
 enum class Transport : unsigned char {
@@ -28,12 +30,8 @@ struct VideoConfig {
   double keyframe_interval_s = 1.0;     // a viewer that joins late waits at most this for a picture
   bool burn_in = true;                  // draw the track box and search window into the picture
 
-  struct Problem {
-    std::string field;    // e.g. "video.fps"
-    std::string message;
-  };
-  // Every bad field ("video." prefixed); empty = valid.
-  [[nodiscard]] std::vector<Problem> problems() const;
+  // Every bad field by its key in the video section ("fps", "width"); empty = valid.
+  [[nodiscard]] FieldErrors validate() const;
   // Where a viewer finds the stream: udp://HOST:PORT or rtsp://ADDRESS:PORT/PATH.
   [[nodiscard]] std::string uri() const;
 };

@@ -26,6 +26,7 @@
 #include "skytrack/protocol/messages.hpp"
 #include "skytrack/shared/clock.hpp"
 #include "skytrack/shared/expected.hpp"
+#include "skytrack/shared/validation.hpp"
 
 namespace skytrack::transfer {
 
@@ -55,7 +56,7 @@ struct SenderConfig {
   std::chrono::milliseconds max_probe_interval{2000};  // backoff cap while no ACK arrives (an outage):
                                                     // a 45-byte BEGIN every 2 s is 0.4 % of 57600 bit/s
   std::chrono::milliseconds give_up_after{120000};     // no ACK at all for this long → TimedOut
-  [[nodiscard]] std::optional<std::string_view> validate() const;
+  [[nodiscard]] FieldErrors validate() const;  // every bad field (empty = valid)
 };
 
 struct UploadProgress {

@@ -21,7 +21,9 @@
 #include <string_view>
 
 #include "skytrack/gcs/joystick/shaping.hpp"
+#include "skytrack/shared/config.hpp"
 #include "skytrack/shared/expected.hpp"
+#include "skytrack/shared/validation.hpp"
 
 namespace skytrack::gcs {
 
@@ -87,13 +89,16 @@ struct GcsConfig {
   JoystickConfig joystick;
   ConsoleSection console;
 
-  // Names the first bad field ("links.uplink: ...").
-  [[nodiscard]] expected<void, std::string> validate() const;
+  // Every bad field by its dotted path ("links.uplink"). Empty = valid.
+  [[nodiscard]] FieldErrors validate() const;
 };
 
-// Loads and validates; paths in the file are relative to the file's folder. Errors name file and line.
-[[nodiscard]] expected<GcsConfig, std::string> load_gcs_config(const std::filesystem::path& file);
-[[nodiscard]] expected<GcsConfig, std::string> parse_gcs_config(const std::string& yaml_text,
-                                                                const std::filesystem::path& base_dir);
+// Loads and validates through the one config reader; paths in the file are relative to the file's folder.
+// Errors are "file:line: field: problem", one per bad field or unknown key.
+[[nodiscard]] expected<GcsConfig, config::ConfigErrors> load_gcs_config(const std::filesystem::path& file);
+// The same from text; `origin` names it in messages.
+[[nodiscard]] expected<GcsConfig, config::ConfigErrors> parse_gcs_config(const std::string& yaml_text,
+                                                                         const std::filesystem::path& base_dir,
+                                                                         const std::string& origin = "(text)");
 
 }  // namespace skytrack::gcs

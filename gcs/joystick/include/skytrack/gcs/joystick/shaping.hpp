@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "skytrack/shared/expected.hpp"
+#include "skytrack/shared/validation.hpp"
 
 namespace skytrack::gcs {
 
@@ -37,8 +38,8 @@ struct JoystickConfig {
   double stream_rate_hz = 20.0;            // setpoint rate while the stick is off centre
   std::map<int, ButtonAction> buttons{{0, ButtonAction::track}, {1, ButtonAction::stop},
                                       {2, ButtonAction::centre}, {3, ButtonAction::select}};
-  // Names the first bad field, e.g. "joystick.pitch.deadband: 1.2 not in [0, 0.9]".
-  [[nodiscard]] expected<void, std::string> validate() const;
+  // Every bad field, by its path in the joystick section, e.g. {"pitch.deadband", "1.2 not in [0, 0.9]"}.
+  [[nodiscard]] FieldErrors validate() const;
 };
 
 [[nodiscard]] double normalise_raw_axis(std::int16_t raw);
