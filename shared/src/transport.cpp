@@ -1,5 +1,6 @@
 #include "skytrack/shared/transport.hpp"
 
+#include <poll.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -35,7 +36,15 @@ LinkError errno_error(LinkErrc code, std::string detail) {
   return LinkError{code, errno, std::move(detail)};
 }
 
-FdTransport::FdTransport(int fd, std::string description) : fd_{fd}, description_{std::move(description)} {}
+namespace {
+bool hung_up(int fd) {
+  pollfd p{fd, POLLIN, 0};
+  return ::poll(&p, 1, 0) > 0 && (p.revents & POLLHUP) != 0;
+}
+}  // namespace
+
+FdTransport::FdTransport(int fd, std::string description)
+    : fd_{fd}, description_{std::move(description)}, is_tty_{fd >= 0 && ::isatty(fd) == 1} {}
 
 FdTransport::~FdTransport() { close(); }
 
@@ -52,7 +61,12 @@ expected<std::size_t, LinkError> FdTransport::read(std::span<std::uint8_t> buffe
   for (;;) {
     const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
     if (n > 0) return static_cast<std::size_t>(n);
-    if (n == 0) return unexpected(LinkError{LinkErrc::closed, 0, "read " + description_ + ": end of file"});
+    if (n == 0) {
+      // A raw tty (VMIN = VTIME = 0) reads 0 when nothing waits, and also once hung up (the other
+      // end of a pty closed, the device unplugged); only poll's POLLHUP tells the two apart.
+      if (is_tty_ && !hung_up(fd_)) return std::size_t{0};
+      return unexpected(LinkError{LinkErrc::closed, 0, "read " + description_ + ": end of file"});
+    }
     if (errno == EINTR) continue;
     if (errno == EAGAIN || errno == EWOULDBLOCK) return std::size_t{0};
     // A pty master reads EIO once no process holds the slave open.

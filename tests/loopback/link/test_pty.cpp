@@ -54,6 +54,40 @@ TEST(PtyPair, MasterReportsClosedWhenTheSlaveIsGone) {
   EXPECT_EQ(r.error().code, skytrack::link::LinkErrc::closed);
 }
 
+TEST(SerialPort, WithNothingWaitingReadsNothingRatherThanClosed) {
+  // A raw tty reads 0 bytes when idle; taking that for end of file stopped every reader that drains
+  // a serial port until it is empty (skytrack-link, the payload's uplink).
+  auto pair = PtyPair::open();
+  ASSERT_TRUE(pair) << pair.error().message();
+  auto port = skytrack::link::open_serial(pair->slave_path(), 57600);
+  ASSERT_TRUE(port) << port.error().message();
+  std::vector<std::uint8_t> buffer(16);
+  for (int i = 0; i < 3; ++i) {
+    const auto r = (*port)->read(buffer);
+    ASSERT_TRUE(r) << r.error().message();
+    EXPECT_EQ(*r, 0U);
+  }
+  const std::vector<std::uint8_t> hello{0x55, 0x00, 0xFD};
+  ASSERT_TRUE(write_all(pair->master(), hello, 5000ms));
+  EXPECT_EQ(read_exactly(**port, hello.size(), 5000ms), hello);
+  const auto drained = (*port)->read(buffer);
+  ASSERT_TRUE(drained) << drained.error().message();
+  EXPECT_EQ(*drained, 0U);
+}
+
+TEST(SerialPort, ReportsClosedWhenTheOtherEndHangsUp) {
+  auto pair = PtyPair::open();
+  ASSERT_TRUE(pair) << pair.error().message();
+  auto port = skytrack::link::open_serial(pair->slave_path(), 57600);
+  ASSERT_TRUE(port) << port.error().message();
+  pair->master().close();  // the "cable" is pulled
+  std::vector<std::uint8_t> buffer(16);
+  const auto r = (*port)->read(buffer);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, skytrack::link::LinkErrc::closed);
+  EXPECT_NE(r.error().message().find(pair->slave_path()), std::string::npos) << r.error().message();
+}
+
 TEST(SerialPort, MissingDeviceAndBadBaudAreNamed) {
   const auto missing = skytrack::link::open_serial("/dev/does-not-exist", 57600);
   ASSERT_FALSE(missing);

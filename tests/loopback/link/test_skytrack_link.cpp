@@ -219,6 +219,34 @@ TEST(SkytrackLink, BridgesAPtyToUdpBinaryClean) {
   EXPECT_EQ(read_exactly(**port, data.size(), 10000ms), data);
 }
 
+TEST(SkytrackLink, KeepsRelayingASerialPortThatWentIdle) {
+  // The emulator opens the serial device itself (the aircraft side of a real pass-through); a
+  // drained port reads 0 bytes, which must not end the relay.
+  skytrack::test::TempDir dir{"skytrack-link-serial"};
+  auto device = skytrack::link::PtyPair::open();  // the test holds the "cable"'s far end
+  ASSERT_TRUE(device) << device.error().message();
+  auto server = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, std::nullopt, 1 << 20});
+  ASSERT_TRUE(server);
+  Process link{"skytrack-link",
+               {skytrack::test::program("skytrack-link").string(), "-a", "serial:" + device->slave_path() + ":57600",
+                "-b", "udp:127.0.0.1:" + std::to_string((*server)->local_address().port), "--framing", "raw"},
+               dir.path()};
+  ASSERT_TRUE(link.wait_for_output("skytrack-link ready", 20s)) << link.stderr_text();
+  for (const std::uint8_t burst : {0x11, 0x22}) {
+    const std::vector<std::uint8_t> data(64, burst);
+    ASSERT_TRUE(write_all(device->master(), data, 5000ms));
+    std::vector<std::uint8_t> got;
+    while (got.size() < data.size()) {
+      const auto d = read_some(**server, 5000ms);
+      if (d.empty()) break;
+      got.insert(got.end(), d.begin(), d.end());
+    }
+    EXPECT_EQ(got, data) << "burst " << int{burst} << "\n" << link.stderr_text();
+    std::this_thread::sleep_for(200ms);  // the relay drains the port and finds it empty
+  }
+  EXPECT_FALSE(link.wait(0ms)) << "skytrack-link stopped:\n" << link.stderr_text();
+}
+
 TEST(SkytrackLink, RefusesBadFlagsNamingThem) {
   const auto bin = skytrack::test::program("skytrack-link").string();
   struct Case {

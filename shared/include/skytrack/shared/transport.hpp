@@ -71,8 +71,8 @@ class Transport {
 };
 
 // A Transport over one already-open, non-blocking file descriptor that it owns (serial port, pty
-// end, pipe). Read of 0 bytes from a regular stream (EOF) and EIO (pty whose other end closed) are
-// reported as LinkErrc::closed.
+// end, pipe, file). End of file, a hung-up tty and EIO (a pty master whose slave closed) are
+// reported as LinkErrc::closed; a tty with nothing waiting reads 0 like any other empty stream.
 class FdTransport : public Transport {
  public:
   FdTransport(int fd, std::string description);
@@ -88,6 +88,7 @@ class FdTransport : public Transport {
  private:
   int fd_;
   std::string description_;
+  bool is_tty_;
 };
 
 }  // namespace skytrack::link
