@@ -3,7 +3,7 @@
 # is on and <linux/can.h> exists; the in-process CAN bus and the CANopen backend always are.
 include(CheckIncludeFileCXX)
 set(SKYTRACK_GIMBAL_SOURCES
-  src/byte_transport.cpp src/can_bus.cpp src/canopen_driver.cpp src/canopen_protocol.cpp src/config.cpp
+  src/can_bus.cpp src/canopen_driver.cpp src/canopen_protocol.cpp src/config.cpp
   src/control_law.cpp src/driver.cpp src/factory.cpp src/faulhaber_driver.cpp src/faulhaber_protocol.cpp
   src/params.cpp src/sim_gimbal.cpp src/target_tracker.cpp)
 check_include_file_cxx(linux/can.h SKYTRACK_HAVE_LINUX_CAN_H)
@@ -17,7 +17,7 @@ add_library(skytrack_gimbal STATIC ${SKYTRACK_GIMBAL_SOURCES})
 add_library(skytrack::gimbal ALIAS skytrack_gimbal)
 target_include_directories(skytrack_gimbal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(skytrack_gimbal PUBLIC skytrack::shared PRIVATE util)
+target_link_libraries(skytrack_gimbal PUBLIC skytrack::shared)
 if(SKYTRACK_WITH_SOCKETCAN)
   target_compile_definitions(skytrack_gimbal PUBLIC SKYTRACK_GIMBAL_SOCKETCAN=1)
 endif()

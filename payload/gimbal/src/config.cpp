@@ -4,7 +4,7 @@
 #include <numbers>
 #include <string>
 
-#include <skytrack/gimbal/byte_transport.hpp>
+#include <skytrack/shared/serial.hpp>
 
 namespace skytrack::gimbal {
 
@@ -56,7 +56,8 @@ void check_axis(Checker& c, const std::string& name, const AxisLimits& a) {
 
 void check_faulhaber(Checker& c, const FaulhaberConfig& f) {
   if (f.device.empty()) c.fail("faulhaber.device", "must name the serial device, e.g. /dev/ttyS1");
-  if (!is_standard_baud(f.baud)) c.fail("faulhaber.baud", "must be a standard rate (9600, 19200, …, 115200), got " + std::to_string(f.baud));
+  if (f.baud <= 0 || !link::is_supported_baud(static_cast<std::uint32_t>(f.baud)))
+    c.fail("faulhaber.baud", "must be a rate termios can set (9600, 19200, …, 115200), got " + std::to_string(f.baud));
   c.int_range("faulhaber.pan.node", f.pan.node, 0, 255);
   c.int_range("faulhaber.tilt.node", f.tilt.node, 0, 255);
   if (f.pan.node == f.tilt.node) c.fail("faulhaber.tilt.node", "must differ from faulhaber.pan.node (both " + std::to_string(f.pan.node) + ")");

@@ -1,10 +1,10 @@
 #include <skytrack/gimbal/factory.hpp>
 
-#include <skytrack/gimbal/byte_transport.hpp>
 #include <skytrack/gimbal/can_bus.hpp>
 #include <skytrack/gimbal/canopen_driver.hpp>
 #include <skytrack/gimbal/faulhaber_driver.hpp>
 #include <skytrack/gimbal/sim_gimbal.hpp>
+#include <skytrack/shared/serial.hpp>
 
 namespace skytrack::gimbal {
 
@@ -17,8 +17,9 @@ expected<std::unique_ptr<GimbalDriver>, FactoryError> make_driver(const GimbalCo
   switch (config.backend) {
     case Backend::sim: return std::unique_ptr<GimbalDriver>{std::make_unique<SimGimbal>(config, now)};
     case Backend::faulhaber_serial: {
-      auto port = open_serial(config.faulhaber.device, config.faulhaber.baud);
-      if (!port) return unexpected(FactoryError{"gimbal faulhaber-serial: " + port.error().what});
+      // validate() has bounded the rate to one termios can set.
+      auto port = link::open_serial(config.faulhaber.device, static_cast<std::uint32_t>(config.faulhaber.baud));
+      if (!port) return unexpected(FactoryError{"gimbal faulhaber-serial: " + port.error().message()});
       return std::unique_ptr<GimbalDriver>{std::make_unique<FaulhaberDriver>(config, std::move(*port), now)};
     }
     case Backend::canopen: {

@@ -25,7 +25,7 @@ bool same_text(std::string_view a, std::string_view b) {
 }
 }  // namespace
 
-FaulhaberDriver::FaulhaberDriver(const GimbalConfig& config, std::unique_ptr<ByteTransport> transport, MonoTime start)
+FaulhaberDriver::FaulhaberDriver(const GimbalConfig& config, std::unique_ptr<link::Transport> transport, MonoTime start)
     : cfg_{config.faulhaber}, transport_{std::move(transport)}, next_cycle_{start} {
   caps_.backend = "faulhaber-serial";
   caps_.limits = {config.pan, config.tilt};
@@ -242,7 +242,7 @@ void FaulhaberDriver::read_input(MonoTime now) {
   for (int i = 0; i < 64; ++i) {
     auto n = transport_->read(buf);
     if (!n) {
-      transport_error_ = n.error().what;
+      transport_error_ = n.error().message();
       return;
     }
     if (*n == 0) break;
@@ -256,7 +256,7 @@ void FaulhaberDriver::flush() {
   while (!tx_.empty()) {
     auto n = transport_->write(tx_);
     if (!n) {
-      transport_error_ = n.error().what;
+      transport_error_ = n.error().message();
       tx_.clear();
       return;
     }

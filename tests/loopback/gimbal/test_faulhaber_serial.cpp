@@ -1,17 +1,21 @@
 // The faulhaber-serial backend against simulated FAULHABER controllers answering on a
-// pseudo-terminal (the driver opens /dev/pts/N like a real port), on the real clock: enable and
-// moves, rate setpoints, echo, a controller that stops answering (lost, commands stop, recovery),
-// one that answers garbage, a power-cycled controller, fault flags.
+// pseudo-terminal (the driver opens /dev/pts/N like a real port): enable and moves, rate setpoints,
+// echo, a controller that stops answering (lost, commands stop, recovery), one that answers
+// garbage, a power-cycled controller, fault flags, the cable pulled.
+//
+// Time is a FakeClock. The driver and the simulated line take turns, and before the clock moves on
+// every byte one side wrote has been read by the other: the bytes cross a real pty, but what the
+// driver sees is what a line answering within a millisecond gives, whatever the machine's load.
 #include <gtest/gtest.h>
+#include <poll.h>
 
 #include <chrono>
 #include <functional>
 #include <iostream>
-#include <thread>
 
-#include <skytrack/gimbal/byte_transport.hpp>
 #include <skytrack/gimbal/faulhaber_driver.hpp>
 #include <skytrack/gimbal/testing/faulhaber_sim.hpp>
+#include <skytrack/shared/serial.hpp>
 
 namespace skytrack::gimbal {
 namespace {
@@ -20,44 +24,86 @@ using namespace std::chrono_literals;
 using testing::FaulhaberSimLine;
 using testing::FaulhaberSimNode;
 using testing::SimBehaviour;
-using testing::SimThread;
+
+// Counts the bytes that pass through a transport, so the test knows when a write has been read.
+class CountedTransport final : public link::Transport {
+ public:
+  struct Counts {
+    std::uint64_t read = 0;
+    std::uint64_t written = 0;
+  };
+  CountedTransport(std::unique_ptr<link::Transport> inner, Counts& counts)
+      : inner_{std::move(inner)}, counts_{counts} {}
+  [[nodiscard]] expected<std::size_t, link::LinkError> read(std::span<std::uint8_t> buffer) override {
+    auto n = inner_->read(buffer);
+    if (n) counts_.read += *n;
+    return n;
+  }
+  [[nodiscard]] expected<std::size_t, link::LinkError> write(std::span<const std::uint8_t> bytes) override {
+    auto n = inner_->write(bytes);
+    if (n) counts_.written += *n;
+    return n;
+  }
+  [[nodiscard]] int fd() const override { return inner_->fd(); }
+  void close() override { inner_->close(); }
+  [[nodiscard]] bool is_datagram() const override { return false; }
+  [[nodiscard]] std::string describe() const override { return inner_->describe(); }
+
+ private:
+  std::unique_ptr<link::Transport> inner_;
+  Counts& counts_;
+};
+
+bool wait_readable(int fd) {
+  pollfd p{fd, POLLIN, 0};
+  return ::poll(&p, 1, 1000) > 0;
+}
 
 class FaulhaberLoop : public ::testing::Test {
  protected:
   void start(bool echo = false, std::uint32_t seed = 4242) {
     std::cout << "seed=" << seed << "\n";
-    auto pty = open_pty_pair();
-    ASSERT_TRUE(pty) << pty.error().what;
-    pty_ = std::move(*pty);
+    auto pty = link::PtyPair::open();
+    ASSERT_TRUE(pty) << pty.error().message();
+    pty_ = std::make_unique<link::PtyPair>(std::move(*pty));
     cfg_.backend = Backend::faulhaber_serial;
-    cfg_.faulhaber.device = pty_.slave_path;
+    cfg_.faulhaber.device = pty_->slave_path();
     cfg_.faulhaber.pan.node = 1;
     cfg_.faulhaber.tilt.node = 2;
     cfg_.faulhaber.tilt.invert = true;
     cfg_.faulhaber.tilt.zero_count = 100;
-    // Generous: the build machine is shared and loaded; a real 115200 Bd line answers in ~1 ms.
-    cfg_.faulhaber.reply_timeout_ms = 150;
+    cfg_.faulhaber.reply_timeout_ms = 50;
     cfg_.faulhaber.lost_after_timeouts = 3;
     cfg_.faulhaber.retry_ms = 200;
     cfg_.faulhaber.status_every = 5;
     ASSERT_TRUE(cfg_.validate().empty()) << skytrack::to_string(cfg_.validate());
-    sim_ = std::make_unique<FaulhaberSimLine>(std::move(pty_.device),
+    sim_fd_ = pty_->master().fd();
+    sim_ = std::make_unique<FaulhaberSimLine>(std::make_unique<CountedTransport>(pty_->take_master(), to_sim_),
                                               std::vector<FaulhaberSimNode>{{1, 30000.0, 0, 1}, {2, 30000.0, 100, 1}},
                                               echo, seed, clock_.now());
-    sim_thread_ = std::make_unique<SimThread>(*sim_);
-    auto port = open_serial(pty_.slave_path, cfg_.faulhaber.baud);
-    ASSERT_TRUE(port) << port.error().what;
-    driver_ = std::make_unique<FaulhaberDriver>(cfg_, std::move(*port), clock_.now());
+    auto port = link::open_serial(pty_->slave_path(), static_cast<std::uint32_t>(cfg_.faulhaber.baud));
+    ASSERT_TRUE(port) << port.error().message();
+    driver_fd_ = (*port)->fd();
+    driver_ = std::make_unique<FaulhaberDriver>(cfg_, std::make_unique<CountedTransport>(std::move(*port), to_driver_),
+                                                clock_.now());
   }
-  void TearDown() override {
-    sim_thread_.reset();  // joins before the sim goes away
+  // One millisecond of the line: the driver polls, then both sides answer until no byte is in flight.
+  void step() {
+    driver_->poll(clock_.now());
+    for (int turn = 0; turn < 64; ++turn) {
+      const bool to_sim = sim_ && to_driver_.written > to_sim_.read;
+      const bool to_driver = sim_ && to_sim_.written > to_driver_.read;
+      if (!to_sim && !to_driver) break;
+      if (to_sim && wait_readable(sim_fd_)) sim_->step(clock_.now());
+      if (to_driver && wait_readable(driver_fd_)) driver_->poll(clock_.now());
+    }
+    clock_.advance(1ms);
   }
   bool poll_until(const std::function<bool()>& done, std::chrono::milliseconds limit) {
     const auto end = clock_.now() + limit;
     while (clock_.now() < end) {
-      driver_->poll(clock_.now());
+      step();
       if (done()) return true;
-      std::this_thread::sleep_for(1ms);
     }
     return false;
   }
@@ -66,11 +112,14 @@ class FaulhaberLoop : public ::testing::Test {
   }
   bool healthy() const { return driver_->health().state == HealthState::ok; }
 
-  SystemClock clock_;
+  FakeClock clock_;
   GimbalConfig cfg_;
-  PtyPair pty_;
+  std::unique_ptr<link::PtyPair> pty_;  // holds the slave open, so the master never sees a hang-up
+  CountedTransport::Counts to_sim_;     // the simulated line's end (the pty master)
+  CountedTransport::Counts to_driver_;  // the driver's end (the slave, opened by path)
+  int sim_fd_ = -1;
+  int driver_fd_ = -1;
   std::unique_ptr<FaulhaberSimLine> sim_;
-  std::unique_ptr<SimThread> sim_thread_;
   std::unique_ptr<FaulhaberDriver> driver_;
 };
 
@@ -92,20 +141,31 @@ TEST_F(FaulhaberLoop, EnablesBothControllersAndMovesToAngleTargets) {
 TEST_F(FaulhaberLoop, RateSetpointsMoveTheAxisSteadily) {
   start();
   ASSERT_TRUE(poll_until([&] { return healthy(); }, 5s)) << driver_->health().reason;
-  const auto t0 = clock_.now();
-  ASSERT_TRUE(driver_->command(Setpoint::rates(0.5, 0.0, t0)));
-  poll_for(600ms);
+  const double start_rad = driver_->attitude().pan_rad;
+  ASSERT_TRUE(driver_->command(Setpoint::rates(0.5, 0.0, clock_.now())));
+  poll_for(200ms);
+  const double steady_from_rad = driver_->attitude().pan_rad;
+  poll_for(300ms);  // fifteen whole cycles: both readings at the same phase of the cycle
+  const double steady_rate_rads = (driver_->attitude().pan_rad - steady_from_rad) / 0.3;
+  poll_for(100ms);
   ASSERT_TRUE(driver_->command(Setpoint::rates(0.0, 0.0, clock_.now())));
-  const double moved_s = seconds_between(t0, clock_.now());
   poll_for(300ms);
   const double stopped_at = driver_->attitude().pan_rad;
   poll_for(300ms);
-  // ~0.5 rad/s for ~0.6 s of wall time. Loose bounds: the shared machine can starve either thread;
-  // what matters is that it moved the right way, by the right order, and then stopped.
-  EXPECT_GT(stopped_at, 0.25 * 0.5 * moved_s) << "timeouts " << driver_->stats(Axis::pan).timeouts;
-  EXPECT_LT(stopped_at, 0.5 * moved_s + 0.05);
-  EXPECT_NEAR(driver_->attitude().pan_rad, stopped_at, 0.005);
-  EXPECT_GT(driver_->stats(Axis::pan).moves, 5u);
+  // Between readings fifteen cycles apart the axis moves at the commanded rate, to within 2 %.
+  EXPECT_NEAR(steady_rate_rads, 0.5, 0.5 * 0.02);
+  // In all, 0.5 rad/s for 0.6 s is 0.3 rad. The target is integrated once a cycle from the first cycle after
+  // the command (up to a cycle early or late), and when the rate drops to zero it stops where the axis
+  // was last measured: a position read the cycle before, of the target sent the cycle before that.
+  // So the axis ends at most three cycles of motion short and at most one cycle long.
+  const double moved_rad = stopped_at - start_rad;
+  const double cycle_rad = 0.5 * cfg_.faulhaber.cycle_ms / 1000.0;
+  const double encoder_slack_rad = 2.0 * cfg_.encoder_rad_per_count;
+  EXPECT_GE(moved_rad, 0.3 - 3.0 * cycle_rad - encoder_slack_rad) << "timeouts " << driver_->stats(Axis::pan).timeouts;
+  EXPECT_LE(moved_rad, 0.3 + cycle_rad + encoder_slack_rad);
+  EXPECT_NEAR(driver_->attitude().pan_rad, stopped_at, 1e-9) << "it must hold still once the rate is zero";
+  EXPECT_EQ(driver_->stats(Axis::pan).timeouts, 0u);
+  EXPECT_GE(driver_->stats(Axis::pan).moves, 600u / static_cast<unsigned>(cfg_.faulhaber.cycle_ms) - 2u);
 }
 
 TEST_F(FaulhaberLoop, EchoingControllerIsUnderstood) {
@@ -113,8 +173,9 @@ TEST_F(FaulhaberLoop, EchoingControllerIsUnderstood) {
   ASSERT_TRUE(poll_until([&] { return healthy(); }, 5s)) << driver_->health().reason;
   ASSERT_TRUE(driver_->command(Setpoint::angles(-0.1, 0.0, clock_.now())));
   EXPECT_TRUE(poll_until([&] { return sim_->position(1) == -1000; }, 5s));
-  // Echoes are recognised: a mismatched line can only be a late answer after a (load-induced) timeout.
-  EXPECT_LE(driver_->stats(Axis::pan).garbage, driver_->stats(Axis::pan).timeouts);
+  // Echoes are recognised, never taken for answers.
+  EXPECT_EQ(driver_->stats(Axis::pan).garbage, 0u);
+  EXPECT_EQ(driver_->stats(Axis::pan).timeouts, 0u);
   EXPECT_TRUE(healthy()) << driver_->health().reason;
 }
 
@@ -177,10 +238,9 @@ TEST_F(FaulhaberLoop, FaultFlagsDegradeTheHealthWithTheReason) {
 TEST_F(FaulhaberLoop, SerialLineGoneIsLostNamingTheDevice) {
   start();
   ASSERT_TRUE(poll_until([&] { return healthy(); }, 5s)) << driver_->health().reason;
-  sim_thread_.reset();
   sim_.reset();  // closes the pty master: the "cable" is gone
   ASSERT_TRUE(poll_until([&] { return driver_->health().state == HealthState::lost; }, 5s));
-  EXPECT_NE(driver_->health().reason.find(pty_.slave_path), std::string::npos) << driver_->health().reason;
+  EXPECT_NE(driver_->health().reason.find(pty_->slave_path()), std::string::npos) << driver_->health().reason;
   EXPECT_FALSE(driver_->command(Setpoint::rates(0.1, 0.1, clock_.now())));
 }
 

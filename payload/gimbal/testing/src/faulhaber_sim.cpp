@@ -6,12 +6,7 @@
 
 namespace skytrack::gimbal::testing {
 
-SimThread::~SimThread() {
-  stop_.store(true);
-  if (thread_.joinable()) thread_.join();
-}
-
-FaulhaberSimLine::FaulhaberSimLine(std::unique_ptr<ByteTransport> line, std::vector<FaulhaberSimNode> nodes, bool echo,
+FaulhaberSimLine::FaulhaberSimLine(std::unique_ptr<link::Transport> line, std::vector<FaulhaberSimNode> nodes, bool echo,
                                    std::uint32_t seed, MonoTime start)
     : line_{std::move(line)}, echo_{echo}, rng_{seed}, last_{start} {
   for (const auto& o : nodes) {

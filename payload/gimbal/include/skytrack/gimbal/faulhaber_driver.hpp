@@ -13,6 +13,7 @@
 // every status_every cycles (and after an asynchronous "f") GST and GFS. A Lost controller gets no
 // motion commands; command() still steers the other axis and reports DriverError::lost.
 // Rate setpoints are integrated into position targets (the controllers run in position mode).
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <memory>
@@ -20,10 +21,10 @@
 #include <string>
 #include <vector>
 
-#include <skytrack/gimbal/byte_transport.hpp>
 #include <skytrack/gimbal/config.hpp>
 #include <skytrack/gimbal/driver.hpp>
 #include <skytrack/gimbal/faulhaber_protocol.hpp>
+#include <skytrack/shared/transport.hpp>
 
 namespace skytrack::gimbal {
 
@@ -33,7 +34,7 @@ class TargetTracker;
 
 class FaulhaberDriver final : public GimbalDriver {
  public:
-  FaulhaberDriver(const GimbalConfig& config, std::unique_ptr<ByteTransport> transport, MonoTime start);
+  FaulhaberDriver(const GimbalConfig& config, std::unique_ptr<link::Transport> transport, MonoTime start);
   ~FaulhaberDriver() override;
 
   [[nodiscard]] expected<void, DriverError> command(const Setpoint& setpoint) override;
@@ -96,7 +97,7 @@ class FaulhaberDriver final : public GimbalDriver {
 
   FaulhaberConfig cfg_;
   Capabilities caps_;
-  std::unique_ptr<ByteTransport> transport_;
+  std::unique_ptr<link::Transport> transport_;
   std::optional<std::string> transport_error_;
   faulhaber::ReplyParser parser_;
   std::vector<faulhaber::ReplyParser::Item> items_;

@@ -4,19 +4,17 @@
 // LA, LR, M, POS, GST, GFS, SP, V; "OK" confirmations in answer mode 2; "Unknown command" etc.;
 // optional echo; the position moving toward the target at a maximum speed. Each node can be made
 // silent (stops answering) or to answer garbage (random bytes, seeded) at any time.
-#include <atomic>
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <random>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include <skytrack/gimbal/byte_transport.hpp>
 #include <skytrack/gimbal/faulhaber_protocol.hpp>
 #include <skytrack/shared/clock.hpp>
+#include <skytrack/shared/transport.hpp>
 
 namespace skytrack::gimbal::testing {
 
@@ -31,7 +29,7 @@ struct FaulhaberSimNode {
 
 class FaulhaberSimLine {
  public:
-  FaulhaberSimLine(std::unique_ptr<ByteTransport> line, std::vector<FaulhaberSimNode> nodes, bool echo,
+  FaulhaberSimLine(std::unique_ptr<link::Transport> line, std::vector<FaulhaberSimNode> nodes, bool echo,
                    std::uint32_t seed, MonoTime start);
   // Reads what arrived, answers, moves the motors to `now`. Thread-safe.
   void step(MonoTime now);
@@ -64,36 +62,13 @@ class FaulhaberSimLine {
   void move_to(MonoTime now);
 
   mutable std::mutex mutex_;
-  std::unique_ptr<ByteTransport> line_;
+  std::unique_ptr<link::Transport> line_;
   std::map<int, Node> nodes_;
   bool echo_;
   std::mt19937 rng_;
   std::string rx_;
   std::vector<std::uint8_t> tx_;
   MonoTime last_;
-};
-
-// Runs a FaulhaberSimLine on its own thread against the system clock; stops and joins on
-// destruction (STYLE.md 7: threads have an owner, a stop signal and a join).
-class SimThread {
- public:
-  template <class Sim>
-  explicit SimThread(Sim& sim) : thread_{[this, &sim] { run([&sim](MonoTime t) { sim.step(t); }); }} {}
-  ~SimThread();
-  SimThread(const SimThread&) = delete;
-  SimThread& operator=(const SimThread&) = delete;
-
- private:
-  template <class F>
-  void run(F step) {
-    SystemClock clock;
-    while (!stop_.load()) {
-      step(clock.now());
-      std::this_thread::sleep_for(std::chrono::microseconds{300});
-    }
-  }
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
 };
 
 }  // namespace skytrack::gimbal::testing
