@@ -1,11 +1,16 @@
 #pragma once
-// Where `skytrack-mav dump` reads bytes from: a file or stdin (until end of file), a UDP port or a serial
-// device (until stopped). Only this tool touches descriptors; the parser gets spans.
+// Where `skytrack-mav dump` reads bytes from: a file or stdin (until end of file), or a link named the
+// way every skytrack program names one (udpin:ADDR:PORT, serial:PATH[:BAUD], pty:[LINK], udp:HOST:PORT;
+// shared/endpoint.hpp), or a bare character device, taken as a serial port at `baud` (until stopped).
+// The bytes come through link::Transport like everywhere else; the parser gets spans.
+#include <skytrack/shared/endpoint.hpp>
 #include <skytrack/shared/expected.hpp>
 
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -13,26 +18,29 @@ namespace skytrack::protocol::tools {
 
 class ByteSource {
  public:
-  enum class Kind { file, stdin_stream, udp, serial };
-  // "-" = stdin, "udp:PORT" or "udp:HOST:PORT", a character device = serial (raw, at `baud`), else a file.
-  [[nodiscard]] static expected<ByteSource, std::string> open(const std::string& spec, int baud);
-  ByteSource(ByteSource&& other) noexcept;
-  ByteSource& operator=(ByteSource&&) = delete;
-  ByteSource(const ByteSource&) = delete;
-  ByteSource& operator=(const ByteSource&) = delete;
-  ~ByteSource();
+  // "-" = stdin; an endpoint string; a character device = serial at `baud`; anything else a file.
+  [[nodiscard]] static expected<ByteSource, std::string> open(const std::string& spec, std::uint32_t baud);
 
-  // Reads what is available (waiting up to ~200 ms): bytes read, 0 when nothing came in time, -1 at the end
-  // (end of file, read error, or `stop` set).
+  // Reads what is available (waiting up to ~200 ms on a live source): bytes read, 0 when nothing came
+  // in time, -1 at the end (end of file, `stop` set, or a failure, which error() then names).
   [[nodiscard]] long read(std::span<std::uint8_t> into, const std::atomic<bool>& stop);
-  [[nodiscard]] Kind kind() const { return kind_; }
-  [[nodiscard]] bool live() const { return kind_ != Kind::file; }
+  // Live sources (stdin, links) are polled and their output flushed per frame.
+  [[nodiscard]] bool live() const { return live_; }
+  // What is being read, e.g. "serial /dev/ttyUSB0 57600", "pty /dev/pts/3", "file capture.bin".
+  [[nodiscard]] std::string describe() const { return transport_->describe(); }
   [[nodiscard]] const std::string& error() const { return error_; }
 
  private:
-  ByteSource(int fd, Kind kind) : fd_{fd}, kind_{kind} {}
-  int fd_;
-  Kind kind_;
+  ByteSource(std::unique_ptr<link::Transport> owned, bool live) : owned_{std::move(owned)}, live_{live} {
+    transport_ = owned_.get();
+  }
+  explicit ByteSource(link::OpenEndpoint endpoint) : endpoint_{std::move(endpoint)}, live_{true} {
+    transport_ = &endpoint_->transport();
+  }
+  std::optional<link::OpenEndpoint> endpoint_;  // a link (keeps a pty's symlink and slave hold)
+  std::unique_ptr<link::Transport> owned_;      // a file or stdin
+  link::Transport* transport_ = nullptr;        // whichever of the two; both live on the heap
+  bool live_ = false;
   std::string error_;
 };
 

@@ -92,13 +92,14 @@ int dump_tlog(const std::string& path, std::uint64_t count) {
   return 0;
 }
 
-int dump(const std::string& source, const std::string& format, int baud, std::uint64_t count) {
+int dump(const std::string& source, const std::string& format, std::uint32_t baud, std::uint64_t count) {
   if (is_tlog(source, format)) return dump_tlog(source, count);
   auto in = ByteSource::open(source, baud);
   if (!in) {
     std::cerr << "skytrack-mav: " << in.error() << "\n";
     return 1;
   }
+  if (in->live()) std::cerr << "skytrack-mav: reading " << in->describe() << "\n";
   StreamParser parser;
   std::vector<std::uint8_t> buf(65536);
   std::uint64_t n = 0;
@@ -228,14 +229,15 @@ int run(int argc, char** argv) {
 
   std::string source;
   std::string format = "auto";
-  int baud = 57600;
+  std::uint32_t baud = 57600;
   std::uint64_t count = 0;
   auto* dump_cmd = app.add_subcommand("dump", "print every frame of SOURCE as one JSON object per line");
-  dump_cmd->add_option("SOURCE", source, "a .tlog or raw byte-stream file, - for stdin, udp:PORT, or a serial device")
+  dump_cmd->add_option("SOURCE", source, "a .tlog or raw byte-stream file, - for stdin, a link (udpin:ADDR:PORT, serial:PATH[:BAUD], pty:[LINK]) "
+                       "or a serial device")
       ->required();
   dump_cmd->add_option("--format", format, "auto (by extension), tlog or raw")
       ->check(CLI::IsMember({"auto", "tlog", "raw"}));
-  dump_cmd->add_option("--baud", baud, "serial baud rate")->capture_default_str();
+  dump_cmd->add_option("--baud", baud, "baud rate of a serial device named by its path")->capture_default_str();
   dump_cmd->add_option("--count", count, "stop after this many messages (0 = no limit)");
 
   EncodeOptions enc;

@@ -5,12 +5,12 @@
 #include "skytrack/shared/endpoint.hpp"
 #include "skytrack/shared/serial.hpp"
 #include "skytrack/test/paths.hpp"
-#include "wait.hpp"
+#include "skytrack/test/transport_wait.hpp"
 
 using namespace std::chrono_literals;
 using skytrack::link::PtyPair;
-using skytrack::link::test::read_exactly;
-using skytrack::link::test::write_all;
+using skytrack::test::read_exactly;
+using skytrack::test::write_all;
 
 namespace {
 std::vector<std::uint8_t> every_byte_value(int repeats) {

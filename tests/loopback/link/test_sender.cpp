@@ -4,7 +4,7 @@
 #include "skytrack/shared/clock.hpp"
 #include "skytrack/shared/link_sender.hpp"
 #include "skytrack/shared/udp.hpp"
-#include "wait.hpp"
+#include "skytrack/test/transport_wait.hpp"
 
 using namespace std::chrono_literals;
 using skytrack::SystemClock;
@@ -13,7 +13,7 @@ using skytrack::link::Priority;
 using skytrack::link::UdpAddress;
 using skytrack::link::UdpOptions;
 using skytrack::link::UdpTransport;
-using skytrack::link::test::read_some;
+using skytrack::test::read_some;
 
 namespace {
 constexpr std::uint32_t kLoopback = 0x7F000001;

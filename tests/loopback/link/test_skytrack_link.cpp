@@ -13,15 +13,15 @@
 #include "skytrack/test/paths.hpp"
 #include "skytrack/test/ports.hpp"
 #include "skytrack/test/process.hpp"
-#include "wait.hpp"
+#include "skytrack/test/transport_wait.hpp"
 
 using namespace std::chrono_literals;
 using skytrack::link::UdpAddress;
 using skytrack::link::UdpOptions;
 using skytrack::link::UdpTransport;
-using skytrack::link::test::read_exactly;
-using skytrack::link::test::read_some;
-using skytrack::link::test::write_all;
+using skytrack::test::read_exactly;
+using skytrack::test::read_some;
+using skytrack::test::write_all;
 using skytrack::test::Process;
 
 namespace {

@@ -3,14 +3,14 @@
 #include "skytrack/shared/endpoint.hpp"
 #include "skytrack/shared/udp.hpp"
 #include "skytrack/test/ports.hpp"
-#include "wait.hpp"
+#include "skytrack/test/transport_wait.hpp"
 
 using namespace std::chrono_literals;
 using skytrack::link::LinkErrc;
 using skytrack::link::UdpAddress;
 using skytrack::link::UdpOptions;
 using skytrack::link::UdpTransport;
-using skytrack::link::test::read_some;
+using skytrack::test::read_some;
 
 namespace {
 constexpr std::uint32_t kLoopback = 0x7F000001;

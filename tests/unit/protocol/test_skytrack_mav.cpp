@@ -6,16 +6,17 @@
 #include <skytrack/protocol/messages.hpp>
 #include <skytrack/protocol/parser.hpp>
 #include <skytrack/protocol/signing.hpp>
+#include <skytrack/shared/serial.hpp>
 #include <skytrack/test/paths.hpp>
 #include <skytrack/test/ports.hpp>
 #include <skytrack/test/process.hpp>
+#include <skytrack/test/transport_wait.hpp>
 
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
-#include <pty.h>
+#include <poll.h>
 #include <sys/socket.h>
-#include <termios.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -49,6 +50,10 @@ std::vector<std::string> split_lines(const std::string& text) {
   std::string line;
   while (std::getline(in, line)) out.push_back(line);
   return out;
+}
+
+std::span<const std::uint8_t> as_bytes(const std::string& s) {
+  return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
 }
 
 void write_file(const std::filesystem::path& p, const std::string& bytes) {
@@ -133,7 +138,7 @@ TEST(SkytrackMav, ReadsStdin) {
 TEST(SkytrackMav, ReadsUdpUntilInterrupted) {
   test::TempDir dir;
   const auto port = test::free_udp_port();
-  test::Process dump{"dump", {mav(), "dump", "udp:127.0.0.1:" + std::to_string(port)}, dir.path()};
+  test::Process dump{"dump", {mav(), "dump", "udpin:127.0.0.1:" + std::to_string(port)}, dir.path()};
   const auto enc = test::run({mav(), "encode"}, 30s, lines);
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
   ASSERT_GE(fd, 0);
@@ -157,21 +162,35 @@ TEST(SkytrackMav, ReadsUdpUntilInterrupted) {
 }
 
 TEST(SkytrackMav, ReadsASerialDevice) {
-  int master = -1;
-  int slave = -1;
-  ASSERT_EQ(::openpty(&master, &slave, nullptr, nullptr, nullptr), 0);
-  const std::string slave_path = ::ttyname(slave);
+  auto device = link::PtyPair::open();  // the test holds the far end of the "cable"
+  ASSERT_TRUE(device) << device.error().message();
   test::TempDir dir;
-  test::Process dump{"dump", {mav(), "dump", slave_path, "--baud", "57600", "--count", "4"}, dir.path()};
+  test::Process dump{"dump", {mav(), "dump", device->slave_path(), "--baud", "57600", "--count", "4"}, dir.path()};
   const auto enc = test::run({mav(), "encode"}, 30s, lines);
-  std::this_thread::sleep_for(300ms);  // let it configure the port (raw mode) before bytes arrive
-  ASSERT_EQ(::write(master, enc.out.data(), enc.out.size()), static_cast<ssize_t>(enc.out.size()));
+  ASSERT_TRUE(dump.wait_for_output("reading serial", 20s)) << dump.stderr_text();  // configured raw
+  ASSERT_TRUE(test::write_all(device->master(), as_bytes(enc.out), 10s));
   const auto code = dump.wait(20s);
-  ::close(master);
-  ::close(slave);
   ASSERT_TRUE(code.has_value()) << dump.stderr_text();
   EXPECT_EQ(*code, 0);
   EXPECT_EQ(split_lines(dump.stdout_text()).size(), 4U) << dump.stderr_text();
+}
+
+TEST(SkytrackMav, ReadsASerialEndpointUntilTheDeviceGoesAway) {
+  auto device = link::PtyPair::open();
+  ASSERT_TRUE(device) << device.error().message();
+  test::TempDir dir;
+  test::Process dump{"dump", {mav(), "dump", "serial:" + device->slave_path() + ":115200"}, dir.path()};
+  const auto enc = test::run({mav(), "encode"}, 30s, lines);
+  ASSERT_TRUE(dump.wait_for_output("reading serial", 20s)) << dump.stderr_text();
+  ASSERT_TRUE(test::write_all(device->master(), as_bytes(enc.out), 10s));
+  ASSERT_TRUE(dump.wait_for_output("STATUSTEXT", 20s)) << dump.stderr_text();
+  device->master().close();  // unplugged: an error naming the device, not an endless idle
+  const auto code = dump.wait(20s);
+  ASSERT_TRUE(code.has_value()) << dump.stderr_text();
+  EXPECT_EQ(*code, 1);
+  EXPECT_EQ(split_lines(dump.stdout_text()).size(), 4U) << dump.stderr_text();
+  EXPECT_NE(dump.stderr_text().find(device->slave_path() + " 115200: end of file: closed"), std::string::npos)
+      << dump.stderr_text();
 }
 
 TEST(SkytrackMav, BadInputNamesTheLine) {

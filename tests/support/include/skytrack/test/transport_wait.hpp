@@ -1,5 +1,5 @@
 #pragma once
-// Waiting helpers for loopback tests: block on a Transport's fd with a generous timeout.
+// Waiting helpers for tests that move bytes over a link::Transport: block on a Transport's fd with a generous timeout.
 #include <poll.h>
 
 #include <chrono>
@@ -8,10 +8,10 @@
 
 #include "skytrack/shared/transport.hpp"
 
-namespace skytrack::link::test {
+namespace skytrack::test {
 
 // Reads whatever arrives within `timeout` (one datagram, or the bytes a stream has); empty on timeout.
-inline std::vector<std::uint8_t> read_some(Transport& t, std::chrono::milliseconds timeout) {
+inline std::vector<std::uint8_t> read_some(link::Transport& t, std::chrono::milliseconds timeout) {
   pollfd p{t.fd(), POLLIN, 0};
   if (::poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return {};
   std::vector<std::uint8_t> buffer(65536);
@@ -22,7 +22,7 @@ inline std::vector<std::uint8_t> read_some(Transport& t, std::chrono::millisecon
 }
 
 // Reads from a stream until `count` bytes came or `timeout` passed overall.
-inline std::vector<std::uint8_t> read_exactly(Transport& t, std::size_t count, std::chrono::milliseconds timeout) {
+inline std::vector<std::uint8_t> read_exactly(link::Transport& t, std::size_t count, std::chrono::milliseconds timeout) {
   std::vector<std::uint8_t> got;
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (got.size() < count) {
@@ -35,7 +35,7 @@ inline std::vector<std::uint8_t> read_exactly(Transport& t, std::size_t count, s
 }
 
 // Writes all of `bytes` to a non-blocking stream, waiting for room.
-inline bool write_all(Transport& t, std::span<const std::uint8_t> bytes, std::chrono::milliseconds timeout) {
+inline bool write_all(link::Transport& t, std::span<const std::uint8_t> bytes, std::chrono::milliseconds timeout) {
   const auto end = std::chrono::steady_clock::now() + timeout;
   std::size_t off = 0;
   while (off < bytes.size()) {
@@ -51,4 +51,4 @@ inline bool write_all(Transport& t, std::span<const std::uint8_t> bytes, std::ch
   return true;
 }
 
-}  // namespace skytrack::link::test
+}  // namespace skytrack::test
