@@ -1,12 +1,13 @@
 # payload/app: skytrack-payload, the on-board peer, and the pure logic it is wired from.
 #   skytrack::payload_core — config, frame ring, parameter table and tunables, message scheduler, command
-#                            table, watchdogs, mode logic, loop counters (unit-tested without any I/O)
+#                            table, watchdogs, mode logic, camera backoff, loop counters (unit-tested
+#                            without any I/O)
 #   skytrack-payload       — the program (built when the libraries it wires exist)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
 add_library(skytrack_payload_core STATIC
   src/config.cpp src/frame_ring.cpp src/param_table.cpp src/message_scheduler.cpp src/commands.cpp
-  src/watchdogs.cpp src/mode_logic.cpp src/loop_stats.cpp src/tunables.cpp)
+  src/watchdogs.cpp src/mode_logic.cpp src/loop_stats.cpp src/tunables.cpp src/camera_backoff.cpp)
 add_library(skytrack::payload_core ALIAS skytrack_payload_core)
 target_include_directories(skytrack_payload_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -27,8 +28,9 @@ endforeach()
 if(_payload_have_all)
   find_package(CLI11 REQUIRED)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-  add_library(skytrack_payload_app STATIC src/frame_loop.cpp src/telemetry.cpp src/ground_link.cpp
-  src/ground_link_gimbal.cpp src/gimbal_roles.cpp src/video_messages.cpp)
+  add_library(skytrack_payload_app STATIC src/frame_loop.cpp src/frame_loop_output.cpp src/telemetry.cpp
+                                         src/ground_link.cpp src/ground_link_gimbal.cpp src/gimbal_roles.cpp
+                                         src/video_messages.cpp)
   add_library(skytrack::payload_app ALIAS skytrack_payload_app)
   target_include_directories(skytrack_payload_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(skytrack_payload_app PUBLIC skytrack::payload_core ${_payload_deps} opencv_imgcodecs)

@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <condition_variable>
 #include <numbers>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <skytrack/gimbal/params.hpp>
@@ -64,7 +63,8 @@ FrameLoop::FrameLoop(FrameLoopSettings settings, camera::Camera& camera, gimbal:
       tracker_{settings_.tracker},
       law_{settings_.control, gimbal::CameraModel{}, driver.capabilities()},
       ring_{static_cast<std::size_t>(std::max(1, settings_.ring_frames))},
-      manual_{settings_.setpoint_timeout} {
+      manual_{settings_.setpoint_timeout},
+      camera_backoff_{settings_.camera_backoff} {
   const auto info = camera_.info();
   double hfov_deg = settings_.hfov_deg > 0 ? settings_.hfov_deg : info.hfov_deg;
   if (!(hfov_deg > 0)) hfov_deg = 60.0;
@@ -105,84 +105,135 @@ cv::Point2d FrameLoop::image_shift(const gimbal::Attitude& from, const gimbal::A
 }
 
 bool FrameLoop::step() {
-  auto frame = camera_.read();
-  const MonoTime now = clock_.now();
-  driver_.poll(now);
-
-  std::deque<LoopRequest> batch;
-  {
-    std::lock_guard lock{requests_mutex_};
-    batch.swap(requests_);
-  }
-
-  if (!frame) {
-    if (!camera_failed_) {
-      camera_failed_ = true;
-      emit(StatusDone{make_event(EventKind::camera_failed, frame.error().message())});
-    }
-    std::deque<LoopRequest> deferred;
-    for (auto& r : batch) {
-      // What needs a picture waits for the camera; the rest applies now.
-      if (std::holds_alternative<SelectRequest>(r) || std::holds_alternative<TrackCommandRequest>(r) ||
-          std::holds_alternative<TemplateRequest>(r)) {
-        deferred.push_back(std::move(r));
-      } else {
-        apply(r, nullptr);
-      }
-    }
-    if (!deferred.empty()) {
-      std::lock_guard lock{requests_mutex_};
-      for (auto it = deferred.rbegin(); it != deferred.rend(); ++it) requests_.push_front(std::move(*it));
-    }
-    command_gimbal(nullptr, driver_.attitude());
-    {
-      std::lock_guard lock{snapshot_mutex_};
-      snapshot_.camera_ok = false;
-      snapshot_.camera_error = frame.error().message();
-      snapshot_.attitude = driver_.attitude();
-      snapshot_.health = driver_.health();
-      snapshot_.control = mode_.control_source(manual_.output(now).active);
-    }
+  try {
+    return step_once();
+  } catch (const std::exception& e) {
+    on_fault(e.what());
     return false;
   }
-  if (camera_failed_) {
-    camera_failed_ = false;
-    emit(StatusDone{make_event(EventKind::camera_back)});
-  }
+}
 
+MonoTime FrameLoop::next_step_at() const {
+  const MonoTime now = clock_.now();
+  if (!camera_backoff_.down()) return now;
+  return std::min(camera_backoff_.retry_at(), now + settings_.idle_step);
+}
+
+bool FrameLoop::step_once() {
+  if (!camera_backoff_.may_read(clock_.now())) {
+    driver_.poll(clock_.now());
+    serve_without_frame(take_requests());
+    return false;
+  }
+  auto frame = read_camera();
+  driver_.poll(clock_.now());
+  auto batch = take_requests();
+  if (!frame) {
+    if (auto event = camera_backoff_.failed(frame.error().message(), clock_.now())) emit(StatusDone{*event});
+    serve_without_frame(std::move(batch));
+    return false;
+  }
+  if (auto event = camera_backoff_.succeeded()) emit(StatusDone{*event});
+  step_with_frame(*frame, batch);
+  fault_reported_ = false;  // a clean frame: the next fault is news again
+  return true;
+}
+
+expected<camera::Frame, camera::CameraError> FrameLoop::read_camera() {
+  try {
+    return camera_.read();
+  } catch (const std::exception& e) {
+    // A backend that throws (OpenCV does for some device errors) failed to read, like any other.
+    return unexpected(camera::CameraError{camera::CameraErrc::read_failed, camera_.info().uri, e.what()});
+  }
+}
+
+std::deque<LoopRequest> FrameLoop::take_requests() {
+  std::deque<LoopRequest> batch;
+  std::lock_guard lock{requests_mutex_};
+  batch.swap(requests_);
+  return batch;
+}
+
+void FrameLoop::serve_without_frame(std::deque<LoopRequest> batch) {
+  std::deque<LoopRequest> deferred;
+  for (auto& r : batch) {
+    // What needs a picture waits for the camera; the rest applies now.
+    if (std::holds_alternative<SelectRequest>(r) || std::holds_alternative<TrackCommandRequest>(r) ||
+        std::holds_alternative<TemplateRequest>(r)) {
+      deferred.push_back(std::move(r));
+    } else {
+      apply(r, nullptr);
+    }
+  }
+  if (!deferred.empty()) {
+    std::lock_guard lock{requests_mutex_};
+    for (auto it = deferred.rbegin(); it != deferred.rend(); ++it) requests_.push_front(std::move(*it));
+  }
+  command_gimbal(nullptr, driver_.attitude());
+  const MonoTime now = clock_.now();
+  std::lock_guard lock{snapshot_mutex_};
+  snapshot_.camera_ok = false;
+  snapshot_.camera_error = camera_backoff_.reason();
+  snapshot_.attitude = driver_.attitude();
+  snapshot_.health = driver_.health();
+  snapshot_.control = mode_.control_source(manual_.output(now).active);
+}
+
+void FrameLoop::step_with_frame(const camera::Frame& frame, std::deque<LoopRequest>& batch) {
   // The gimbal's attitude when the frame was taken: the driver's latest measurement, moved back by
   // its rate over the time between that measurement and the capture.
   gimbal::Attitude att_cap = driver_.attitude();
   if (att_cap.valid) {
-    const double back_s = seconds_between(frame->capture_time, att_cap.stamp);
+    const double back_s = seconds_between(frame.capture_time, att_cap.stamp);
     att_cap.pan_rad -= att_cap.pan_rate_rads * back_s;
     att_cap.tilt_rad -= att_cap.tilt_rate_rads * back_s;
-    att_cap.stamp = frame->capture_time;
+    att_cap.stamp = frame.capture_time;
   }
-  ring_.push(BufferedFrame{frame->id, frame->capture_time, frame->image, att_cap.pan_rad, att_cap.tilt_rad});
+  ring_.push(BufferedFrame{frame.id, frame.capture_time, frame.image, att_cap.pan_rad, att_cap.tilt_rad});
 
-  for (auto& r : batch) apply(r, &*frame);
+  for (auto& r : batch) apply(r, &frame);
 
   if (tracker_ready_ && mode_.engaged()) {
     if (last_capture_attitude_) tracker_.add_image_shift(image_shift(*last_capture_attitude_, att_cap));
-    track(*frame, att_cap);
+    track(frame, att_cap);
   } else {
     last_result_.reset();
   }
   last_capture_attitude_ = att_cap;
-  command_gimbal(&*frame, att_cap);
-  sample_frame(*frame);
-  offer_video(*frame);
+  command_gimbal(&frame, att_cap);
+  sample_frame(frame);
+  offer_video(frame);
 
   if (last_capture_) {
-    const double dt = seconds_between(*last_capture_, frame->capture_time);
+    const double dt = seconds_between(*last_capture_, frame.capture_time);
     if (dt > 0) fps_smoothed_ = fps_smoothed_ > 0 ? 0.9 * fps_smoothed_ + 0.1 / dt : 1.0 / dt;
   }
-  last_capture_ = frame->capture_time;
+  last_capture_ = frame.capture_time;
   ++frames_;
-  publish(&*frame);
+  publish(&frame);
   stats_.frame_done(clock_.now());
-  return true;
+}
+
+void FrameLoop::on_fault(std::string_view what) {
+  // An exception left a frame's processing half done (OpenCV throws on some bad input): the tracker's
+  // state cannot be trusted, so tracking stops and the gimbal holds until the ground gives a new
+  // target. Reported once per run of faulty frames, so a fault on every frame is one STATUSTEXT.
+  ++faults_;
+  const bool was_tracking = mode_.engaged();
+  mode_.disengage();
+  tracker_ready_ = false;
+  last_result_.reset();
+  law_.reset();
+  if (!fault_reported_) {
+    fault_reported_ = true;
+    emit(StatusDone{make_event(EventKind::loop_fault, what)});
+    if (was_tracking) emit(StatusDone{make_event(EventKind::tracking_stopped, "after the fault")});
+  }
+  std::lock_guard lock{snapshot_mutex_};
+  snapshot_.faults = faults_;
+  snapshot_.phase = TrackPhase::idle;
+  snapshot_.found = false;
 }
 
 void FrameLoop::apply(LoopRequest& request, const camera::Frame* current) {
@@ -328,160 +379,16 @@ void FrameLoop::track(const camera::Frame& frame, const gimbal::Attitude& /*att_
   if (auto ev = mode_.on_phase(to_phase(last_result_->state))) emit(StatusDone{*ev});
 }
 
-void FrameLoop::command_gimbal(const camera::Frame* frame, const gimbal::Attitude& att_cap) {
-  const MonoTime now = clock_.now();
-  manual_.poll(now);
-  const ManualOutput mo = manual_.output(now);
-  const ControlSource src = mode_.control_source(mo.active);
-  const gimbal::Attitude att_now = driver_.attitude();
-  gimbal::Setpoint sp;
-  switch (src) {
-    case ControlSource::manual: {
-      if (mo.pitch_rad || mo.yaw_rad) {
-        // Angles (MAVLink pitch = our tilt, yaw = our pan) on the axes given, rates on the others.
-        sp = gimbal::Setpoint::rates(mo.yaw_rate_rads, mo.pitch_rate_rads, now);
-        if (mo.yaw_rad) sp[gimbal::Axis::pan] = {gimbal::AxisMode::angle, *mo.yaw_rad};
-        if (mo.pitch_rad) sp[gimbal::Axis::tilt] = {gimbal::AxisMode::angle, *mo.pitch_rad};
-      } else {
-        // Stamped with the setpoint's arrival, so both watchdogs bite: watchdogs.setpoint_timeout_ms (config)
-        // and the law's GMB_MAN_TOUT (a parameter the operator can set in flight); the shorter one wins.
-        const double full = std::max(1e-6, law_.params().manual_rate_rads);
-        sp = law_.manual(gimbal::ManualInput{std::clamp(mo.yaw_rate_rads / full, -1.0, 1.0),
-                                             std::clamp(mo.pitch_rate_rads / full, -1.0, 1.0),
-                                             manual_.last_setpoint_at().value_or(now)},
-                         att_now, now)
-                 .setpoint;
-      }
-      break;
-    }
-    case ControlSource::tracker: {
-      if (frame != nullptr && last_result_) {
-        const auto& r = *last_result_;
-        const double unit = settings_.tracker.kalman_time_unit_s;
-        gimbal::TrackInput in;
-        in.target_px = {r.position.x, r.position.y};
-        if (unit > 0) in.velocity_pxs = gimbal::PixelVelocity{r.kalman.x(2) / unit, r.kalman.x(3) / unit};
-        in.capture_time = frame->capture_time;
-        if (att_cap.valid) in.attitude_at_capture = att_cap;
-        sp = law_.track(in, att_now, now).setpoint;
-      } else {
-        sp = law_.hold(att_now, now).setpoint;
-      }
-      break;
-    }
-    case ControlSource::hold:
-      sp = law_.hold(att_now, now).setpoint;
-      break;
-  }
-  const auto health = driver_.health();
-  if (!health.usable()) {
-    if (!gimbal_unhealthy_) {
-      gimbal_unhealthy_ = true;
-      emit(StatusDone{make_event(EventKind::gimbal_unhealthy, health.reason)});
-    }
-    return;  // a lost controller is not commanded
-  }
-  if (gimbal_unhealthy_) {
-    gimbal_unhealthy_ = false;
-    emit(StatusDone{make_event(EventKind::gimbal_healthy)});
-  }
-  if (driver_.command(sp) && frame != nullptr) {
-    const MonoTime sent = clock_.now();
-    stats_.command_sent(frame->capture_time, sent);
-    last_latency_ms_ = seconds_between(frame->capture_time, sent) * 1e3;
-  }
-  last_setpoint_ = sp;
-}
-
-void FrameLoop::sample_frame(const camera::Frame& frame) {
-  const auto interval_us = frame_interval_us_.load();
-  if (interval_us <= 0 || frame.image.empty()) return;
-  if (last_frame_sent_ &&
-      frame.capture_time - *last_frame_sent_ < std::chrono::microseconds{interval_us}) {
-    return;
-  }
-  last_frame_sent_ = frame.capture_time;
-  cv::Mat small = frame.image;
-  if (frame.image.cols > settings_.frame_max_width) {
-    const double k = static_cast<double>(settings_.frame_max_width) / frame.image.cols;
-    cv::resize(frame.image, small, cv::Size{}, k, k, cv::INTER_AREA);
-  }
-  SampledFrame out;
-  out.frame_id = static_cast<std::uint32_t>(frame.id);
-  out.capture_time_usec = to_unix_us(frame.capture_wall);
-  out.width = small.cols;
-  out.height = small.rows;
-  if (!cv::imencode(".jpg", small, out.jpeg, {cv::IMWRITE_JPEG_QUALITY, settings_.frame_jpeg_quality})) return;
-  emit(std::move(out));
-}
-
-void FrameLoop::offer_video(const camera::Frame& frame) {
-  if (video_ == nullptr) return;
-  video::Overlay o;
-  if (last_result_) {
-    o.box = last_result_->box;
-    o.found = last_result_->found;
-    o.window = last_result_->search_window;
-  }
-  video_->offer(frame, o);
-}
-
-void FrameLoop::publish(const camera::Frame* frame) {
-  const MonoTime now = clock_.now();
-  std::lock_guard lock{snapshot_mutex_};
-  auto& s = snapshot_;
-  if (frame != nullptr) {
-    s.have_frame = true;
-    s.frame_id = frame->id;
-    s.capture_wall = frame->capture_wall;
-    s.capture_time = frame->capture_time;
-    s.width = frame->image.cols;
-    s.height = frame->image.rows;
-  }
-  s.hfov_rad = camera_model_.hfov_rad;
-  s.phase = mode_.engaged() ? mode_.phase() : TrackPhase::idle;
-  s.control = mode_.control_source(manual_.output(now).active);
-  s.source = mode_.source();
-  s.camera_ok = true;
-  s.camera_error.clear();
-  if (last_result_) {
-    const auto& r = *last_result_;
-    const double unit = settings_.tracker.kalman_time_unit_s > 0 ? settings_.tracker.kalman_time_unit_s : 1.0;
-    s.found = r.found;
-    s.position = r.position;
-    s.box = r.box;
-    s.score = r.found ? r.score : std::nan("");
-    s.rotation_deg = r.rotation_deg;
-    s.scale = r.scale;
-    s.window = r.search_window;
-    s.vx_pxs = r.kalman.x(2) / unit;
-    s.vy_pxs = r.kalman.x(3) / unit;
-    s.sigma_x_px = std::sqrt(std::max(0.0, r.kalman.P(0, 0)));
-    s.sigma_y_px = std::sqrt(std::max(0.0, r.kalman.P(1, 1)));
-    s.process_ms = r.process_ms;
-  } else {
-    s.found = false;
-    s.position = {std::nan(""), std::nan("")};
-    s.box = {};
-    s.score = std::nan("");
-    s.window = {};
-    s.vx_pxs = s.vy_pxs = 0;
-    s.process_ms = 0;
-  }
-  s.fps = fps_smoothed_;
-  s.latency_ms = last_latency_ms_;
-  s.attitude = driver_.attitude();
-  s.health = driver_.health();
-}
-
 FrameLoopThread::FrameLoopThread(FrameLoop& loop)
     : loop_{loop}, thread_{[this](std::stop_token stop) {
+        std::mutex mutex;
+        std::condition_variable_any wake;  // only the stop request wakes it early
         while (!stop.stop_requested()) {
-          try {
-            (void)loop_.step();
-          } catch (const std::exception& e) {
-            // OpenCV reports some bad input by throwing; the loop goes on with the next frame.
-            std::fprintf(stderr, "skytrack-payload: frame loop: %s\n", e.what());
+          (void)loop_.step();  // step() never throws: faults are reported states
+          const auto wait = loop_.until_next_step();
+          if (wait > std::chrono::nanoseconds::zero()) {
+            std::unique_lock lock{mutex};
+            (void)wake.wait_for(lock, stop, wait, [] { return false; });
           }
         }
       }} {}

@@ -50,6 +50,7 @@ StatusEvent make_event(EventKind kind, std::string_view detail) {
     case EventKind::gimbal_healthy: text = "gimbal healthy"; sev = Severity::notice; break;
     case EventKind::tracking_stopped: text = "tracking stopped"; break;
     case EventKind::param_refused: text = "param refused"; sev = Severity::warning; break;
+    case EventKind::loop_fault: text = "frame loop fault"; sev = Severity::error; break;
   }
   if (!detail.empty()) {
     text += ": ";

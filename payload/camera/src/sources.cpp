@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <system_error>
 
@@ -114,8 +115,11 @@ class FolderSource final : public IndexedSource {
     }
     last_ = n % files_.size();
     cv::Mat image = cv::imread(files_[last_], cv::IMREAD_COLOR);
-    if (image.empty())
-      return unexpected(err(CameraErrc::read_failed, uri_, "cannot decode " + files_[last_]));
+    if (image.empty()) {
+      std::error_code ec;
+      const bool gone = !std::filesystem::exists(files_[last_], ec);
+      return unexpected(err(CameraErrc::read_failed, uri_, (gone ? "frame file gone: " : "cannot decode ") + files_[last_]));
+    }
     return image;
   }
   [[nodiscard]] std::uint64_t last_source_index() const override { return last_; }

@@ -1,9 +1,14 @@
 // crop: over real footage (CarChase2) follows the pointing; sim: as a source; v4l2: on this machine
-// (no device: a clear error) and on a real one when present.
+// (no camera: missing devices, FIFOs, files and /dev/null each refused by what they are) and on a real
+// one when present.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -11,17 +16,8 @@
 #include <skytrack/shared/clock.hpp>
 #include <skytrack/test/paths.hpp>
 
+namespace skytrack::camera {
 namespace {
-
-using skytrack::FakeClock;
-using skytrack::SystemClock;
-using skytrack::camera::CameraErrc;
-using skytrack::camera::CameraKind;
-using skytrack::camera::CameraOptions;
-using skytrack::camera::CropWindow;
-using skytrack::camera::open_camera;
-using skytrack::camera::Pacing;
-using skytrack::camera::Pointing;
 
 CameraOptions fast() {
   CameraOptions o;
@@ -118,9 +114,49 @@ TEST(V4l2Camera, MissingDeviceIsAClearError) {
   ASSERT_FALSE(cam);
   EXPECT_EQ(cam.error().code, CameraErrc::missing_source);
   EXPECT_EQ(cam.error().message(), "camera 'v4l2:/dev/video0': missing source: no device /dev/video0");
-  const auto not_a_device = open_camera("v4l2:/etc/hostname", {}, clock);
-  ASSERT_FALSE(not_a_device);
-  EXPECT_EQ(not_a_device.error().code, CameraErrc::open_failed);
+}
+
+// What a v4l2: path can be on a machine without a camera, each refused promptly and by what it is:
+// a FIFO would block an open() forever, /dev/null is a real character device that V4L2 really tries.
+TEST(V4l2Camera, PathsThatAreNotACameraAreRefusedByWhatTheyAre) {
+  skytrack::test::TempDir dir;
+  const auto fifo = dir / "video-fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto file = dir / "video-file";
+  std::ofstream{file} << "not a camera";
+  struct Case {
+    std::string path;
+    CameraErrc code;
+    std::string says;
+  };
+  const std::vector<Case> cases{
+      {fifo.string(), CameraErrc::open_failed, fifo.string() + " is a FIFO, not a character device"},
+      {file.string(), CameraErrc::open_failed, file.string() + " is a regular file, not a character device"},
+      {dir.path().string(), CameraErrc::open_failed, " is a directory, not a character device"},
+      {"/dev/null", CameraErrc::open_failed, "V4L2 cannot open /dev/null"},
+      {(dir / "gone").string(), CameraErrc::missing_source, "no device " + (dir / "gone").string()},
+  };
+  SystemClock clock;
+  for (const auto& c : cases) {
+    const auto started = std::chrono::steady_clock::now();
+    const auto cam = open_camera("v4l2:" + c.path, {}, clock);
+    ASSERT_FALSE(cam) << c.path;
+    EXPECT_EQ(cam.error().code, c.code) << c.path;
+    EXPECT_NE(cam.error().message().find(c.says), std::string::npos) << cam.error().message();
+    EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds{5}) << c.path << " blocked";
+  }
+}
+
+TEST(V4l2Camera, ADeviceFileThatDisappearsIsMissingNotABlockedOpen) {
+  skytrack::test::TempDir dir;
+  const auto fifo = dir / "video9";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  SystemClock clock;
+  EXPECT_EQ(open_camera("v4l2:" + fifo.string(), {}, clock).error().code, CameraErrc::open_failed);
+  std::filesystem::remove(fifo);  // unplugged
+  const auto cam = open_camera("v4l2:" + fifo.string(), {}, clock);
+  ASSERT_FALSE(cam);
+  EXPECT_EQ(cam.error().code, CameraErrc::missing_source);
 }
 
 TEST(V4l2Camera, RealDeviceDeliversIncreasingFrames) {
@@ -145,3 +181,4 @@ TEST(V4l2Camera, RealDeviceDeliversIncreasingFrames) {
 }
 
 }  // namespace
+}  // namespace skytrack::camera

@@ -3,5 +3,7 @@
 skytrack_test(NAME loopback_payload SOURCES test_payload_process.cpp
               LIBS skytrack::payload_app skytrack::testsupport LABELS loopback TIMEOUT 180)
 add_dependencies(loopback_payload skytrack-payload)
+skytrack_test(NAME loopback_payload_camera_faults SOURCES test_camera_faults.cpp
+              LIBS skytrack::payload_app skytrack::testsupport LABELS loopback)
 skytrack_test(NAME loopback_payload_closed_loop SOURCES test_closed_loop.cpp
               LIBS skytrack::payload_app skytrack::testsupport LABELS e2e TIMEOUT 600)

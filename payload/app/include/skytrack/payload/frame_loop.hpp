@@ -5,6 +5,10 @@
 //
 // Requests from the ground arrive through push() (any thread) and are applied at the start of the
 // next step; results and events leave through the `on_event` callback, on the loop's thread.
+//
+// Faults become states, never a silent retry: a camera that fails is reported once and asked again
+// at growing intervals (camera_backoff.hpp) while the gimbal is still served every idle_step; an
+// exception out of a frame's processing stops tracking, holds the gimbal and is reported.
 #include <atomic>
 #include <cstdint>
 #include <deque>
@@ -18,6 +22,7 @@
 #include <skytrack/camera/camera.hpp>
 #include <skytrack/gimbal/control_law.hpp>
 #include <skytrack/gimbal/driver.hpp>
+#include <skytrack/payload/camera_backoff.hpp>
 #include <skytrack/payload/frame_ring.hpp>
 #include <skytrack/payload/loop_messages.hpp>
 #include <skytrack/payload/loop_stats.hpp>
@@ -39,6 +44,8 @@ struct FrameLoopSettings {
   int frame_max_width = 320;
   double hfov_deg = 0.0;              // 0 = the camera's own (sim, crop), else 60
   int track_point_side_px = 48;       // CAMERA_TRACK_POINT with radius 0: the box side
+  CameraBackoffSettings camera_backoff;             // retries of a failed camera
+  std::chrono::milliseconds idle_step{20};          // gimbal service while no frame comes
 };
 
 class FrameLoop {
@@ -57,15 +64,25 @@ class FrameLoop {
   // Set before the loop runs; the sink must outlive it.
   void set_video_sink(video::FrameSink* sink) { video_ = sink; }
 
-  // One frame: waits for the camera (at most its timeout). Never throws for bad input; returns false
-  // when no frame came (camera error), after telling the ground once.
+  // One frame: waits for the camera (at most its timeout). Never throws; returns false when no frame
+  // was processed (the camera failed or is waiting out its backoff, or the frame's processing faulted).
   bool step();
+  // When the next step() is due on the loop's clock: at once while frames come (step() waits for the
+  // camera itself); while the camera is down, the next gimbal service or camera retry.
+  [[nodiscard]] MonoTime next_step_at() const;
+  [[nodiscard]] std::chrono::nanoseconds until_next_step() const { return next_step_at() - clock_.now(); }
 
   // For tests: the tracker phase and the last command.
   [[nodiscard]] const gimbal::Setpoint& last_setpoint() const { return last_setpoint_; }
   [[nodiscard]] std::uint64_t frames() const { return frames_; }
 
  private:
+  bool step_once();
+  [[nodiscard]] expected<camera::Frame, camera::CameraError> read_camera();
+  [[nodiscard]] std::deque<LoopRequest> take_requests();
+  void serve_without_frame(std::deque<LoopRequest> batch);
+  void step_with_frame(const camera::Frame& frame, std::deque<LoopRequest>& batch);
+  void on_fault(std::string_view what);
   void apply(LoopRequest& request, const camera::Frame* current);
   void apply_selection(const SelectRequest& r, const camera::Frame& current);
   void apply_track_command(const TrackCommandRequest& r, const camera::Frame& current);
@@ -109,7 +126,9 @@ class FrameLoop {
   std::optional<gimbal::Attitude> last_capture_attitude_;
   std::optional<MonoTime> last_frame_sent_;
   std::optional<MonoTime> last_capture_;
-  bool camera_failed_ = false;
+  CameraBackoff camera_backoff_;
+  bool fault_reported_ = false;       // this run of faults has been reported
+  std::uint64_t faults_ = 0;
   bool gimbal_unhealthy_ = false;
   double fps_smoothed_ = 0.0;
   double last_latency_ms_ = 0.0;
@@ -117,7 +136,8 @@ class FrameLoop {
   std::uint64_t frames_ = 0;
 };
 
-// Runs a FrameLoop on its own thread until stopped; the owner (main) stops and joins it.
+// Runs a FrameLoop on its own thread until stopped, sleeping until its next step is due; the owner
+// (main) stops and joins it.
 class FrameLoopThread {
  public:
   explicit FrameLoopThread(FrameLoop& loop);

@@ -121,6 +121,7 @@ struct LoopSnapshot {
   gimbal::Health health;
   bool camera_ok = true;
   std::string camera_error;
+  std::uint64_t faults = 0;           // exceptions out of a frame's processing (each stopped tracking)
 };
 
 }  // namespace skytrack::payload

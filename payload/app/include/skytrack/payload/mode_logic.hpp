@@ -36,7 +36,7 @@ enum class Severity : std::uint8_t {
 enum class EventKind : std::uint8_t {
   template_accepted, template_rejected, target_locked, target_lost, target_reacquired,
   link_connected, link_lost, link_back, camera_failed, camera_back, gimbal_unhealthy, gimbal_healthy,
-  tracking_stopped, param_refused,
+  tracking_stopped, param_refused, loop_fault,
 };
 
 struct StatusEvent {
