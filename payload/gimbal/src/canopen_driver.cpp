@@ -31,10 +31,7 @@ std::string_view to_string(CanopenDriver::Phase p) {
 }
 
 CanopenDriver::CanopenDriver(const GimbalConfig& config, std::unique_ptr<CanBus> bus, MonoTime start)
-    : cfg_{config.canopen}, bus_{std::move(bus)}, next_cycle_{start} {
-  caps_.backend = "canopen";
-  caps_.limits = {config.pan, config.tilt};
-  caps_.encoder_rad_per_count = config.encoder_rad_per_count;
+    : cfg_{config.canopen}, caps_{detail::capabilities_of(config, "canopen")}, bus_{std::move(bus)}, next_cycle_{start} {
   drives_[index(Axis::pan)].cfg = cfg_.pan;
   drives_[index(Axis::tilt)].cfg = cfg_.tilt;
   for (auto& d : drives_) {
@@ -51,13 +48,11 @@ std::string CanopenDriver::name(const Drive& d) const {
 }
 
 std::int32_t CanopenDriver::to_counts(const Drive& d, double rad) const {
-  const double c = std::round(rad / caps_.encoder_rad_per_count) * (d.cfg.invert ? -1.0 : 1.0) + d.cfg.zero_count;
-  return static_cast<std::int32_t>(std::clamp(c, -2147483647.0, 2147483647.0));
+  return detail::drive_counts(d.cfg, rad, caps_.encoder_rad_per_count);
 }
 
 double CanopenDriver::to_rad(const Drive& d, std::int32_t counts) const {
-  const double rel = static_cast<double>(counts) - d.cfg.zero_count;
-  return (d.cfg.invert ? -rel : rel) * caps_.encoder_rad_per_count;
+  return detail::drive_angle_rad(d.cfg, counts, caps_.encoder_rad_per_count);
 }
 
 CanopenDriver::Drive* CanopenDriver::drive_for(int node) {
@@ -158,14 +153,7 @@ void CanopenDriver::on_statusword(Drive& d, std::uint16_t sw, MonoTime now) {
 }
 
 void CanopenDriver::on_position(Drive& d, std::int32_t counts, MonoTime now) {
-  const double angle = to_rad(d, counts);
-  if (d.position_time) {
-    const double dt = seconds_between(*d.position_time, now);
-    if (dt > 1e-4) d.rate_rads = 0.5 * d.rate_rads + 0.5 * (angle - d.angle_rad) / dt;
-  }
-  d.angle_rad = angle;
-  d.position_counts = counts;
-  d.position_time = now;
+  d.measured.take(counts, to_rad(d, counts), now);
   d.stats.position_counts = counts;
 }
 
@@ -297,7 +285,7 @@ void CanopenDriver::plan(Drive& d, Axis a, MonoTime now) {
     case Phase::operational: {
       if (!d.sdo_queue.empty() || d.sdo_outstanding) return;
       std::optional<double> measured;
-      if (d.position_counts) measured = d.angle_rad;
+      if (d.measured.counts) measured = d.measured.angle_rad;
       const auto target = d.tracker->update(measured, now, caps_.limit(a));
       if (d.handshake == Handshake::idle && target) {
         const std::int32_t counts = to_counts(d, *target);
@@ -367,16 +355,7 @@ void CanopenDriver::poll(MonoTime now) {
 }
 
 Attitude CanopenDriver::attitude() const {
-  Attitude att;
-  const Drive& p = drives_[index(Axis::pan)];
-  const Drive& t = drives_[index(Axis::tilt)];
-  att.valid = p.position_counts.has_value() && t.position_counts.has_value();
-  att.pan_rad = p.angle_rad;
-  att.tilt_rad = t.angle_rad;
-  att.pan_rate_rads = p.rate_rads;
-  att.tilt_rate_rads = t.rate_rads;
-  if (p.position_time && t.position_time) att.stamp = std::max(*p.position_time, *t.position_time);
-  return att;
+  return detail::attitude_of(drives_[index(Axis::pan)].measured, drives_[index(Axis::tilt)].measured);
 }
 
 Health CanopenDriver::health() const {

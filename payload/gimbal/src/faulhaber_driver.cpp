@@ -26,10 +26,10 @@ bool same_text(std::string_view a, std::string_view b) {
 }  // namespace
 
 FaulhaberDriver::FaulhaberDriver(const GimbalConfig& config, std::unique_ptr<link::Transport> transport, MonoTime start)
-    : cfg_{config.faulhaber}, transport_{std::move(transport)}, next_cycle_{start} {
-  caps_.backend = "faulhaber-serial";
-  caps_.limits = {config.pan, config.tilt};
-  caps_.encoder_rad_per_count = config.encoder_rad_per_count;
+    : cfg_{config.faulhaber},
+      caps_{detail::capabilities_of(config, "faulhaber-serial")},
+      transport_{std::move(transport)},
+      next_cycle_{start} {
   axes_[index(Axis::pan)].cfg = cfg_.pan;
   axes_[index(Axis::tilt)].cfg = cfg_.tilt;
   for (auto& ax : axes_) ax.tracker = std::make_unique<detail::TargetTracker>();
@@ -43,13 +43,11 @@ std::string FaulhaberDriver::name(const AxisCtl& ax) const {
 }
 
 std::int32_t FaulhaberDriver::to_counts(const AxisCtl& ax, double rad) const {
-  const double c = std::round(rad / caps_.encoder_rad_per_count) * (ax.cfg.invert ? -1.0 : 1.0) + ax.cfg.zero_count;
-  return static_cast<std::int32_t>(std::clamp(c, -2147483647.0, 2147483647.0));
+  return detail::drive_counts(ax.cfg, rad, caps_.encoder_rad_per_count);
 }
 
 double FaulhaberDriver::to_rad(const AxisCtl& ax, std::int32_t counts) const {
-  const double rel = static_cast<double>(counts) - ax.cfg.zero_count;
-  return (ax.cfg.invert ? -rel : rel) * caps_.encoder_rad_per_count;
+  return detail::drive_angle_rad(ax.cfg, counts, caps_.encoder_rad_per_count);
 }
 
 expected<void, DriverError> FaulhaberDriver::command(const Setpoint& setpoint) {
@@ -93,7 +91,7 @@ void FaulhaberDriver::plan_cycle(MonoTime now) {
         break;
       case State::ready: {
         std::optional<double> measured;
-        if (ax.position_counts) measured = ax.angle_rad;
+        if (ax.measured.counts) measured = ax.measured.angle_rad;
         // Queries first: they share a batch with the LA that follows (see send_next).
         enqueue(a, Command::position);
         if (status_due) {
@@ -119,7 +117,7 @@ void FaulhaberDriver::on_success(AxisCtl& ax, MonoTime now) {
   if (ax.state == State::lost) {
     ax.state = State::init;  // it may have been power-cycled: enable it again
     ax.answer_mode_set = false;
-    ax.position_time.reset();
+    ax.measured.at.reset();
     ax.sent_counts.reset();
     ax.tracker->reseed();
     ++ax.stats.recoveries;
@@ -166,55 +164,58 @@ void FaulhaberDriver::on_reply(const faulhaber::ReplyParser::Item& item, MonoTim
     if (req.cmd == Command::load_absolute) ax.sent_counts.reset();
     return;
   }
-  const bool query = faulhaber::is_query(req.cmd);
-  if (!query) {
-    if (r.kind != ReplyKind::ok) {
-      ++ax.stats.garbage;
-      on_failure(ax, "answer '" + r.text + "' to " + req.wire + " where OK was expected", now);
-      return;
-    }
-    on_success(ax, now);
-    ax.last_error_answer.clear();
-    switch (req.cmd) {
-      case Command::answer_mode: ax.answer_mode_set = true; break;
-      case Command::enable:
-        if (ax.state == State::init) ax.state = State::ready;
-        ax.stats.enabled = true;
-        break;
-      case Command::load_absolute: ax.sent_counts = req.arg; break;
-      case Command::move: ++ax.stats.moves; break;
-      default: break;
-    }
+  if (faulhaber::is_query(req.cmd)) {
+    on_query_answer(ax, req, r, now);
+  } else {
+    on_command_answer(ax, req, r, now);
+  }
+}
+
+void FaulhaberDriver::on_command_answer(AxisCtl& ax, const Request& req, const faulhaber::Reply& r, MonoTime now) {
+  if (r.kind != ReplyKind::ok) {
+    ++ax.stats.garbage;
+    on_failure(ax, "answer '" + r.text + "' to " + req.wire + " where OK was expected", now);
     return;
   }
+  on_success(ax, now);
+  ax.last_error_answer.clear();
+  switch (req.cmd) {
+    case Command::answer_mode: ax.answer_mode_set = true; break;
+    case Command::enable:
+      if (ax.state == State::init) ax.state = State::ready;
+      ax.stats.enabled = true;
+      break;
+    case Command::load_absolute: ax.sent_counts = req.arg; break;
+    case Command::move: ++ax.stats.moves; break;
+    default: break;
+  }
+}
+
+bool FaulhaberDriver::take_position(AxisCtl& ax, Axis axis, std::int32_t counts, MonoTime now) {
+  const double angle = to_rad(ax, counts);
+  // A jump no motor can make is a misassigned answer (e.g. a GST string), not a position.
+  if (const auto& m = ax.measured; m.at) {
+    const double dt = std::max(seconds_between(*m.at, now), 1e-3);
+    if (std::abs(angle - m.angle_rad) > kJumpSlackRad + 3.0 * caps_.limit(axis).max_rate_rads * dt) return false;
+  }
+  ax.measured.take(counts, angle, now);
+  ax.stats.position_counts = counts;
+  return true;
+}
+
+void FaulhaberDriver::on_query_answer(AxisCtl& ax, const Request& req, const faulhaber::Reply& r, MonoTime now) {
   bool parsed = false;
   switch (req.cmd) {
     case Command::position:
-      if (const auto v = faulhaber::parse_integer(r.text)) {
-        const double angle = to_rad(ax, *v);
-        // A jump no motor can make is a misassigned answer (e.g. a GST string), not a position.
-        if (ax.position_time) {
-          const double dt = std::max(seconds_between(*ax.position_time, now), 1e-3);
-          if (std::abs(angle - ax.angle_rad) > kJumpSlackRad + 3.0 * caps_.limit(req.axis).max_rate_rads * dt) break;
-        }
-        parsed = true;
-        if (ax.position_time) {
-          const double dt = seconds_between(*ax.position_time, now);
-          if (dt > 1e-4) ax.rate_rads = 0.5 * ax.rate_rads + 0.5 * (angle - ax.angle_rad) / dt;
-        }
-        ax.angle_rad = angle;
-        ax.position_counts = *v;
-        ax.position_time = now;
-        ax.stats.position_counts = *v;
-      }
+      if (const auto v = faulhaber::parse_integer(r.text)) parsed = take_position(ax, req.axis, *v, now);
       break;
     case Command::status:
-      if (const auto s = faulhaber::parse_status(r.text)) {
+      if (const auto st = faulhaber::parse_status(r.text)) {
         parsed = true;
-        if (!s->enabled && ax.state == State::ready) {
+        if (!st->enabled && ax.state == State::ready) {
           ax.state = State::init;  // disabled behind our back (power cycle, overtemperature)
           ax.answer_mode_set = false;  // a power cycle also forgot ANSW2
-          ax.position_time.reset();
+          ax.measured.at.reset();
           ax.stats.enabled = false;
           ax.sent_counts.reset();
           ax.tracker->reseed();
@@ -320,16 +321,7 @@ void FaulhaberDriver::poll(MonoTime now) {
 }
 
 Attitude FaulhaberDriver::attitude() const {
-  Attitude att;
-  const AxisCtl& p = axes_[index(Axis::pan)];
-  const AxisCtl& t = axes_[index(Axis::tilt)];
-  att.valid = p.position_counts.has_value() && t.position_counts.has_value();
-  att.pan_rad = p.angle_rad;
-  att.tilt_rad = t.angle_rad;
-  att.pan_rate_rads = p.rate_rads;
-  att.tilt_rate_rads = t.rate_rads;
-  if (p.position_time && t.position_time) att.stamp = std::max(*p.position_time, *t.position_time);
-  return att;
+  return detail::attitude_of(axes_[index(Axis::pan)].measured, axes_[index(Axis::tilt)].measured);
 }
 
 Health FaulhaberDriver::health() const {

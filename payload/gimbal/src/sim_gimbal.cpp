@@ -5,6 +5,8 @@
 #include <cmath>
 #include <iterator>
 
+#include <skytrack/gimbal/drive_axis.hpp>
+
 namespace skytrack::gimbal {
 namespace {
 constexpr double kSubstepS = 0.001;  // integration step: small against any delay or frame period
@@ -15,10 +17,8 @@ std::chrono::nanoseconds to_ns(double s) {
 }
 }  // namespace
 
-SimGimbal::SimGimbal(const GimbalConfig& config, MonoTime start) : sim_{config.sim}, now_{start} {
-  caps_.backend = "sim";
-  caps_.limits = {config.pan, config.tilt};
-  caps_.encoder_rad_per_count = config.encoder_rad_per_count;
+SimGimbal::SimGimbal(const GimbalConfig& config, MonoTime start)
+    : caps_{detail::capabilities_of(config, "sim")}, sim_{config.sim}, now_{start} {
   axes_[index(Axis::pan)].angle_rad = config.sim.initial_pan_rad;
   axes_[index(Axis::tilt)].angle_rad = config.sim.initial_tilt_rad;
   for (const Axis a : kAxes) axes_[index(a)].target = {AxisMode::angle, axes_[index(a)].angle_rad};

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <optional>
 #include <random>
 
 #include <skytrack/gimbal/canopen_driver.hpp>
@@ -50,6 +51,24 @@ class CanopenLoop : public ::testing::Test {
     return false;
   }
   bool healthy() const { return driver_->health().state == HealthState::ok; }
+  // Another node on the bus that sends, each step, the frame `make` builds (none when it returns
+  // nullopt) from a seeded generator; the seed is printed.
+  void add_noise(std::uint32_t seed, std::function<std::optional<can_frame>(std::mt19937&)> make) {
+    std::cout << "seed=" << seed << "\n";
+    noise_rng_.seed(seed);
+    noise_ = net_.open_endpoint();
+    extra_ = [this, make = std::move(make)] {
+      if (auto f = make(noise_rng_)) (void)noise_->send(*f);
+    };
+  }
+  // A frame to `can_id` of random length and bytes.
+  static can_frame random_frame(std::mt19937& rng, std::uint32_t can_id) {
+    can_frame f{};
+    f.can_id = can_id;
+    f.len = static_cast<std::uint8_t>(rng() % 9);
+    for (auto& b : f.data) b = static_cast<std::uint8_t>(rng());
+    return f;
+  }
 
   GimbalConfig cfg_;
   InProcessCanNetwork net_;
@@ -57,6 +76,8 @@ class CanopenLoop : public ::testing::Test {
   std::unique_ptr<Cia402SimDrive> pan_, tilt_;
   std::unique_ptr<CanopenDriver> driver_;
   std::function<void()> extra_;
+  std::mt19937 noise_rng_;
+  std::unique_ptr<CanBus> noise_;
 };
 
 TEST_F(CanopenLoop, BringsBothDrivesToOperationEnabled) {
@@ -166,18 +187,11 @@ TEST_F(CanopenLoop, RebootedDriveIsConfiguredAgain) {
 
 TEST_F(CanopenLoop, ForeignTrafficDoesNotDisturbTheDrives) {
   start();
-  const std::uint32_t seed = 20261214;
-  std::cout << "seed=" << seed << "\n";
-  std::mt19937 rng{seed};
-  auto noise = net_.open_endpoint();
-  extra_ = [&] {
-    can_frame f{};
+  add_noise(20261214, [](std::mt19937& rng) -> std::optional<can_frame> {
     // Other nodes' traffic (node ids 10…127) of every function code, random lengths and bytes.
-    f.can_id = (rng() % 16) * 0x80 + 10 + rng() % 118;
-    f.len = static_cast<std::uint8_t>(rng() % 9);
-    for (auto& b : f.data) b = static_cast<std::uint8_t>(rng());
-    if (f.can_id != 0) (void)noise->send(f);
-  };
+    const std::uint32_t function = (rng() % 16) * 0x80;
+    return random_frame(rng, function + 10 + rng() % 118);
+  });
   ASSERT_TRUE(step_until([&] { return healthy(); }, 2000ms)) << driver_->health().reason;
   ASSERT_TRUE(driver_->command(Setpoint::angles(0.05, 0.05, now_)));
   EXPECT_TRUE(step_until([&] { return pan_->position_counts() == 500 && tilt_->position_counts() == 500; }, 3000ms));
@@ -186,22 +200,14 @@ TEST_F(CanopenLoop, ForeignTrafficDoesNotDisturbTheDrives) {
 
 TEST_F(CanopenLoop, RecoversAfterRandomFramesAimedAtItsOwnNodes) {
   start();
-  const std::uint32_t seed = 1234567;
-  std::cout << "seed=" << seed << "\n";
-  std::mt19937 rng{seed};
-  auto noise = net_.open_endpoint();
   bool noisy = true;
-  extra_ = [&] {
-    if (!noisy || rng() % 4 != 0) return;
-    can_frame f{};
+  add_noise(1234567, [&noisy](std::mt19937& rng) -> std::optional<can_frame> {
+    if (!noisy || rng() % 4 != 0) return std::nullopt;
     // NMT, EMCY, TPDOs, SDO both ways, heartbeat — for nodes 3 and 4 (and NMT to all).
     const std::uint32_t functions[] = {0x000, 0x080, 0x180, 0x280, 0x580, 0x600, 0x700};
     const std::uint32_t fn = functions[rng() % 7];
-    f.can_id = fn == 0 ? 0 : fn + 3 + rng() % 2;
-    f.len = static_cast<std::uint8_t>(rng() % 9);
-    for (auto& b : f.data) b = static_cast<std::uint8_t>(rng());
-    (void)noise->send(f);
-  };
+    return random_frame(rng, fn == 0 ? 0 : fn + 3 + rng() % 2);
+  });
   ASSERT_TRUE(step_until([&] { return healthy(); }, 2000ms)) << driver_->health().reason;
   step(3000ms);  // 3 s of garbage on the drives' own identifiers
   noisy = false;

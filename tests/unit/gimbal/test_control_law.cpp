@@ -22,6 +22,11 @@ Capabilities caps() {
 
 Attitude at(double pan, double tilt, MonoTime t) { return Attitude{pan, tilt, 0.0, 0.0, t, true}; }
 
+// The law's answer to the target seen at pixel (x, y) at time t, the gimbal standing at (pan, tilt).
+ControlOutput track(ControlLaw& law, double x_px, double y_px, MonoTime t, double pan_rad = 0.0, double tilt_rad = 0.0) {
+  return law.track({{x_px, y_px}, {}, t, {}}, at(pan_rad, tilt_rad, t), t);
+}
+
 ControlParams plain() {
   ControlParams p;
   p.kd_s = 0.0;
@@ -46,7 +51,7 @@ TEST(ControlLaw, PixelErrorBecomesAngleErrorAndCounts) {
   EXPECT_NEAR(e[1], std::atan(16.0 / 320.0), 1e-12);  // tilt up is positive, same focal length
   EXPECT_EQ(angle_to_counts(e[0], 1e-4), 997);         // 0.0996687 rad / 100 µrad
   ControlLaw law{plain(), cam, caps()};
-  const auto out = law.track({{352.0, 224.0}, {}, t0, {}}, at(0, 0, t0), t0);
+  const auto out = track(law, 352.0, 224.0, t0);
   EXPECT_EQ(out[Axis::pan].error_counts, 997);
   EXPECT_EQ(out[Axis::tilt].error_counts, 500);
   EXPECT_EQ(out[Axis::pan].target_counts, 997);
@@ -54,7 +59,7 @@ TEST(ControlLaw, PixelErrorBecomesAngleErrorAndCounts) {
 
 TEST(ControlLaw, TargetAtCentreCommandsNothing) {
   ControlLaw law{plain(), CameraModel{}, caps()};
-  const auto out = law.track({{320.0, 240.0}, {}, t0, {}}, at(0.2, -0.1, t0), t0);
+  const auto out = track(law, 320.0, 240.0, t0, 0.2, -0.1);
   EXPECT_EQ(out.setpoint[Axis::pan].mode, AxisMode::rate);
   EXPECT_DOUBLE_EQ(out.setpoint[Axis::pan].value, 0.0);
   EXPECT_DOUBLE_EQ(out.setpoint[Axis::tilt].value, 0.0);
@@ -66,7 +71,7 @@ TEST(ControlLaw, ProportionalRateWithSignsOfTheFrames) {
   const CameraModel cam{640, 480, std::numbers::pi / 2.0};
   ControlLaw law{p, cam, caps()};
   // Target left of and below the centre: pan left (negative), tilt down (negative).
-  const auto out = law.track({{320.0 - 64.0, 240.0 + 32.0}, {}, t0, {}}, at(0, 0, t0), t0);
+  const auto out = track(law, 320.0 - 64.0, 240.0 + 32.0, t0);
   EXPECT_NEAR(out.setpoint[Axis::pan].value, 2.0 * std::atan(-64.0 / 320.0), 1e-9);
   EXPECT_NEAR(out.setpoint[Axis::tilt].value, 2.0 * std::atan(-32.0 / 320.0), 1e-9);
 }
@@ -75,10 +80,10 @@ TEST(ControlLaw, DeadbandSuppressesSmallErrorsOnly) {
   ControlParams p = plain();
   p.deadband_px = 3.0;
   ControlLaw law{p, CameraModel{}, caps()};
-  auto out = law.track({{322.0, 240.0}, {}, t0, {}}, at(0, 0, t0), t0);
+  auto out = track(law, 322.0, 240.0, t0);
   EXPECT_TRUE(out[Axis::pan].in_deadband);
   EXPECT_DOUBLE_EQ(out.setpoint[Axis::pan].value, 0.0);
-  out = law.track({{324.0, 240.0}, {}, t0 + 33ms, {}}, at(0, 0, t0 + 33ms), t0 + 33ms);
+  out = track(law, 324.0, 240.0, t0 + 33ms);
   EXPECT_FALSE(out[Axis::pan].in_deadband);
   EXPECT_GT(out.setpoint[Axis::pan].value, 0.0);
 }
@@ -88,14 +93,14 @@ TEST(ControlLaw, RateIsCappedByTheLawAndByTheAxis) {
   p.kp_per_s = 50.0;
   p.max_rate_rads = 0.8;
   ControlLaw law{p, CameraModel{}, caps()};
-  const auto out = law.track({{600.0, 20.0}, {}, t0, {}}, at(0, 0, t0), t0);
+  const auto out = track(law, 600.0, 20.0, t0);
   EXPECT_DOUBLE_EQ(out.setpoint[Axis::pan].value, 0.8);
   EXPECT_DOUBLE_EQ(out.setpoint[Axis::tilt].value, 0.8);
   p.max_rate_rads = 10.0;
   ControlLaw law2{p, CameraModel{}, caps()};
   ControlOutput out2;
   for (int i = 0; i < 5; ++i)  // past the slew ramp (50 rad/s² here)
-    out2 = law2.track({{600.0, 240.0}, {}, t0 + i * 33ms, {}}, at(0, 0, t0 + i * 33ms), t0 + i * 33ms);
+    out2 = track(law2, 600.0, 240.0, t0 + i * 33ms);
   EXPECT_DOUBLE_EQ(out2.setpoint[Axis::pan].value, 3.0);
 }
 
@@ -104,9 +109,9 @@ TEST(ControlLaw, SlewLimitRampsTheRate) {
   p.kp_per_s = 50.0;
   p.max_accel_rads2 = 6.0;
   ControlLaw law{p, CameraModel{}, caps()};
-  auto out = law.track({{600.0, 240.0}, {}, t0, {}}, at(0, 0, t0), t0);
+  auto out = track(law, 600.0, 240.0, t0);
   EXPECT_NEAR(out.setpoint[Axis::pan].value, 6.0 / 30.0, 1e-9);  // first step: the default 1/30 s
-  out = law.track({{600.0, 240.0}, {}, t0 + 50ms, {}}, at(0, 0, t0 + 50ms), t0 + 50ms);
+  out = track(law, 600.0, 240.0, t0 + 50ms);
   EXPECT_NEAR(out.setpoint[Axis::pan].value, 6.0 / 30.0 + 6.0 * 0.05, 1e-9);
 }
 
@@ -118,16 +123,16 @@ TEST(ControlLaw, SoftStopBrakesBeforeTheHardStop) {
   p.stop_lead_s = 0.0;
   ControlLaw law{p, CameraModel{}, caps()};
   // Pan at 0.88 rad, soft stop at 0.9: at most √(2·8·0.02) ≈ 0.566 rad/s toward it.
-  auto out = law.track({{600.0, 240.0}, {}, t0, {}}, at(0.88, 0, t0), t0);
+  auto out = track(law, 600.0, 240.0, t0, 0.88, 0);
   for (int i = 1; i < 10; ++i)
-    out = law.track({{600.0, 240.0}, {}, t0 + i * 33ms, {}}, at(0.88, 0, t0 + i * 33ms), t0 + i * 33ms);
+    out = track(law, 600.0, 240.0, t0 + i * 33ms, 0.88, 0);
   EXPECT_TRUE(out[Axis::pan].at_soft_stop);
   EXPECT_NEAR(out.setpoint[Axis::pan].value, std::sqrt(2.0 * 8.0 * 0.02), 1e-9);
   // Beyond the soft stop: nothing further out, but moving back is allowed.
-  out = law.track({{600.0, 240.0}, {}, t0 + 400ms, {}}, at(0.95, 0, t0 + 400ms), t0 + 400ms);
+  out = track(law, 600.0, 240.0, t0 + 400ms, 0.95, 0);
   EXPECT_DOUBLE_EQ(out.setpoint[Axis::pan].value, 0.0);
   EXPECT_LE(out[Axis::pan].target_rad, 0.9);
-  out = law.track({{40.0, 240.0}, {}, t0 + 433ms, {}}, at(0.95, 0, t0 + 433ms), t0 + 433ms);
+  out = track(law, 40.0, 240.0, t0 + 433ms, 0.95, 0);
   EXPECT_LT(out.setpoint[Axis::pan].value, 0.0);
 }
 
@@ -140,7 +145,7 @@ TEST(ControlLaw, SoftStopAllowsForTheReactionTime) {
   ControlLaw law{p, CameraModel{}, caps()};
   ControlOutput out;
   for (int i = 0; i < 10; ++i)
-    out = law.track({{600.0, 240.0}, {}, t0 + i * 33ms, {}}, at(0.88, 0, t0 + i * 33ms), t0 + i * 33ms);
+    out = track(law, 600.0, 240.0, t0 + i * 33ms, 0.88, 0);
   // v·L + v²/(2a) = d  →  v = a(√(L² + 2d/a) − L)
   const double v = 8.0 * (std::sqrt(0.01 + 2.0 * 0.02 / 8.0) - 0.1);
   EXPECT_NEAR(out.setpoint[Axis::pan].value, v, 1e-9);
@@ -152,7 +157,7 @@ TEST(ControlLaw, AngleOutputClampsTheTargetToTheSoftStops) {
   p.angle_output = 1.0;
   p.soft_margin_rad = 0.05;
   ControlLaw law{p, CameraModel{}, caps()};
-  const auto out = law.track({{630.0, 10.0}, {}, t0, {}}, at(0.9, 0.4, t0), t0);
+  const auto out = track(law, 630.0, 10.0, t0, 0.9, 0.4);
   EXPECT_EQ(out.setpoint[Axis::pan].mode, AxisMode::angle);
   EXPECT_DOUBLE_EQ(out.setpoint[Axis::pan].value, 0.95);
   EXPECT_DOUBLE_EQ(out.setpoint[Axis::tilt].value, 0.45);
@@ -198,8 +203,8 @@ TEST(ControlLaw, DerivativeDampsAClosingError) {
   p.kd_s = 1.0;
   p.d_cutoff_hz = 100.0;
   ControlLaw law{p, CameraModel{}, caps()};
-  (void)law.track({{400.0, 240.0}, {}, t0, {}}, at(0, 0, t0), t0);
-  const auto out = law.track({{380.0, 240.0}, {}, t0 + 33ms, {}}, at(0, 0, t0 + 33ms), t0 + 33ms);
+  (void)track(law, 400.0, 240.0, t0);
+  const auto out = track(law, 380.0, 240.0, t0 + 33ms);
   EXPECT_LT(out.setpoint[Axis::pan].value, 0.0);  // error shrinking → D term opposes
 }
 
@@ -207,7 +212,7 @@ TEST(ControlLaw, PredictedImageShiftOpposesThePan) {
   ControlParams p = plain();
   const CameraModel cam{640, 480, std::numbers::pi / 2.0};
   ControlLaw law{p, cam, caps()};
-  const auto out = law.track({{420.0, 140.0}, {}, t0, {}}, at(0, 0, t0), t0);
+  const auto out = track(law, 420.0, 140.0, t0);
   ASSERT_GT(out.setpoint[Axis::pan].value, 0.0);
   const PixelPoint shift = out.predicted_shift_px(0.1);
   EXPECT_NEAR(shift.x_px, -out.setpoint[Axis::pan].value * 320.0 * 0.1, 1e-9);  // scene moves left

@@ -20,6 +20,7 @@
 #include <skytrack/gimbal/can_bus.hpp>
 #include <skytrack/gimbal/canopen_protocol.hpp>
 #include <skytrack/gimbal/config.hpp>
+#include <skytrack/gimbal/drive_axis.hpp>
 #include <skytrack/gimbal/driver.hpp>
 
 namespace skytrack::gimbal {
@@ -80,10 +81,7 @@ class CanopenDriver final : public GimbalDriver {
     MonoTime nmt_start_sent{};
     std::optional<std::uint16_t> statusword;
     std::uint16_t last_controlword = 0;
-    std::optional<std::int32_t> position_counts;
-    std::optional<MonoTime> position_time;
-    double angle_rad = 0.0;
-    double rate_rads = 0.0;
+    detail::MeasuredPosition measured;
     Handshake handshake = Handshake::idle;
     int handshake_cycles = 0;
     std::optional<std::int32_t> sent_counts;

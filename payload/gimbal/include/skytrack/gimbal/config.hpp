@@ -25,12 +25,16 @@ struct SimConfig {
   double initial_tilt_rad = 0.0;
 };
 
-// One controller per axis on one RS232 line, told apart by node number (NODEADR, 1…255).
-struct FaulhaberAxisConfig {
+// One position-controlled drive per axis: a FAULHABER controller on the RS232 line (node number,
+// NODEADR 1…255) or a CiA 402 drive on the CAN bus (node id 1…127).
+struct DriveAxisConfig {
   int node = 1;
-  bool invert = false;        // positive counts turn the axis the negative way
+  bool invert = false;          // positive counts turn the axis the negative way
   std::int32_t zero_count = 0;  // counts at the axis' mechanical zero
 };
+using FaulhaberAxisConfig = DriveAxisConfig;
+using CanopenAxisConfig = DriveAxisConfig;
+
 struct FaulhaberConfig {
   std::string device = "/dev/ttyS1";
   int baud = 115200;
@@ -44,11 +48,6 @@ struct FaulhaberConfig {
 };
 
 // CiA 402 drive per axis on one CAN bus, told apart by node id (1…127).
-struct CanopenAxisConfig {
-  int node = 1;
-  bool invert = false;
-  std::int32_t zero_count = 0;
-};
 struct CanopenConfig {
   std::string interface = "can0";
   CanopenAxisConfig pan{1, false, 0};

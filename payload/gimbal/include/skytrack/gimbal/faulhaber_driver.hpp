@@ -22,6 +22,7 @@
 #include <vector>
 
 #include <skytrack/gimbal/config.hpp>
+#include <skytrack/gimbal/drive_axis.hpp>
 #include <skytrack/gimbal/driver.hpp>
 #include <skytrack/gimbal/faulhaber_protocol.hpp>
 #include <skytrack/shared/transport.hpp>
@@ -72,10 +73,7 @@ class FaulhaberDriver final : public GimbalDriver {
     std::string last_failure;
     std::string last_error_answer;
     std::optional<faulhaber::FaultStatus> faults;
-    std::optional<std::int32_t> position_counts;
-    std::optional<MonoTime> position_time;
-    double angle_rad = 0.0;
-    double rate_rads = 0.0;
+    detail::MeasuredPosition measured;
     std::optional<std::int32_t> sent_counts;
     MonoTime next_probe{};
     std::unique_ptr<detail::TargetTracker> tracker;
@@ -88,6 +86,10 @@ class FaulhaberDriver final : public GimbalDriver {
   void flush();
   void read_input(MonoTime now);
   void on_reply(const faulhaber::ReplyParser::Item& item, MonoTime now);
+  void on_command_answer(AxisCtl& ax, const Request& req, const faulhaber::Reply& r, MonoTime now);
+  void on_query_answer(AxisCtl& ax, const Request& req, const faulhaber::Reply& r, MonoTime now);
+  // Takes a POS answer; false when it is a jump no motor can make (a misassigned answer).
+  [[nodiscard]] bool take_position(AxisCtl& ax, Axis axis, std::int32_t counts, MonoTime now);
   void on_success(AxisCtl& ax, MonoTime now);
   void on_failure(AxisCtl& ax, std::string why, MonoTime now);
   [[nodiscard]] std::string name(const AxisCtl& ax) const;
