@@ -7,6 +7,7 @@
 #include <numbers>
 #include <random>
 #include <type_traits>
+#include <utility>
 
 namespace skytrack::gcs {
 
@@ -23,10 +24,6 @@ constexpr auto kHeartbeatPeriod = 1s;
 constexpr auto kTimesyncPeriod = 1s;
 constexpr auto kSelectionGiveUp = 30s;
 constexpr auto kParamGiveUp = 10s;
-constexpr std::uint8_t kMavTypeGcs = 6;
-constexpr std::uint8_t kMavAutopilotInvalid = 8;
-constexpr std::uint8_t kMavStateActive = 4;
-constexpr float kCameraInformationId = 259;
 
 template <class... Fs>
 struct Overloaded : Fs... {
@@ -131,9 +128,9 @@ void GroundStation::tick() {
   if (now - last_heartbeat_sent_ >= kHeartbeatPeriod) {
     last_heartbeat_sent_ = now;
     msg::Heartbeat hb;
-    hb.type = kMavTypeGcs;
-    hb.autopilot = kMavAutopilotInvalid;
-    hb.system_status = kMavStateActive;
+    hb.type = std::to_underlying(protocol::MavType::GCS);
+    hb.autopilot = std::to_underlying(protocol::MavAutopilot::INVALID);
+    hb.system_status = std::to_underlying(protocol::MavState::ACTIVE);
     send(hb, link::Priority::command);
   }
   if (!view_.camera_information &&
@@ -142,8 +139,8 @@ void GroundStation::tick() {
     msg::CommandLong c;
     c.target_system = id.payload_system;
     c.target_component = id.camera_component;
-    c.command = static_cast<std::uint16_t>(protocol::MavCmd::REQUEST_MESSAGE);
-    c.param1 = kCameraInformationId;
+    c.command = std::to_underlying(protocol::MavCmd::REQUEST_MESSAGE);
+    c.param1 = static_cast<float>(msg::CameraInformation::ID);
     send(c, link::Priority::command);
   }
   if (now - last_timesync_ >= kTimesyncPeriod) {
@@ -186,7 +183,8 @@ void GroundStation::tick() {
     ps.target_component = id.camera_component;
     protocol::wire::set_text(ps.param_id, it->first);
     ps.param_value = pending.value;
-    ps.param_type = view_.params.contains(it->first) ? view_.params[it->first].type : 9;  // MAV_PARAM_TYPE_REAL32
+    ps.param_type = view_.params.contains(it->first) ? view_.params[it->first].type
+                                                    : std::to_underlying(protocol::MavParamType::REAL32);
     send(ps, link::Priority::command);
     ++it;
   }

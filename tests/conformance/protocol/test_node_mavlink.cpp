@@ -12,14 +12,18 @@
 
 #include <json_codec.hpp>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace skytrack::protocol {
@@ -71,153 +75,85 @@ void expect_same_value(const Json& ours, const Json& theirs, const std::string& 
   }
 }
 
+template <class E>
+constexpr auto wire_value(E e) {
+  return std::to_underlying(e);
+}
+
+// N bytes start, start + step, … (each cut to a byte).
+template <std::size_t N>
+std::array<std::uint8_t, N> counting_bytes(int start, int step) {
+  std::array<std::uint8_t, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = static_cast<std::uint8_t>(start + step * static_cast<int>(i));
+  return out;
+}
+
+template <std::size_t N>
+std::array<char, N> text(std::string_view value) {
+  std::array<char, N> out{};
+  wire::set_text(out, value);
+  return out;
+}
+
 // One message of every kind we send, with values in every field group (so truncation cuts little).
 std::vector<Message> samples() {
+  constexpr auto camera = wire_value(MavComponent::CAMERA);
+  constexpr auto gimbal = wire_value(MavComponent::GIMBAL);
+  constexpr auto ground = wire_value(MavComponent::MISSIONPLANNER);
+  constexpr float nan = std::numeric_limits<float>::quiet_NaN();
   std::vector<Message> out;
-  msg::Heartbeat hb;
-  hb.type = static_cast<std::uint8_t>(MavType::CAMERA);
-  hb.autopilot = static_cast<std::uint8_t>(MavAutopilot::INVALID);
-  hb.system_status = static_cast<std::uint8_t>(MavState::ACTIVE);
-  hb.custom_mode = 0xDEADBEEF;
-  out.emplace_back(hb);
-  msg::CommandLong cmd;
-  cmd.command = static_cast<std::uint16_t>(MavCmd::CAMERA_TRACK_RECTANGLE);
-  cmd.param1 = 0.25F;
-  cmd.param2 = 0.5F;
-  cmd.param3 = 0.375F;
-  cmd.param4 = 0.625F;
-  cmd.param7 = -1.5F;
-  cmd.target_system = 1;
-  cmd.target_component = 100;
-  cmd.confirmation = 2;
-  out.emplace_back(cmd);
-  msg::CommandAck ack;
-  ack.command = 512;
-  ack.result = static_cast<std::uint8_t>(MavResult::IN_PROGRESS);
-  ack.progress = 40;
-  ack.result_param2 = -7;
-  ack.target_system = 255;
-  ack.target_component = 190;
-  out.emplace_back(ack);
-  msg::GimbalDeviceAttitudeStatus att;
-  att.time_boot_ms = 123456;
-  att.q = {0.9F, 0.1F, -0.2F, 0.3F};
-  att.angular_velocity_z = std::nanf("");
-  att.flags = 16 | 64;
-  att.failure_flags = 0;
-  att.delta_yaw = 0.5F;
-  att.gimbal_device_id = 154;
-  out.emplace_back(att);
-  msg::ParamValue pv;
-  wire::set_text(pv.param_id, "TRK_THRESHOLD");
-  pv.param_value = 0.9F;
-  pv.param_type = static_cast<std::uint8_t>(MavParamType::REAL32);
-  pv.param_count = 12;
-  pv.param_index = 3;
-  out.emplace_back(pv);
-  msg::Statustext st;
-  st.severity = static_cast<std::uint8_t>(MavSeverity::WARNING);
-  wire::set_text(st.text, "target lost, searching the whole frame (coasting 15)");
-  out.emplace_back(st);
-  msg::GimbalManagerSetManualControl mc;
-  mc.target_system = 1;
-  mc.target_component = 154;
-  mc.pitch_rate = -0.25F;
-  mc.yaw_rate = 0.75F;
-  mc.pitch = std::nanf("");
-  mc.yaw = std::nanf("");
-  out.emplace_back(mc);
-  msg::CameraTrackingImageStatus cts;
-  cts.tracking_status = static_cast<std::uint8_t>(CameraTrackingStatusFlags::ACTIVE);
-  cts.tracking_mode = static_cast<std::uint8_t>(CameraTrackingMode::RECTANGLE);
-  cts.rec_top_x = 0.1F;
-  cts.rec_bottom_y = 0.8F;
-  cts.camera_device_id = 0;
-  out.emplace_back(cts);
-  msg::SkytrackTrackSelection sel;
-  sel.target_system = 1;
-  sel.target_component = 100;
-  sel.request_id = 42;
-  sel.frame_id = 987654;
-  sel.x = 300;
-  sel.y = 200;
-  sel.width = 36;
-  sel.height = 22;
-  sel.frame_width = 1280;
-  sel.frame_height = 720;
-  out.emplace_back(sel);
-  msg::SkytrackSelectionResult res;
-  res.request_id = 42;
-  res.frame_id = 987654;
-  res.result = static_cast<std::uint8_t>(SkytrackSelectionStatus::ACCEPTED);
-  res.target_system = 255;
-  res.target_component = 190;
-  out.emplace_back(res);
-  msg::SkytrackTemplateBegin begin;
-  begin.target_system = 1;
-  begin.target_component = 100;
-  begin.transfer_id = 9;
-  begin.width = 64;
-  begin.height = 64;
-  begin.pixel_format = static_cast<std::uint8_t>(SkytrackPixelFormat::GREY8);
-  begin.byte_count = 4096;
-  begin.crc32 = 0xCBF43926;
-  begin.chunk_size = 200;
-  begin.chunk_count = 21;
-  begin.flags = 1;
-  out.emplace_back(begin);
-  msg::SkytrackTemplateChunk chunk;
-  chunk.transfer_id = 9;
-  chunk.chunk_index = 20;
-  chunk.data_len = 96;
-  for (std::size_t i = 0; i < 96; ++i) chunk.data[i] = static_cast<std::uint8_t>(i * 7 + 1);
+  out.emplace_back(msg::Heartbeat{.type = wire_value(MavType::CAMERA), .autopilot = wire_value(MavAutopilot::INVALID),
+                                  .custom_mode = 0xDEADBEEF, .system_status = wire_value(MavState::ACTIVE)});
+  out.emplace_back(msg::CommandLong{.target_system = 1, .target_component = camera,
+                                    .command = wire_value(MavCmd::CAMERA_TRACK_RECTANGLE), .confirmation = 2,
+                                    .param1 = 0.25F, .param2 = 0.5F, .param3 = 0.375F, .param4 = 0.625F,
+                                    .param7 = -1.5F});
+  out.emplace_back(msg::CommandAck{.command = wire_value(MavCmd::REQUEST_MESSAGE),
+                                   .result = wire_value(MavResult::IN_PROGRESS), .progress = 40, .result_param2 = -7,
+                                   .target_system = 255, .target_component = ground});
+  out.emplace_back(msg::GimbalDeviceAttitudeStatus{
+      .time_boot_ms = 123456,
+      .flags = static_cast<std::uint16_t>(wire_value(GimbalDeviceFlags::YAW_LOCK) |
+                                          wire_value(GimbalDeviceFlags::YAW_IN_EARTH_FRAME)),
+      .q = {0.9F, 0.1F, -0.2F, 0.3F}, .angular_velocity_z = nan, .delta_yaw = 0.5F, .gimbal_device_id = gimbal});
+  out.emplace_back(msg::ParamValue{.param_id = text<16>("TRK_THRESHOLD"), .param_value = 0.9F,
+                                   .param_type = wire_value(MavParamType::REAL32), .param_count = 12, .param_index = 3});
+  out.emplace_back(msg::Statustext{.severity = wire_value(MavSeverity::WARNING),
+                                   .text = text<50>("target lost, searching the whole frame (coasting 15)")});
+  out.emplace_back(msg::GimbalManagerSetManualControl{.target_system = 1, .target_component = gimbal, .pitch = nan,
+                                                      .yaw = nan, .pitch_rate = -0.25F, .yaw_rate = 0.75F});
+  out.emplace_back(msg::CameraTrackingImageStatus{.tracking_status = wire_value(CameraTrackingStatusFlags::ACTIVE),
+                                                  .tracking_mode = wire_value(CameraTrackingMode::RECTANGLE),
+                                                  .rec_top_x = 0.1F, .rec_bottom_y = 0.8F});
+  out.emplace_back(msg::SkytrackTrackSelection{.target_system = 1, .target_component = camera, .request_id = 42,
+                                               .frame_id = 987654, .x = 300, .y = 200, .width = 36, .height = 22,
+                                               .frame_width = 1280, .frame_height = 720});
+  out.emplace_back(msg::SkytrackSelectionResult{.target_system = 255, .target_component = ground, .request_id = 42,
+                                                .frame_id = 987654,
+                                                .result = wire_value(SkytrackSelectionStatus::ACCEPTED)});
+  out.emplace_back(msg::SkytrackTemplateBegin{
+      .target_system = 1, .target_component = camera, .transfer_id = 9, .width = 64, .height = 64,
+      .pixel_format = wire_value(SkytrackPixelFormat::GREY8), .byte_count = 4096, .crc32 = 0xCBF43926,
+      .chunk_size = 200, .chunk_count = 21, .flags = wire_value(SkytrackTemplateFlags::START_TRACKING)});
+  msg::SkytrackTemplateChunk chunk{.transfer_id = 9, .chunk_index = 20, .data_len = 96};
+  const auto chunk_bytes = counting_bytes<96>(1, 7);
+  std::copy(chunk_bytes.begin(), chunk_bytes.end(), chunk.data.begin());
   out.emplace_back(chunk);
-  msg::SkytrackTemplateAck tack;
-  tack.transfer_id = 9;
-  tack.status = static_cast<std::uint8_t>(SkytrackTransferStatus::IN_PROGRESS);
-  tack.received_count = 18;
-  tack.base_index = 2;
-  tack.missing = {0x05, 0x80};
-  tack.target_system = 255;
-  tack.target_component = 190;
-  out.emplace_back(tack);
-  msg::SkytrackTrackerStatus ts;
-  ts.time_usec = 1767225600123456ULL;
-  ts.frame_id = 4242;
-  ts.state = static_cast<std::uint8_t>(SkytrackTrackerState::TRACKING);
-  ts.x = 640.25F;
-  ts.y = 360.75F;
-  ts.box_width = 36;
-  ts.box_height = 22;
-  ts.score = 0.97F;
-  ts.rotation_deg = 30;
-  ts.scale = 1;
-  ts.window_width = 120;
-  ts.velocity_x = -3.5F;
-  ts.sigma_y = 1.25F;
-  ts.latency_ms = 33.3F;
-  ts.mode = static_cast<std::uint8_t>(SkytrackMode::OPERATOR);
-  ts.template_source = 1;
-  out.emplace_back(ts);
-  msg::SkytrackFrameChunk fc;
-  fc.frame_id = 4242;
-  fc.capture_time_usec = 1767225600000001ULL;
-  fc.byte_count = 5000;
-  fc.chunk_index = 3;
-  fc.chunk_count = 22;
-  fc.width = 640;
-  fc.height = 360;
-  fc.data_len = 230;
-  for (std::size_t i = 0; i < 230; ++i) fc.data[i] = static_cast<std::uint8_t>(255 - i);
-  out.emplace_back(fc);
-  msg::SkytrackLinkStats ls;
-  ls.time_boot_ms = 60000;
-  ls.link = 0;
-  ls.rx_good = 1000;
-  ls.rx_lost = 12;
-  ls.rx_rejected = 3;
-  ls.tx_queue_bytes = 512;
-  out.emplace_back(ls);
+  out.emplace_back(msg::SkytrackTemplateAck{.target_system = 255, .target_component = ground, .transfer_id = 9,
+                                            .status = wire_value(SkytrackTransferStatus::IN_PROGRESS),
+                                            .received_count = 18, .base_index = 2, .missing = {0x05, 0x80}});
+  out.emplace_back(msg::SkytrackTrackerStatus{
+      .time_usec = 1767225600123456ULL, .frame_id = 4242, .state = wire_value(SkytrackTrackerState::TRACKING),
+      .x = 640.25F, .y = 360.75F, .box_width = 36, .box_height = 22, .score = 0.97F, .rotation_deg = 30, .scale = 1,
+      .window_width = 120, .velocity_x = -3.5F, .sigma_y = 1.25F, .latency_ms = 33.3F,
+      .mode = wire_value(SkytrackMode::OPERATOR), .template_source = wire_value(SkytrackTemplateSource::SELECTION)});
+  msg::SkytrackFrameChunk frame{.frame_id = 4242, .capture_time_usec = 1767225600000001ULL, .byte_count = 5000,
+                                .chunk_index = 3, .chunk_count = 22, .width = 640, .height = 360, .data_len = 230};
+  const auto frame_bytes = counting_bytes<230>(255, -1);
+  std::copy(frame_bytes.begin(), frame_bytes.end(), frame.data.begin());
+  out.emplace_back(frame);
+  out.emplace_back(msg::SkytrackLinkStats{.time_boot_ms = 60000, .link = wire_value(SkytrackLinkId::UPLINK),
+                                          .rx_good = 1000, .rx_lost = 12, .rx_rejected = 3, .tx_queue_bytes = 512});
   return out;
 }
 

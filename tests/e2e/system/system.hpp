@@ -12,11 +12,13 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mav_peer.hpp"
 #include "skytrack/protocol/messages.hpp"
 #include "skytrack/protocol/signing.hpp"
+#include "skytrack/test/mav_messages.hpp"
 #include "skytrack/test/paths.hpp"
 #include "skytrack/test/ports.hpp"
 #include "skytrack/test/process.hpp"
@@ -25,6 +27,11 @@
 namespace skytrack::test {
 
 inline protocol::SigningKey e2e_key() { return protocol::SigningKey::from_passphrase("skytrack e2e"); }
+
+// The generated enums' wire values, to compare with the integer fields of received messages.
+constexpr std::uint8_t kStateTracking = std::to_underlying(protocol::SkytrackTrackerState::TRACKING);
+constexpr std::uint8_t kStateCoasting = std::to_underlying(protocol::SkytrackTrackerState::COASTING);
+constexpr std::uint8_t kStateLost = std::to_underlying(protocol::SkytrackTrackerState::LOST);
 
 // One row of the payload's --truth-csv (the simulator's ground truth for a frame it delivered).
 struct Truth {
@@ -186,15 +193,12 @@ class System {
   // Says hello (a GCS heartbeat, so the payload's udpin socket learns where to answer) until the
   // payload's heartbeat arrives.
   bool wait_for_payload(std::chrono::seconds timeout = std::chrono::seconds{40}) {
-    protocol::msg::Heartbeat hb{};
-    hb.type = 6;        // MAV_TYPE_GCS
-    hb.autopilot = 8;   // MAV_AUTOPILOT_INVALID
-    hb.mavlink_version = 3;
+    const auto hb = gcs_heartbeat();
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < end) {
       peer().send(hb);
       if (peer().wait_message<protocol::msg::Heartbeat>(std::chrono::milliseconds{500},
-                                                       [](const auto& h) { return h.type == 30; }))
+                                                       [](const auto& h) { return h.type == std::to_underlying(protocol::MavType::CAMERA); }))
         return true;
       if (!payload_->running()) break;
     }
@@ -243,8 +247,5 @@ inline double percentile(std::vector<double> v, double p) {
   return v[static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size()) - 1, p * static_cast<double>(v.size())))];
 }
 
-constexpr std::uint8_t kStateTracking = 2;  // SKYTRACK_TRACKER_STATE_TRACKING
-constexpr std::uint8_t kStateCoasting = 3;
-constexpr std::uint8_t kStateLost = 4;
 
 }  // namespace skytrack::test

@@ -4,8 +4,10 @@
 
 #include <csignal>
 #include <random>
+#include <utility>
 
 #include "counters.hpp"
+#include "skytrack/test/link_counters.hpp"
 #include "skytrack/protocol/frame.hpp"
 #include "system.hpp"
 
@@ -17,17 +19,10 @@ namespace msg = skytrack::protocol::msg;
 namespace {
 
 msg::CommandLong stop_tracking() {
-  msg::CommandLong c{};
-  c.target_system = 1;
-  c.target_component = 100;
-  c.command = 2010;  // MAV_CMD_CAMERA_STOP_TRACKING
-  return c;
+  return command_to(protocol::MavComponent::CAMERA, protocol::MavCmd::CAMERA_STOP_TRACKING);
 }
 msg::CommandLong point_gimbal(float pitch_deg, float yaw_deg) {
-  msg::CommandLong c{};
-  c.target_system = 1;
-  c.target_component = 154;
-  c.command = 1000;  // MAV_CMD_DO_GIMBAL_MANAGER_PITCHYAW
+  auto c = command_to(protocol::MavComponent::GIMBAL, protocol::MavCmd::DO_GIMBAL_MANAGER_PITCHYAW);
   c.param1 = pitch_deg;
   c.param2 = yaw_deg;
   c.param3 = NAN;
@@ -37,15 +32,29 @@ msg::CommandLong point_gimbal(float pitch_deg, float yaw_deg) {
 msg::SkytrackTemplateBegin template_begin() {
   msg::SkytrackTemplateBegin b{};
   b.target_system = 1;
-  b.target_component = 100;
+  b.target_component = std::to_underlying(protocol::MavComponent::CAMERA);
   b.transfer_id = 900;
   b.width = 16;
   b.height = 16;
   b.byte_count = 256;
   b.chunk_size = 200;
   b.chunk_count = 2;
-  b.flags = 1;
+  b.flags = std::to_underlying(protocol::SkytrackTemplateFlags::START_TRACKING);
   return b;
+}
+
+// Asks for the payload's link counters until they come (the request crosses the faulty uplink).
+std::optional<msg::SkytrackLinkStats> request_link_stats(MavPeer& peer, protocol::SkytrackLinkId which) {
+  auto ask = command_to(protocol::MavComponent::CAMERA, protocol::MavCmd::REQUEST_MESSAGE);
+  ask.param1 = static_cast<float>(msg::SkytrackLinkStats::ID);
+  for (int attempt = 0; attempt < 10; ++attempt) {
+    const auto from = peer.mark();
+    peer.send(ask);
+    if (auto s = peer.wait_message<msg::SkytrackLinkStats>(
+            1s, [which](const auto& m) { return m.link == std::to_underlying(which); }, from))
+      return s;
+  }
+  return std::nullopt;
 }
 
 std::unique_ptr<link::UdpTransport> attacker_socket(std::uint16_t to_port) {
@@ -77,10 +86,7 @@ TEST(EndToEnd, AttackerFramesChangeNothingAndAreCountedByReason) {
   const auto old_move = captured.encode(point_gimbal(-30, 60));
   const auto old_begin = captured.encode(template_begin());
   peer.idle(1500ms);  // the operator keeps talking (heartbeats): its stream's timestamp moves past them
-  protocol::msg::Heartbeat hb{};
-  hb.type = 6;
-  hb.autopilot = 8;
-  peer.send(hb);
+  peer.send(gcs_heartbeat());
   peer.idle(1s);
 
   auto wrong_signer = std::move(*protocol::Signer::create(protocol::SigningKey::from_passphrase("not the key"), 1, clock));
@@ -108,7 +114,7 @@ TEST(EndToEnd, AttackerFramesChangeNothingAndAreCountedByReason) {
   EXPECT_GT(tracking, static_cast<int>(after.size() * 8 / 10)) << "an attacker's stop took effect";
   for (const auto& r : peer.received()) {
     if (auto ack = r.frame.as<msg::CommandAck>()) {
-      EXPECT_NE(ack->result, 0) << "an attacker's command was accepted";
+      EXPECT_NE(ack->result, std::to_underlying(protocol::MavResult::ACCEPTED)) << "an attacker's command was accepted";
     }
     if (auto a = r.frame.as<msg::SkytrackTemplateAck>()) {
       EXPECT_NE(a->transfer_id, 900) << "an attacker's upload was answered";
@@ -136,11 +142,8 @@ TEST(EndToEnd, CorruptingDuplicatingLinkExecutesNoWrongCommandAndCountsBadFrames
   auto& peer = sys.peer();
   // Ask for one thing many times over a link that mangles a fifth of the frames: every answer must be the
   // answer to what was really sent (REQUEST_MESSAGE of CAMERA_INFORMATION), never anything else.
-  msg::CommandLong req{};
-  req.target_system = 1;
-  req.target_component = 100;
-  req.command = 512;  // MAV_CMD_REQUEST_MESSAGE
-  req.param1 = 259;   // CAMERA_INFORMATION
+  auto req = command_to(protocol::MavComponent::CAMERA, protocol::MavCmd::REQUEST_MESSAGE);
+  req.param1 = static_cast<float>(msg::CameraInformation::ID);
   for (int i = 0; i < 40; ++i) {
     req.confirmation = static_cast<std::uint8_t>(i);
     peer.send(req);
@@ -151,21 +154,30 @@ TEST(EndToEnd, CorruptingDuplicatingLinkExecutesNoWrongCommandAndCountsBadFrames
   for (const auto& r : peer.received()) {
     if (auto a = r.frame.as<msg::CommandAck>()) {
       ++acks;
-      EXPECT_EQ(a->command, 512);
-      EXPECT_EQ(a->result, 0);
+      EXPECT_EQ(a->command, std::to_underlying(protocol::MavCmd::REQUEST_MESSAGE));
+      EXPECT_EQ(a->result, std::to_underlying(protocol::MavResult::ACCEPTED));
     }
     if (r.frame.as<msg::CameraInformation>()) ++infos;
   }
   // Repeats of one request are answered from the command table (ACK again, information once).
   EXPECT_GT(acks, 10);
   EXPECT_GE(infos, 1);
-  sys.payload().signal(SIGINT);
-  ASSERT_TRUE(sys.payload().wait(15s));
-  const auto log = sys.payload().stderr_text();
-  sys.link("link-up").signal(SIGUSR1);
-  (void)sys.link("link-up").wait_for_output("corrupt", 5s);
   std::cout << "corrupting link: " << acks << " acks (all ACCEPTED for REQUEST_MESSAGE), " << infos
             << " CAMERA_INFORMATION for 40 requests\n";
-  // Corrupted frames fail the CRC (or signature) and are counted, never executed.
-  EXPECT_NE(log.find("bad"), std::string::npos) << log;
+
+  // Corrupted frames fail the CRC (or the signature) and are counted, never executed: the payload's own
+  // uplink counters say so (SKYTRACK_LINK_STATS, asked for over the same mangling link), against what
+  // the link says it corrupted.
+  const auto uplink_stats = request_link_stats(peer, protocol::SkytrackLinkId::UPLINK);
+  ASSERT_TRUE(uplink_stats) << "no SKYTRACK_LINK_STATS for the uplink";
+  sys.link("link-up").signal(SIGUSR1);
+  ASSERT_TRUE(sys.link("link-up").wait_for_output("corrupted=", 5s));
+  const auto corrupted = link_counter(sys.link("link-up").stdout_text() + sys.link("link-up").stderr_text(), "a_to_b",
+                                      "corrupted");
+  std::cout << "the link corrupted " << corrupted << " frames; the payload counted " << uplink_stats->rx_bad_crc
+            << " bad CRC, " << uplink_stats->rx_rejected << " refused\n";
+  ASSERT_GT(corrupted, 0U) << "the link corrupted nothing: the test proves nothing";
+  EXPECT_GT(uplink_stats->rx_bad_crc, 0U);
+  // A corruption in the CRC-covered part (most of a frame) fails the CRC; one in the signature is refused.
+  EXPECT_GE(uplink_stats->rx_bad_crc + uplink_stats->rx_rejected, corrupted / 2);
 }

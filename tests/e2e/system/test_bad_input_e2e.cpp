@@ -19,7 +19,7 @@ std::optional<msg::SkytrackTemplateAck> upload_raw(MavPeer& peer, std::uint16_t 
                                                    const std::vector<std::uint8_t>& bytes, std::uint32_t crc) {
   msg::SkytrackTemplateBegin b{};
   b.target_system = 1;
-  b.target_component = 100;
+  b.target_component = std::to_underlying(protocol::MavComponent::CAMERA);
   b.transfer_id = id;
   b.width = w;
   b.height = h;
@@ -27,12 +27,12 @@ std::optional<msg::SkytrackTemplateAck> upload_raw(MavPeer& peer, std::uint16_t 
   b.crc32 = crc;
   b.chunk_size = 200;
   b.chunk_count = static_cast<std::uint16_t>((bytes.size() + 199) / 200);
-  b.flags = 1;
+  b.flags = std::to_underlying(protocol::SkytrackTemplateFlags::START_TRACKING);
   peer.send(b);
   for (std::uint16_t i = 0; i < b.chunk_count && bytes.size() <= 200U * 64U; ++i) {
     msg::SkytrackTemplateChunk c{};
     c.target_system = 1;
-    c.target_component = 100;
+    c.target_component = std::to_underlying(protocol::MavComponent::CAMERA);
     c.transfer_id = id;
     c.chunk_index = i;
     const std::size_t n = std::min<std::size_t>(200, bytes.size() - i * 200U);
@@ -62,17 +62,17 @@ TEST(EndToEnd, BadInputFromTheGroundIsRejectedAndTrackingGoesOn) {
   const std::vector<std::uint8_t> flat(16 * 16, 128);
   auto flat_ack = upload_raw(peer, 501, 16, 16, flat, protocol::crc32(flat));
   ASSERT_TRUE(flat_ack);
-  EXPECT_EQ(flat_ack->status, 4);  // SKYTRACK_TRANSFER_STATUS_REJECTED_ZERO_VARIANCE
+  EXPECT_EQ(flat_ack->status, std::to_underlying(protocol::SkytrackTransferStatus::REJECTED_ZERO_VARIANCE));
   // One larger than the frame (the camera is 640x480).
   std::vector<std::uint8_t> big(500 * 400);
   auto big_ack = upload_raw(peer, 502, 500, 400, big, protocol::crc32(big));
   ASSERT_TRUE(big_ack);
-  EXPECT_EQ(big_ack->status, 3);  // REJECTED_SIZE
+  EXPECT_EQ(big_ack->status, std::to_underlying(protocol::SkytrackTransferStatus::REJECTED_SIZE));
 
   // Selections: outside the frame, and on a frame the payload never had.
   msg::SkytrackTrackSelection sel{};
   sel.target_system = 1;
-  sel.target_component = 100;
+  sel.target_component = std::to_underlying(protocol::MavComponent::CAMERA);
   sel.request_id = 1;
   sel.frame_id = 0xFFFFFF00;
   sel.x = 10;
@@ -84,7 +84,7 @@ TEST(EndToEnd, BadInputFromTheGroundIsRejectedAndTrackingGoesOn) {
   peer.send(sel);
   auto unknown = peer.wait_message<msg::SkytrackSelectionResult>(5s, [](const auto& r) { return r.request_id == 1; });
   ASSERT_TRUE(unknown);
-  EXPECT_EQ(unknown->result, 1);  // UNKNOWN_FRAME
+  EXPECT_EQ(unknown->result, std::to_underlying(protocol::SkytrackSelectionStatus::UNKNOWN_FRAME));
   const auto latest = statuses(peer).back();
   sel.request_id = 2;
   sel.frame_id = latest.frame_id;
@@ -95,7 +95,8 @@ TEST(EndToEnd, BadInputFromTheGroundIsRejectedAndTrackingGoesOn) {
   peer.send(sel);
   auto outside = peer.wait_message<msg::SkytrackSelectionResult>(5s, [](const auto& r) { return r.request_id == 2; });
   ASSERT_TRUE(outside);
-  EXPECT_NE(outside->result, 0) << "a box outside the frame was accepted";
+  EXPECT_NE(outside->result, std::to_underlying(protocol::SkytrackSelectionStatus::ACCEPTED))
+      << "a box outside the frame was accepted";
 
   // A malformed, truncated byte stream, and a 10x flood of joystick setpoints.
   std::mt19937 rng{621};
@@ -106,7 +107,7 @@ TEST(EndToEnd, BadInputFromTheGroundIsRejectedAndTrackingGoesOn) {
   peer.send_raw(junk);
   msg::GimbalManagerSetManualControl stick{};
   stick.target_system = 1;
-  stick.target_component = 154;
+  stick.target_component = std::to_underlying(protocol::MavComponent::GIMBAL);
   stick.pitch = NAN;
   stick.yaw = NAN;
   stick.yaw_rate = 0.2f;

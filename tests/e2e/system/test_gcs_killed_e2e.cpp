@@ -25,8 +25,8 @@ namespace msg = skytrack::protocol::msg;
 namespace {
 
 constexpr auto kGcsHeartbeatPeriod = 1s;  // GroundStation's HEARTBEAT period (gcs/client ground_station.cpp)
-constexpr std::uint8_t kModeManual = 1;   // SKYTRACK_MODE_MANUAL
-constexpr std::uint8_t kModeAutonomous = 2;
+constexpr std::uint8_t kModeManual = std::to_underlying(protocol::SkytrackMode::MANUAL);
+constexpr std::uint8_t kModeAutonomous = std::to_underlying(protocol::SkytrackMode::AUTONOMOUS);
 
 double seconds_after(MonoTime from, MonoTime t) { return std::chrono::duration<double>(t - from).count(); }
 

@@ -20,7 +20,7 @@ namespace msg = skytrack::protocol::msg;
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-constexpr std::uint16_t kPitchYaw = 1000;  // MAV_CMD_DO_GIMBAL_MANAGER_PITCHYAW
+constexpr std::uint16_t kPitchYaw = std::to_underlying(protocol::MavCmd::DO_GIMBAL_MANAGER_PITCHYAW);
 
 bool near_deg(const gcs::GimbalView& g, double pitch, double yaw, double tol = 1.0) {
   return std::abs(g.pitch_deg - pitch) < tol && std::abs(g.yaw_deg - yaw) < tol;

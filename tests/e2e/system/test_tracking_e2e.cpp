@@ -50,6 +50,27 @@ std::ostream& operator<<(std::ostream& o, const Centring& c) {
            << " px";
 }
 
+// The longest silence on the downlink between two tracker statuses received since `from`.
+struct StatusGap {
+  std::chrono::steady_clock::duration silence{};
+  std::uint64_t last_before = 0;  // frame id of the status before the silence
+  std::uint64_t first_after = 0;  // and of the one after it
+};
+std::optional<StatusGap> longest_status_gap(const MavPeer& peer, std::size_t from) {
+  std::optional<StatusGap> gap;
+  std::optional<Received> previous;
+  const auto& r = peer.received();
+  for (std::size_t i = from; i < r.size(); ++i) {
+    const auto s = r[i].frame.as<msg::SkytrackTrackerStatus>();
+    if (!s || !r[i].on_downlink) continue;
+    if (previous && (!gap || r[i].at - previous->at > gap->silence)) {
+      gap = StatusGap{r[i].at - previous->at, previous->frame.as<msg::SkytrackTrackerStatus>()->frame_id, s->frame_id};
+    }
+    previous = r[i];
+  }
+  return gap;
+}
+
 // Waits for one sampled frame to arrive whole on the downlink; returns its header.
 std::optional<transfer::FrameHeader> receive_frame(MavPeer& peer, std::chrono::seconds timeout) {
   transfer::FrameReassembler r;
@@ -110,7 +131,7 @@ TEST(EndToEnd, OperatorSelectionOverTheSlowLinkLocksOnTheTargetNotTheDecoy) {
   // camera's pixels, as a ground station scales it.
   msg::SkytrackTrackSelection sel{};
   sel.target_system = 1;
-  sel.target_component = 100;
+  sel.target_component = std::to_underlying(protocol::MavComponent::CAMERA);
   sel.request_id = 77;
   sel.frame_id = frame->frame_id;
   sel.x = static_cast<std::uint16_t>(t.box_x);
@@ -125,7 +146,7 @@ TEST(EndToEnd, OperatorSelectionOverTheSlowLinkLocksOnTheTargetNotTheDecoy) {
     result = peer.wait_message<msg::SkytrackSelectionResult>(3s, [](const auto& r) { return r.request_id == 77; });
   }
   ASSERT_TRUE(result) << sys.payload().stderr_text();
-  EXPECT_EQ(result->result, 0) << "selection refused";  // SKYTRACK_SELECTION_STATUS_ACCEPTED
+  EXPECT_EQ(result->result, std::to_underlying(protocol::SkytrackSelectionStatus::ACCEPTED)) << "selection refused";
   ASSERT_TRUE(peer.wait_message<msg::SkytrackTrackerStatus>(15s, [](const auto& s) { return s.state == kStateTracking; }));
   const auto from = peer.mark();
   peer.idle(12s);
@@ -148,30 +169,39 @@ TEST(EndToEnd, LinkOutageTheTrackerKeepsTheTargetCentredAndTelemetryReturns) {
   ASSERT_TRUE(peer.wait_message<msg::SkytrackTrackerStatus>(30s, [](const auto& s) { return s.state == kStateTracking; }));
   // The ground station keeps sending its 1 Hz heartbeat; during the outage none arrives, so the payload
   // counts the ground station gone (joystick rates zeroed) and goes on tracking by itself.
-  msg::Heartbeat hb{};
-  hb.type = 6;
-  hb.autopilot = 8;
-  hb.mavlink_version = 3;
+  const auto from = peer.mark();
   const auto start = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - start < 30s) {
-    peer.send(hb);
+    peer.send(gcs_heartbeat());
     peer.idle(1s);
   }
   const auto back = peer.wait_message<msg::SkytrackTrackerStatus>(20s, {}, peer.mark());
   ASSERT_TRUE(back) << "no telemetry after the link came back";
   EXPECT_EQ(back->state, kStateTracking);
-  // Centring during the outage, from the simulator's truth (nothing crossed the link then).
+
+  // The outage as the ground saw it: the longest silence between two tracker statuses. The frames the
+  // payload captured in between are the ones nobody on the ground saw.
+  const auto gap = longest_status_gap(peer, from);
+  ASSERT_TRUE(gap) << "no tracker statuses around the outage";
+  EXPECT_GT(gap->silence, 15s) << "the 20 s outage did not show on the downlink";
   std::vector<double> err;
   for (const auto& [id, t] : sys.truth()) {
-    if (t.visible) err.push_back(std::hypot(t.x - 320.0, t.y - 240.0));
+    if (id > gap->last_before && id < gap->first_after && t.visible) err.push_back(std::hypot(t.x - 320.0, t.y - 240.0));
   }
-  std::cout << "outage: centring error over the run median " << percentile(err, 0.5) << " px, p95 "
+  std::cout << "outage: " << err.size() << " frames captured unseen (frames " << gap->last_before << " to "
+            << gap->first_after << "); centring error median " << percentile(err, 0.5) << " px, p95 "
             << percentile(err, 0.95) << " px\n";
+  ASSERT_GT(err.size(), 100U) << "the payload did not go on capturing during the outage";
   EXPECT_LT(percentile(err, 0.5), 40.0);
+
+  // The payload said it lost the ground station (its own event, not "target lost"), and then that it
+  // came back.
   sys.payload().signal(SIGINT);
   (void)sys.payload().wait(10s);
   const auto log = sys.payload().stderr_text();
-  EXPECT_NE(log.find("lost"), std::string::npos) << log;
+  const auto lost = log.find("event: link lost");
+  ASSERT_NE(lost, std::string::npos) << log;
+  EXPECT_NE(log.find("event: link back", lost), std::string::npos) << log;
 }
 
 TEST(EndToEnd, OcclusionAndVibrationTheTrackerCoastsLosesAndReDetects) {

@@ -10,6 +10,7 @@
 
 #include "skytrack/shared/serial.hpp"
 #include "skytrack/shared/udp.hpp"
+#include "skytrack/test/link_counters.hpp"
 #include "skytrack/test/paths.hpp"
 #include "skytrack/test/ports.hpp"
 #include "skytrack/test/process.hpp"
@@ -22,6 +23,7 @@ using skytrack::link::UdpTransport;
 using skytrack::test::read_exactly;
 using skytrack::test::read_some;
 using skytrack::test::write_all;
+using skytrack::test::link_counter;
 using skytrack::test::Process;
 
 namespace {
@@ -79,17 +81,6 @@ std::vector<std::vector<std::uint8_t>> receive(UdpTransport& t, std::size_t coun
   return got;
 }
 
-std::uint64_t counter(const std::string& text, const std::string& direction, const std::string& key) {
-  const std::regex re{"counters " + direction + ":[^\\n]* " + key + "=([0-9]+)"};
-  std::smatch m;
-  std::uint64_t last = 0;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it) {
-    last = std::stoull((*it)[1].str());
-  }
-  (void)m;
-  return last;
-}
-
 }  // namespace
 
 TEST(SkytrackLink, RelaysUdpBothWaysWithEveryByteWhenFaultsAreOff) {
@@ -115,9 +106,9 @@ TEST(SkytrackLink, RelaysUdpBothWaysWithEveryByteWhenFaultsAreOff) {
   ASSERT_TRUE(rig.link->wait(10s));
   const std::string out = rig.link->stdout_text();
   EXPECT_NE(out.find("skytrack-link seed=4242"), std::string::npos) << out;
-  EXPECT_EQ(counter(out, "a_to_b", "delivered_frames"), 200U) << out;
-  EXPECT_EQ(counter(out, "b_to_a", "delivered_frames"), 1U) << out;
-  EXPECT_EQ(counter(out, "a_to_b", "dropped"), 0U) << out;
+  EXPECT_EQ(link_counter(out, "a_to_b", "delivered_frames"), 200U) << out;
+  EXPECT_EQ(link_counter(out, "b_to_a", "delivered_frames"), 1U) << out;
+  EXPECT_EQ(link_counter(out, "a_to_b", "dropped"), 0U) << out;
 }
 
 TEST(SkytrackLink, NeverDeliversFasterThanTheConfiguredBitRate) {
@@ -166,9 +157,9 @@ TEST(SkytrackLink, AnOutageDropsItsWindowAndTrafficResumesAfter) {
   EXPECT_EQ(seqs.back(), n - 1);  // resumed and kept going after the window
   const double gap_s = sent_at[seqs[gap_at]] - sent_at[seqs[gap_at - 1]];
   EXPECT_GE(gap_s, 0.8 - 0.05) << "the window is 0.8 s of emulator time";
-  EXPECT_GT(counter(out, "a_to_b", "dropped_outage"), 0U) << out;
-  EXPECT_EQ(counter(out, "a_to_b", "dropped_outage"), static_cast<std::uint64_t>(n) - got.size()) << out;
-  EXPECT_EQ(counter(out, "a_to_b", "dropped"), counter(out, "a_to_b", "dropped_outage")) << out;
+  EXPECT_GT(link_counter(out, "a_to_b", "dropped_outage"), 0U) << out;
+  EXPECT_EQ(link_counter(out, "a_to_b", "dropped_outage"), static_cast<std::uint64_t>(n) - got.size()) << out;
+  EXPECT_EQ(link_counter(out, "a_to_b", "dropped"), link_counter(out, "a_to_b", "dropped_outage")) << out;
 }
 
 TEST(SkytrackLink, PrintsItsCountersOnSigusr1) {
@@ -179,9 +170,9 @@ TEST(SkytrackLink, PrintsItsCountersOnSigusr1) {
   ASSERT_TRUE(rig.link->wait_for_output("counters b_to_a:", 10s));
   EXPECT_TRUE(rig.link->running());  // SIGUSR1 does not stop it
   const std::string out = rig.link->stdout_text();
-  EXPECT_EQ(counter(out, "a_to_b", "frames_in"), 10U) << out;
-  EXPECT_EQ(counter(out, "a_to_b", "delivered_frames"), 10U) << out;
-  EXPECT_EQ(counter(out, "a_to_b", "bytes_in"), 480U) << out;
+  EXPECT_EQ(link_counter(out, "a_to_b", "frames_in"), 10U) << out;
+  EXPECT_EQ(link_counter(out, "a_to_b", "delivered_frames"), 10U) << out;
+  EXPECT_EQ(link_counter(out, "a_to_b", "bytes_in"), 480U) << out;
 }
 
 TEST(SkytrackLink, BridgesAPtyToUdpBinaryClean) {
@@ -337,14 +328,14 @@ TEST(SkytrackLink, LosesDuplicatesAndReordersWholeFramesOfAByteStream) {
     EXPECT_EQ(g, frames[seq]);
     ++times_seen[seq];
   }
-  const auto in = counter(out, "a_to_b", "frames_in");
+  const auto in = link_counter(out, "a_to_b", "frames_in");
   EXPECT_EQ(in, 300U) << out;
-  EXPECT_EQ(counter(out, "a_to_b", "delivered_frames"), got.size()) << out;
-  EXPECT_EQ(counter(out, "a_to_b", "dropped_random_loss") + got.size() - counter(out, "a_to_b", "duplicated"), 300U) << out;
-  const double lost = static_cast<double>(counter(out, "a_to_b", "dropped_random_loss")) / 300.0;
+  EXPECT_EQ(link_counter(out, "a_to_b", "delivered_frames"), got.size()) << out;
+  EXPECT_EQ(link_counter(out, "a_to_b", "dropped_random_loss") + got.size() - link_counter(out, "a_to_b", "duplicated"), 300U) << out;
+  const double lost = static_cast<double>(link_counter(out, "a_to_b", "dropped_random_loss")) / 300.0;
   EXPECT_NEAR(lost, 0.30, 0.10);
-  EXPECT_GT(counter(out, "a_to_b", "duplicated"), 0U) << out;
-  EXPECT_GT(counter(out, "a_to_b", "reordered"), 0U) << out;
+  EXPECT_GT(link_counter(out, "a_to_b", "duplicated"), 0U) << out;
+  EXPECT_GT(link_counter(out, "a_to_b", "reordered"), 0U) << out;
 }
 
 TEST(SkytrackLink, FaultFlagsCanTargetOneDirectionAndCountersCanBePeriodic) {
@@ -370,7 +361,7 @@ TEST(SkytrackLink, FaultFlagsCanTargetOneDirectionAndCountersCanBePeriodic) {
   link.signal(SIGTERM);
   ASSERT_TRUE(link.wait(10s));
   const std::string out = link.stdout_text();
-  EXPECT_EQ(counter(out, "b_to_a", "delivered_frames"), 1U) << out;
+  EXPECT_EQ(link_counter(out, "b_to_a", "delivered_frames"), 1U) << out;
   std::size_t periodic = 0;
   for (auto at = out.find("counters a_to_b:"); at != std::string::npos; at = out.find("counters a_to_b:", at + 1)) ++periodic;
   EXPECT_GE(periodic, 2U) << out;  // at least one periodic print, plus the one at exit

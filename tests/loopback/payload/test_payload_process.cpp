@@ -4,10 +4,12 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include <opencv2/core.hpp>
 
 #include <skytrack/protocol/messages.hpp>
+#include <skytrack/test/mav_messages.hpp>
 #include <skytrack/sim/config.hpp>
 #include <skytrack/sim/simulator.hpp>
 #include <skytrack/transfer/template_upload.hpp>
@@ -20,14 +22,21 @@ namespace {
 namespace msg = protocol::msg;
 using namespace std::chrono_literals;
 
-msg::Heartbeat gcs_heartbeat() {
-  msg::Heartbeat h;
-  h.type = static_cast<std::uint8_t>(protocol::MavType::GCS);
-  h.autopilot = static_cast<std::uint8_t>(protocol::MavAutopilot::INVALID);
-  return h;
-}
+// Wire values of the generated enums, and two numbers our dialect deliberately does not define.
+constexpr std::uint16_t kRequestMessage = std::to_underlying(protocol::MavCmd::REQUEST_MESSAGE);
+constexpr std::uint16_t kSetMessageInterval = std::to_underlying(protocol::MavCmd::SET_MESSAGE_INTERVAL);
+constexpr std::uint16_t kArmDisarm = 400;   // MAV_CMD_COMPONENT_ARM_DISARM
+constexpr float kAutopilotVersionId = 148;  // AUTOPILOT_VERSION
+constexpr std::uint8_t kCamera = std::to_underlying(protocol::MavComponent::CAMERA);
+constexpr std::uint8_t kGimbal = std::to_underlying(protocol::MavComponent::GIMBAL);
+constexpr std::uint8_t kAllComponents = std::to_underlying(protocol::MavComponent::ALL);
+constexpr std::uint8_t kAccepted = std::to_underlying(protocol::MavResult::ACCEPTED);
+constexpr std::uint8_t kUnsupported = std::to_underlying(protocol::MavResult::UNSUPPORTED);
+constexpr std::uint8_t kTracking = std::to_underlying(protocol::SkytrackTrackerState::TRACKING);
+template <class M>
+constexpr float kIdOf = static_cast<float>(M::ID);
 
-msg::CommandLong command(std::uint16_t cmd, std::array<float, 7> p, std::uint8_t comp = 100) {
+msg::CommandLong command(std::uint16_t cmd, std::array<float, 7> p, std::uint8_t comp = kCamera) {
   msg::CommandLong c;
   c.target_system = 1;
   c.target_component = comp;
@@ -89,13 +98,13 @@ TEST(PayloadProcess, HeartbeatsFromCameraAndGimbalAndTelemetryStreams) {
   const auto cam = peer.wait_for(
       [](const Received& r) {
         auto h = r.frame.as<msg::Heartbeat>();
-        return h && r.frame.compid == 100 && h->type == static_cast<std::uint8_t>(protocol::MavType::CAMERA);
+        return h && r.frame.compid == kCamera && h->type == std::to_underlying(protocol::MavType::CAMERA);
       },
       10s);
   const auto gim = peer.wait_for(
       [](const Received& r) {
         auto h = r.frame.as<msg::Heartbeat>();
-        return h && r.frame.compid == 154 && h->type == static_cast<std::uint8_t>(protocol::MavType::GIMBAL);
+        return h && r.frame.compid == kGimbal && h->type == std::to_underlying(protocol::MavType::GIMBAL);
       },
       10s);
   EXPECT_TRUE(cam && gim);
@@ -111,40 +120,40 @@ TEST(PayloadProcess, AnswersRequestMessageAndUnknownCommands) {
   auto& peer = *run.peer;
   peer.send(gcs_heartbeat());
   auto m = peer.mark();
-  peer.send(command(512, {259, 0, 0, 0, 0, 0, 0}));
-  auto a = ack_for(peer, 512, m);
+  peer.send(command(kRequestMessage, {kIdOf<msg::CameraInformation>, 0, 0, 0, 0, 0, 0}));
+  auto a = ack_for(peer, kRequestMessage, m);
   ASSERT_TRUE(a);
-  EXPECT_EQ(a->result, 0);
+  EXPECT_EQ(a->result, kAccepted);
   const auto info = peer.wait_message<msg::CameraInformation>(10s, {}, m);
   ASSERT_TRUE(info);
-  EXPECT_NE(info->flags & 512U, 0U) << "HAS_TRACKING_POINT";
-  EXPECT_NE(info->flags & 1024U, 0U) << "HAS_TRACKING_RECTANGLE";
+  EXPECT_NE(info->flags & std::to_underlying(protocol::CameraCapFlags::HAS_TRACKING_POINT), 0U);
+  EXPECT_NE(info->flags & std::to_underlying(protocol::CameraCapFlags::HAS_TRACKING_RECTANGLE), 0U);
   EXPECT_EQ(info->resolution_h, 640);
 
   m = peer.mark();
-  peer.send(command(512, {280, 0, 0, 0, 0, 0, 0}, 154));
+  peer.send(command(kRequestMessage, {kIdOf<msg::GimbalManagerInformation>, 0, 0, 0, 0, 0, 0}, kGimbal));
   EXPECT_TRUE(peer.wait_message<msg::GimbalManagerInformation>(10s, {}, m));
   m = peer.mark();
-  peer.send(command(512, {283, 0, 0, 0, 0, 0, 0}, 0));
+  peer.send(command(kRequestMessage, {kIdOf<msg::GimbalDeviceInformation>, 0, 0, 0, 0, 0, 0}, kAllComponents));
   const auto dev = peer.wait_message<msg::GimbalDeviceInformation>(10s, {}, m);
   ASSERT_TRUE(dev);
   EXPECT_EQ(protocol::wire::text(dev->model_name), "sim");
 
   m = peer.mark();
-  peer.send(command(512, {148, 0, 0, 0, 0, 0, 0}));  // AUTOPILOT_VERSION: not ours
-  a = ack_for(peer, 512, m);
+  peer.send(command(kRequestMessage, {kAutopilotVersionId, 0, 0, 0, 0, 0, 0}));
+  a = ack_for(peer, kRequestMessage, m);
   ASSERT_TRUE(a);
-  EXPECT_EQ(a->result, 3);
+  EXPECT_EQ(a->result, kUnsupported);
   m = peer.mark();
-  peer.send(command(400, {1, 0, 0, 0, 0, 0, 0}));  // arm: unsupported
-  a = ack_for(peer, 400, m);
+  peer.send(command(kArmDisarm, {1, 0, 0, 0, 0, 0, 0}));
+  a = ack_for(peer, kArmDisarm, m);
   ASSERT_TRUE(a);
-  EXPECT_EQ(a->result, 3);
+  EXPECT_EQ(a->result, kUnsupported);
   m = peer.mark();
-  peer.send(command(511, {285, 50000, 0, 0, 0, 0, 0}, 154));  // SET_MESSAGE_INTERVAL 20 Hz
-  a = ack_for(peer, 511, m);
+  peer.send(command(kSetMessageInterval, {kIdOf<msg::GimbalDeviceAttitudeStatus>, 50000, 0, 0, 0, 0, 0}, kGimbal));  // 20 Hz
+  a = ack_for(peer, kSetMessageInterval, m);
   ASSERT_TRUE(a);
-  EXPECT_EQ(a->result, 0);
+  EXPECT_EQ(a->result, kAccepted);
 }
 
 TEST(PayloadProcess, RefusesUnsignedAndWronglySignedCommandsAndCountsThem) {
@@ -152,16 +161,16 @@ TEST(PayloadProcess, RefusesUnsignedAndWronglySignedCommandsAndCountsThem) {
   ASSERT_TRUE(run.ready());
   auto& peer = *run.peer;
   auto m = peer.mark();
-  peer.send(command(512, {259, 0, 0, 0, 0, 0, 0}), /*unsigned_anyway=*/true);
+  peer.send(command(kRequestMessage, {kIdOf<msg::CameraInformation>, 0, 0, 0, 0, 0, 0}), /*unsigned_anyway=*/true);
   // A key that is not the payload's.
   static const SystemClock clock;
   auto wrong = protocol::Signer::create(protocol::SigningKey::from_passphrase("attacker"), 1, clock);
   ASSERT_TRUE(wrong);
   protocol::Encoder evil{255, 190, &*wrong};
-  peer.send_raw(evil.encode(command(512, {259, 0, 0, 0, 0, 0, 0})).span());
-  EXPECT_FALSE(ack_for(peer, 512, m, 3s)) << "an unsigned or badly signed command was answered";
-  peer.send(command(512, {259, 0, 0, 0, 0, 0, 0}));
-  EXPECT_TRUE(ack_for(peer, 512, m)) << "the signed one must be answered";
+  peer.send_raw(evil.encode(command(kRequestMessage, {kIdOf<msg::CameraInformation>, 0, 0, 0, 0, 0, 0})).span());
+  EXPECT_FALSE(ack_for(peer, kRequestMessage, m, 3s)) << "an unsigned or badly signed command was answered";
+  peer.send(command(kRequestMessage, {kIdOf<msg::CameraInformation>, 0, 0, 0, 0, 0, 0}));
+  EXPECT_TRUE(ack_for(peer, kRequestMessage, m)) << "the signed one must be answered";
   run.process->stop();
   const auto err = run.process->stderr_text();
   EXPECT_NE(err.find("unsigned 1"), std::string::npos) << err;
@@ -182,7 +191,7 @@ TEST(PayloadProcess, SelectionByFrameIdStartsTracking) {
   ASSERT_TRUE(box) << "frame " << status->frame_id << " not in the truth file";
   msg::SkytrackTrackSelection sel;
   sel.target_system = 1;
-  sel.target_component = 100;
+  sel.target_component = kCamera;
   sel.request_id = 7;
   sel.frame_id = status->frame_id;
   sel.x = static_cast<std::uint16_t>(std::max(0.0, box->x));
@@ -196,10 +205,10 @@ TEST(PayloadProcess, SelectionByFrameIdStartsTracking) {
   const auto result = peer.wait_message<msg::SkytrackSelectionResult>(
       10s, [](const msg::SkytrackSelectionResult& r) { return r.request_id == 7; }, m);
   ASSERT_TRUE(result);
-  EXPECT_EQ(result->result, 0) << "selection refused";
+  EXPECT_EQ(result->result, std::to_underlying(protocol::SkytrackSelectionStatus::ACCEPTED)) << "selection refused";
   EXPECT_TRUE(text_containing(peer, "template accepted", m));
   const auto tracking = peer.wait_message<msg::SkytrackTrackerStatus>(
-      15s, [](const msg::SkytrackTrackerStatus& s) { return s.state == 2; }, m);
+      15s, [](const msg::SkytrackTrackerStatus& s) { return s.state == kTracking; }, m);
   EXPECT_TRUE(tracking) << "never TRACKING after the selection";
   // A repeat of the same request is answered again but not applied twice; an unknown frame is named.
   m = peer.mark();
@@ -212,7 +221,7 @@ TEST(PayloadProcess, SelectionByFrameIdStartsTracking) {
   const auto unknown = peer.wait_message<msg::SkytrackSelectionResult>(
       10s, [](const msg::SkytrackSelectionResult& r) { return r.request_id == 8; }, m);
   ASSERT_TRUE(unknown);
-  EXPECT_EQ(unknown->result, 1) << "UNKNOWN_FRAME";
+  EXPECT_EQ(unknown->result, std::to_underlying(protocol::SkytrackSelectionStatus::UNKNOWN_FRAME));
 }
 
 void upload(MavPeer& peer, const transfer::TemplateImage& image, std::uint16_t id, transfer::UploadState want,
@@ -251,13 +260,17 @@ TEST(PayloadProcess, TemplateUploadStartsTrackingAndAFlatOneIsRejected) {
   upload(peer, img, 1, transfer::UploadState::Complete);
   EXPECT_TRUE(text_containing(peer, "template accepted", m));
   EXPECT_TRUE(peer.wait_message<msg::SkytrackTrackerStatus>(
-      20s, [](const msg::SkytrackTrackerStatus& s) { return s.state == 2 && s.template_source == 2; }, m))
+      20s,
+      [](const msg::SkytrackTrackerStatus& s) {
+        return s.state == kTracking && s.template_source == std::to_underlying(protocol::SkytrackTemplateSource::UPLOAD);
+      },
+      m))
       << "never TRACKING the uploaded template";
 
   transfer::TemplateImage flat{32, 32, transfer::PixelFormat::Grey8, std::vector<std::uint8_t>(32 * 32, 77)};
   m = peer.mark();
   upload(peer, flat, 2, transfer::UploadState::Rejected,
-         static_cast<std::uint8_t>(protocol::SkytrackTransferStatus::REJECTED_ZERO_VARIANCE));
+         std::to_underlying(protocol::SkytrackTransferStatus::REJECTED_ZERO_VARIANCE));
   EXPECT_TRUE(text_containing(peer, "no contrast", m));
 }
 
@@ -268,7 +281,7 @@ TEST(PayloadProcess, JoystickMovesTheGimbalAndItsWatchdogStopsIt) {
   peer.send(gcs_heartbeat());
   msg::GimbalManagerSetManualControl j;
   j.target_system = 1;
-  j.target_component = 154;
+  j.target_component = kGimbal;
   j.pitch = j.yaw = std::nanf("");
   j.pitch_rate = 0.0F;
   j.yaw_rate = 0.5F;
@@ -295,7 +308,7 @@ TEST(PayloadProcess, ParametersListReadSetAndRefuseOutOfRange) {
   auto& peer = *run.peer;
   msg::ParamRequestList list;
   list.target_system = 1;
-  list.target_component = 100;
+  list.target_component = kCamera;
   auto m = peer.mark();
   peer.send(list);
   const auto first = peer.wait_message<msg::ParamValue>(10s, {}, m);
@@ -309,10 +322,10 @@ TEST(PayloadProcess, ParametersListReadSetAndRefuseOutOfRange) {
 
   msg::ParamSet set;
   set.target_system = 1;
-  set.target_component = 100;
+  set.target_component = kCamera;
   protocol::wire::set_text(set.param_id, "TRK_THRESH");
   set.param_value = 0.8F;
-  set.param_type = 9;
+  set.param_type = std::to_underlying(protocol::MavParamType::REAL32);
   m = peer.mark();
   peer.send(set);
   auto v = peer.wait_message<msg::ParamValue>(
@@ -330,7 +343,7 @@ TEST(PayloadProcess, ParametersListReadSetAndRefuseOutOfRange) {
 
   msg::ParamRequestRead read;
   read.target_system = 1;
-  read.target_component = 100;
+  read.target_component = kCamera;
   read.param_index = -1;
   protocol::wire::set_text(read.param_id, "TRK_THRESH");
   m = peer.mark();

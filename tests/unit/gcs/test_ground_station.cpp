@@ -1,12 +1,18 @@
 // GroundStation's protocol logic with no sockets: messages in, messages out, a FakeClock stepped by hand.
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "skytrack/gcs/client/ground_station.hpp"
 
 namespace skytrack::gcs {
 namespace {
 using namespace std::chrono_literals;
 namespace msg = protocol::msg;
+
+constexpr std::uint8_t kCamera = std::to_underlying(protocol::MavComponent::CAMERA);
+constexpr std::uint8_t kGimbal = std::to_underlying(protocol::MavComponent::GIMBAL);
+constexpr std::uint16_t kStopTracking = std::to_underlying(protocol::MavCmd::CAMERA_STOP_TRACKING);
 
 class Station : public ::testing::Test {
  protected:
@@ -29,8 +35,8 @@ class Station : public ::testing::Test {
   }
   void heartbeat_from_payload() {
     msg::Heartbeat hb;
-    hb.type = 30;
-    gs.on_message(hb, 1, 100);
+    hb.type = std::to_underlying(protocol::MavType::CAMERA);
+    gs.on_message(hb, 1, kCamera);
   }
   FakeClock clock;
   GcsConfig config;
@@ -43,19 +49,19 @@ TEST_F(Station, HeartbeatsAtOneHertz) {
   const auto hb = sent<msg::Heartbeat>();
   EXPECT_GE(hb.size(), 5u);
   EXPECT_LE(hb.size(), 6u);
-  EXPECT_EQ(hb[0].type, 6);       // MAV_TYPE_GCS
-  EXPECT_EQ(hb[0].autopilot, 8);  // MAV_AUTOPILOT_INVALID
+  EXPECT_EQ(hb[0].type, std::to_underlying(protocol::MavType::GCS));
+  EXPECT_EQ(hb[0].autopilot, std::to_underlying(protocol::MavAutopilot::INVALID));
 }
 
 TEST_F(Station, DiscoveryIsRetriedUntilThePayloadAnswers) {
   run_for(10000ms);
   auto req = sent<msg::CommandLong>();
   EXPECT_GE(req.size(), 9u) << "discovery gave up";
-  EXPECT_EQ(req[0].command, 512);
-  EXPECT_FLOAT_EQ(req[0].param1, 259.0f);
+  EXPECT_EQ(req[0].command, std::to_underlying(protocol::MavCmd::REQUEST_MESSAGE));
+  EXPECT_FLOAT_EQ(req[0].param1, static_cast<float>(msg::CameraInformation::ID));
   heartbeat_from_payload();
   EXPECT_TRUE(gs.payload_seen());
-  gs.on_message(msg::CameraInformation{}, 1, 100);
+  gs.on_message(msg::CameraInformation{}, 1, kCamera);
   out.clear();
   run_for(5000ms);
   EXPECT_TRUE(sent<msg::CommandLong>().empty());
@@ -66,22 +72,22 @@ TEST_F(Station, CommandsAreRetriedWithIncreasingConfirmationUntilAcked) {
   run_for(3500ms);
   std::vector<int> confirmations;
   for (const auto& c : sent<msg::CommandLong>()) {
-    if (c.command == 2010) confirmations.push_back(c.confirmation);
+    if (c.command == kStopTracking) confirmations.push_back(c.confirmation);
   }
   ASSERT_GE(confirmations.size(), 3u);
   EXPECT_EQ(confirmations[0], 0);
   EXPECT_EQ(confirmations[1], 1);
   EXPECT_EQ(confirmations[2], 2);
   msg::CommandAck ack;
-  ack.command = 2010;
-  ack.result = 0;
-  gs.on_message(ack, 1, 100);
+  ack.command = kStopTracking;
+  ack.result = std::to_underlying(protocol::MavResult::ACCEPTED);
+  gs.on_message(ack, 1, kCamera);
   const auto o = gs.command_outcome(id);
   ASSERT_TRUE(o.has_value());
   EXPECT_TRUE(o->accepted());
   out.clear();
   run_for(3000ms);
-  for (const auto& c : sent<msg::CommandLong>()) EXPECT_NE(c.command, 2010);
+  for (const auto& c : sent<msg::CommandLong>()) EXPECT_NE(c.command, kStopTracking);
 }
 
 TEST_F(Station, CommandTimesOutAtItsDeadline) {
@@ -98,10 +104,10 @@ TEST_F(Station, CommandTimesOutAtItsDeadline) {
 TEST_F(Station, AckFromAnotherComponentDoesNotCount) {
   const auto id = gs.stop_tracking(5.0);
   msg::CommandAck ack;
-  ack.command = 2010;
-  gs.on_message(ack, 1, 154);  // the gimbal, not the camera the command was for
+  ack.command = kStopTracking;
+  gs.on_message(ack, 1, kGimbal);  // not the camera the command was for
   EXPECT_FALSE(gs.command_outcome(id).has_value());
-  gs.on_message(ack, 2, 100);  // another vehicle
+  gs.on_message(ack, 2, kCamera);  // another vehicle
   EXPECT_FALSE(gs.command_outcome(id).has_value());
 }
 
@@ -118,8 +124,8 @@ TEST_F(Station, SelectionNamesItsFrameAndIsResentUntilAnswered) {
   msg::SkytrackSelectionResult r;
   r.request_id = id;
   r.frame_id = 777;
-  r.result = 1;
-  gs.on_message(r, 1, 100);
+  r.result = std::to_underlying(protocol::SkytrackSelectionStatus::UNKNOWN_FRAME);
+  gs.on_message(r, 1, kCamera);
   const auto o = gs.selection_outcome(id);
   ASSERT_TRUE(o.has_value());
   EXPECT_FALSE(o->accepted());
@@ -135,7 +141,7 @@ TEST_F(Station, ManualRatesStreamAndStopWithOneZero) {
   EXPECT_FLOAT_EQ(sp.back().pitch_rate, 0.25f);
   EXPECT_FLOAT_EQ(sp.back().yaw_rate, -0.5f);
   EXPECT_TRUE(std::isnan(sp.back().pitch));
-  EXPECT_EQ(sp.back().gimbal_device_id, 154);
+  EXPECT_EQ(sp.back().gimbal_device_id, kGimbal);
   for (const auto& [m, p] : out) {
     if (std::holds_alternative<msg::GimbalManagerSetManualControl>(m)) {
       EXPECT_EQ(p, link::Priority::setpoint);
@@ -157,7 +163,7 @@ TEST_F(Station, TimesyncGivesRoundTripTime) {
   msg::Timesync reply;
   reply.tc1 = 123;
   reply.ts1 = ts.back().ts1;
-  gs.on_message(reply, 1, 100);
+  gs.on_message(reply, 1, kCamera);
   ASSERT_TRUE(gs.view().link.rtt_ms.has_value());
   EXPECT_GE(*gs.view().link.rtt_ms, 37.0);
   EXPECT_LT(*gs.view().link.rtt_ms, 60.0);
@@ -165,14 +171,14 @@ TEST_F(Station, TimesyncGivesRoundTripTime) {
 
 TEST_F(Station, TrackerStatusFillsTheViewAndTheSamples) {
   msg::SkytrackTrackerStatus s;
-  s.state = 2;
+  s.state = std::to_underlying(protocol::SkytrackTrackerState::TRACKING);
   s.frame_id = 42;
   s.x = 330;
   s.y = 240;
   s.frame_width = 640;
   s.frame_height = 480;
   s.score = 0.93f;
-  gs.on_message(s, 1, 100);
+  gs.on_message(s, 1, kCamera);
   EXPECT_EQ(gs.view().tracker.state, "TRACKING");
   EXPECT_DOUBLE_EQ(gs.view().tracker.error_px(), 10.0);
   ASSERT_EQ(gs.samples().size(), 1u);
@@ -185,7 +191,7 @@ TEST_F(Station, LinkDirectionsGoUpAndDown) {
   EXPECT_TRUE(gs.view().link.downlink_up);
   EXPECT_FALSE(gs.view().link.uplink_up);
   msg::CommandAck ack;
-  gs.on_message(ack, 1, 100);
+  gs.on_message(ack, 1, kCamera);
   run_for(100ms);
   EXPECT_TRUE(gs.view().link.uplink_up);
   run_for(3500ms);
@@ -205,7 +211,7 @@ TEST_F(Station, ParameterSetIsConfirmedByTheEcho) {
   msg::ParamValue v;
   protocol::wire::set_text(v.param_id, "TRK_SIGMA");
   v.param_value = 0.5f;
-  gs.on_message(v, 1, 100);
+  gs.on_message(v, 1, kCamera);
   const auto o = gs.parameter_set_outcome("TRK_SIGMA");
   ASSERT_TRUE(o.has_value());
   EXPECT_FLOAT_EQ(o->value, 0.5f);
@@ -228,7 +234,7 @@ TEST_F(Station, SelectionOnAScaledFrameIsSentInCameraPixels) {
   msg::SkytrackTrackerStatus s;
   s.frame_width = 640;
   s.frame_height = 480;
-  gs.on_message(s, 1, 100);
+  gs.on_message(s, 1, kCamera);
   gs.select(5, PixelRect{100, 50, 20, 10}, 320, 240);  // drawn on a half-size sampled frame
   const auto sel = sent<msg::SkytrackTrackSelection>();
   ASSERT_EQ(sel.size(), 1u);
@@ -249,14 +255,14 @@ namespace {
 TEST_F(Station, StatustextOnBothLinksIsLoggedOnce) {
   msg::Statustext t;
   protocol::wire::set_text(t.text, "target locked");
-  t.severity = 6;
-  gs.on_message(t, 1, 100);
-  gs.on_message(t, 1, 100);
+  t.severity = std::to_underlying(protocol::MavSeverity::INFO);
+  gs.on_message(t, 1, kCamera);
+  gs.on_message(t, 1, kCamera);
   int n = 0;
   for (const auto& e : gs.view().events) n += e == "INFO: target locked" ? 1 : 0;
   EXPECT_EQ(n, 1);
   clock.advance(3s);
-  gs.on_message(t, 1, 100);
+  gs.on_message(t, 1, kCamera);
   n = 0;
   for (const auto& e : gs.view().events) n += e == "INFO: target locked" ? 1 : 0;
   EXPECT_EQ(n, 2);
@@ -274,10 +280,10 @@ TEST_F(Station, SlowLinkSummaryShowsCoastingAndSearchingWhenTheDownlinkIsOut) {
   using F = protocol::CameraTrackingStatusFlags;
   const auto bits = [](auto... f) { return static_cast<std::uint8_t>((static_cast<std::uint8_t>(f) | ...)); };
   msg::SkytrackTrackerStatus detailed;  // the camera's size, from when the downlink was up
-  detailed.state = static_cast<std::uint8_t>(protocol::SkytrackTrackerState::TRACKING);
+  detailed.state = std::to_underlying(protocol::SkytrackTrackerState::TRACKING);
   detailed.frame_width = 640;
   detailed.frame_height = 480;
-  gs.on_message(detailed, 1, 100);
+  gs.on_message(detailed, 1, kCamera);
   run_for(3100ms);  // no detailed status since: the downlink is out
 
   msg::CameraTrackingImageStatus summary;
@@ -291,18 +297,18 @@ TEST_F(Station, SlowLinkSummaryShowsCoastingAndSearchingWhenTheDownlinkIsOut) {
   };
   for (const auto& [flags, shown] : cases) {
     summary.tracking_status = flags;
-    gs.on_message(summary, 1, 100);
+    gs.on_message(summary, 1, kCamera);
     EXPECT_EQ(gs.view().tracker.state, shown) << "tracking_status " << int{flags};
   }
   summary.tracking_status = bits(F::ACTIVE, F::COASTING);
-  gs.on_message(summary, 1, 100);
+  gs.on_message(summary, 1, kCamera);
   EXPECT_DOUBLE_EQ(gs.view().tracker.x_px, 160.0);
   EXPECT_DOUBLE_EQ(gs.view().tracker.y_px, 240.0);
   EXPECT_TRUE(gs.view().last_tracker_summary.has_value());
 
-  gs.on_message(detailed, 1, 100);  // the downlink is back: the detailed status wins
+  gs.on_message(detailed, 1, kCamera);  // the downlink is back: the detailed status wins
   summary.tracking_status = bits(F::ERROR);
-  gs.on_message(summary, 1, 100);
+  gs.on_message(summary, 1, kCamera);
   EXPECT_EQ(gs.view().tracker.state, "TRACKING");
 }
 

@@ -2,6 +2,8 @@
 // encoder and signer, and how the counts reach the view and the event log (GroundStation).
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "skytrack/gcs/client/ground_station.hpp"
 #include "skytrack/gcs/client/receive_check.hpp"
 #include "skytrack/protocol/parser.hpp"
@@ -26,7 +28,7 @@ protocol::Frame parsed(const protocol::EncodedFrame& e) {
 msg::SkytrackTrackerStatus status(std::uint32_t frame_id) {
   msg::SkytrackTrackerStatus s;
   s.frame_id = frame_id;
-  s.state = 2;
+  s.state = std::to_underlying(protocol::SkytrackTrackerState::TRACKING);
   return s;
 }
 

@@ -17,6 +17,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace skytrack::protocol {
@@ -207,17 +208,17 @@ TEST(StandardMessages, PitchyawAndManualControlDifferOnlyInCrcExtra) {
   EXPECT_EQ(msg::GimbalManagerSetPitchyaw::CRC_EXTRA, 1);
   EXPECT_EQ(msg::GimbalManagerSetManualControl::CRC_EXTRA, 20);
   msg::GimbalManagerSetPitchyaw a;
-  a.flags = 16;
+  a.flags = std::to_underlying(GimbalManagerFlags::YAW_LOCK);
   a.pitch = -0.5F;
   a.yaw_rate = 0.25F;
   a.target_system = 1;
-  a.target_component = 154;
+  a.target_component = std::to_underlying(MavComponent::GIMBAL);
   msg::GimbalManagerSetManualControl b;
-  b.flags = 16;
+  b.flags = std::to_underlying(GimbalManagerFlags::YAW_LOCK);
   b.pitch = -0.5F;
   b.yaw_rate = 0.25F;
   b.target_system = 1;
-  b.target_component = 154;
+  b.target_component = std::to_underlying(MavComponent::GIMBAL);
   const auto wa = a.serialize();
   const auto wb = b.serialize();
   EXPECT_TRUE(std::equal(wa.begin(), wa.end(), wb.begin(), wb.end()));
@@ -252,13 +253,13 @@ TEST(GeneratedMessages, RoundTripKeepsEveryField) {
 
 TEST(GeneratedMessages, ShortPayloadIsZeroFilled) {
   msg::CommandAck ack;
-  ack.command = 2005;
-  ack.result = 5;
+  ack.command = std::to_underlying(MavCmd::CAMERA_TRACK_RECTANGLE);
+  ack.result = std::to_underlying(MavResult::IN_PROGRESS);
   ack.progress = 40;
   const auto w = ack.serialize();
   const auto cut = msg::CommandAck::deserialize(std::span{w}.first(3));
-  EXPECT_EQ(cut.command, 2005);
-  EXPECT_EQ(cut.result, 5);
+  EXPECT_EQ(cut.command, std::to_underlying(MavCmd::CAMERA_TRACK_RECTANGLE));
+  EXPECT_EQ(cut.result, std::to_underlying(MavResult::IN_PROGRESS));
   EXPECT_EQ(cut.progress, 0);
   const auto empty = msg::CommandAck::deserialize({});
   EXPECT_EQ(empty, msg::CommandAck{});

@@ -11,17 +11,9 @@
 namespace skytrack::protocol {
 namespace {
 
+using testing::bytes_of;
+using testing::gimbal_heartbeat;
 using testing::hex;
-
-msg::Heartbeat gimbal_heartbeat() {
-  msg::Heartbeat hb;
-  hb.type = static_cast<std::uint8_t>(MavType::GIMBAL);
-  hb.autopilot = static_cast<std::uint8_t>(MavAutopilot::INVALID);
-  hb.system_status = static_cast<std::uint8_t>(MavState::ACTIVE);
-  return hb;
-}
-
-std::vector<std::uint8_t> bytes_of(const EncodedFrame& f) { return {f.span().begin(), f.span().end()}; }
 
 // reference/mavlink-and-gcs.md 1.3: the unsigned heartbeat test vector.
 TEST(Encode, HeartbeatTestVectorByteForByte) {

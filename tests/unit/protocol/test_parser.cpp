@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <iostream>
 #include <random>
+#include <utility>
 #include <vector>
 
 namespace skytrack::protocol {
@@ -156,7 +157,7 @@ TEST(StreamParser, GarbageDoesNotInventSenders) {
 TEST(StreamParser, ReadsMavlinkOneBesideTwo) {
   Bytes stream;
   msg::Heartbeat hb;
-  hb.type = 1;
+  hb.type = std::to_underlying(MavType::FIXED_WING);
   append(stream, *encode_frame_v1(FrameHeader{1, 1, 0}, msg::Heartbeat::ID, hb.serialize()));
   append(stream, status_frame(0, 7));
   StreamParser p;
@@ -168,7 +169,7 @@ TEST(StreamParser, ReadsMavlinkOneBesideTwo) {
 
 TEST(StreamParser, DropsAndCountsUnknownIncompatFlags) {
   msg::Heartbeat hb;
-  hb.type = 6;
+  hb.type = std::to_underlying(MavType::GCS);
   Bytes frame{magic_v2, 9, 0x04, 0, 0, 255, 190, 0, 0, 0};
   const auto payload = hb.serialize();
   frame.insert(frame.end(), payload.begin(), payload.end());

@@ -18,21 +18,13 @@ namespace skytrack::protocol {
 namespace {
 
 using namespace std::chrono_literals;
+using testing::bytes_of;
+using testing::gimbal_heartbeat;
 using testing::hex;
 
 // FakeClock starts one hour after its wall_start: this puts wall_now() at 2025-01-01T00:00Z, the time of the
 // reference's signed test vector (timestamp 31561920000000).
 WallTime vector_wall_start() { return WallTime{std::chrono::seconds{1735689600}} - 1h; }
-
-msg::Heartbeat gimbal_heartbeat() {
-  msg::Heartbeat hb;
-  hb.type = static_cast<std::uint8_t>(MavType::GIMBAL);
-  hb.autopilot = static_cast<std::uint8_t>(MavAutopilot::INVALID);
-  hb.system_status = static_cast<std::uint8_t>(MavState::ACTIVE);
-  return hb;
-}
-
-std::vector<std::uint8_t> bytes_of(const EncodedFrame& f) { return {f.span().begin(), f.span().end()}; }
 
 Frame decoded(const EncodedFrame& f) {
   auto d = decode_frame(f.span());

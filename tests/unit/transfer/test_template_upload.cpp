@@ -5,6 +5,7 @@
 #include <deque>
 #include <iostream>
 #include <random>
+#include <utility>
 
 #include "skytrack/transfer/template_upload.hpp"
 
@@ -255,21 +256,21 @@ TEST(TemplateReceiver, RejectsBeginsThatCannotBeATemplate) {
   b.byte_count = 100;
   b.chunk_size = 200;
   b.chunk_count = 1;
-  EXPECT_EQ(rx.on_begin(b, 255, 190, now)->status, 0);  // IN_PROGRESS: valid
+  EXPECT_EQ(rx.on_begin(b, 255, 190, now)->status, std::to_underlying(protocol::SkytrackTransferStatus::IN_PROGRESS));
   auto wrong_count = b;
   wrong_count.transfer_id = 2;
   wrong_count.byte_count = 99;
-  EXPECT_EQ(rx.on_begin(wrong_count, 255, 190, now)->status, 3);  // REJECTED_SIZE
+  EXPECT_EQ(rx.on_begin(wrong_count, 255, 190, now)->status, std::to_underlying(protocol::SkytrackTransferStatus::REJECTED_SIZE));
   auto huge = b;
   huge.transfer_id = 3;
   huge.width = huge.height = 4000;
   huge.byte_count = 16000000;
   huge.chunk_count = 0xFFFF;
-  EXPECT_EQ(rx.on_begin(huge, 255, 190, now)->status, 3);
+  EXPECT_EQ(rx.on_begin(huge, 255, 190, now)->status, std::to_underlying(protocol::SkytrackTransferStatus::REJECTED_SIZE));
   auto format = b;
   format.transfer_id = 4;
   format.pixel_format = 9;
-  EXPECT_EQ(rx.on_begin(format, 255, 190, now)->status, 5);  // REJECTED_FORMAT
+  EXPECT_EQ(rx.on_begin(format, 255, 190, now)->status, std::to_underlying(protocol::SkytrackTransferStatus::REJECTED_FORMAT));
   EXPECT_EQ(rx.stats().transfers_rejected, 3U);
 }
 
@@ -280,7 +281,7 @@ TEST(TemplateReceiver, AnswersChunksOfAnUnknownTransferSoTheSenderStartsOver) {
   c.data_len = 5;
   const auto ack = rx.on_chunk(c, MonoTime{});
   ASSERT_TRUE(ack);
-  EXPECT_EQ(ack->status, 8);  // UNKNOWN_TRANSFER
+  EXPECT_EQ(ack->status, std::to_underlying(protocol::SkytrackTransferStatus::UNKNOWN_TRANSFER));
 
   auto sender = make_sender(textured(8, 8, 1), 9, {}, MonoTime{});
   ASSERT_TRUE(sender);
@@ -302,6 +303,6 @@ TEST(TemplateReceiver, DetectsACorruptedPatchByItsCrc) {
   const auto chunk = std::get<msg::SkytrackTemplateChunk>(*sender->next(now));
   const auto ack = rx.on_chunk(chunk, now);
   ASSERT_TRUE(ack);
-  EXPECT_EQ(ack->status, 2);  // CRC_MISMATCH
+  EXPECT_EQ(ack->status, std::to_underlying(protocol::SkytrackTransferStatus::CRC_MISMATCH));
   EXPECT_FALSE(rx.take_completed());
 }
