@@ -10,14 +10,8 @@
 #include <skytrack/shared/clock.hpp>
 #include <skytrack/test/paths.hpp>
 
+namespace skytrack::camera {
 namespace {
-
-using skytrack::FakeClock;
-using skytrack::camera::CameraErrc;
-using skytrack::camera::CameraKind;
-using skytrack::camera::CameraOptions;
-using skytrack::camera::open_camera;
-using skytrack::camera::Pacing;
 
 const char* const kVtest = "/usr/share/doc/opencv-doc/examples/data/vtest.avi";
 
@@ -214,3 +208,4 @@ TEST(CameraErrors, MissingEmptyOrUnreadableSourcesAreClearErrors) {
 }
 
 }  // namespace
+}  // namespace skytrack::camera

@@ -10,13 +10,8 @@
 #include "skytrack/shared/udp.hpp"
 
 using namespace std::chrono_literals;
-using skytrack::SystemClock;
-using skytrack::link::EventLoop;
-using skytrack::link::IoEvents;
-using skytrack::link::UdpAddress;
-using skytrack::link::UdpOptions;
-using skytrack::link::UdpTransport;
 
+namespace skytrack::link {
 namespace {
 constexpr std::uint32_t kLoopback = 0x7F000001;
 std::unique_ptr<EventLoop> make_loop(const skytrack::Clock& clock) {
@@ -146,3 +141,5 @@ TEST(SignalWatcher, DeliversSignalsAsLoopCallbacks) {
   loop->run();
   EXPECT_EQ(got, SIGUSR2);
 }
+
+}  // namespace skytrack::link

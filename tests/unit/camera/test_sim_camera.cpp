@@ -9,15 +9,10 @@
 #include <thread>
 #include <vector>
 
+namespace skytrack::camera {
 namespace {
 
 using namespace std::chrono_literals;
-using skytrack::FakeClock;
-using skytrack::camera::CameraErrc;
-using skytrack::camera::CameraOptions;
-using skytrack::camera::open_camera;
-using skytrack::camera::Pacing;
-using skytrack::camera::Pointing;
 
 // A world file with a smaller procedural map (quicker to generate) and the given extra YAML.
 std::string world(const skytrack::test::TempDir& dir, const std::string& extra = "") {
@@ -165,3 +160,4 @@ TEST(SimCamera, MissingOrBadConfigIsAClearError) {
 }
 
 }  // namespace
+}  // namespace skytrack::camera

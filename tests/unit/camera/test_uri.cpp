@@ -3,14 +3,8 @@
 
 #include <skytrack/camera/uri.hpp>
 
+namespace skytrack::camera {
 namespace {
-
-using skytrack::camera::apply_query;
-using skytrack::camera::CameraErrc;
-using skytrack::camera::CameraKind;
-using skytrack::camera::CameraOptions;
-using skytrack::camera::Pacing;
-using skytrack::camera::parse_camera_uri;
 
 TEST(CameraUri, EachSchemeParses) {
   struct Case {
@@ -108,3 +102,4 @@ TEST(CameraUri, ErrorMessageNamesUriAndCause) {
 }
 
 }  // namespace
+}  // namespace skytrack::camera
