@@ -52,5 +52,24 @@ function(skytrack_test)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# skytrack_fuzz_test(NAME name SOURCES ... LIBS ... MAX_LEN bytes): a libFuzzer target (clang, with
+# -DSKYTRACK_FUZZ=ON) run by CTest (label fuzz) for a bounded time from the committed seed corpus in
+# the calling folder's corpus/; new inputs go to a scratch folder in the build tree, never into it.
+set(SKYTRACK_FUZZ_SEED 20261214 CACHE STRING "libFuzzer -seed for the CI runs (printed by libFuzzer as 'Seed:')")
+function(skytrack_fuzz_test)
+  cmake_parse_arguments(F "" "NAME;MAX_LEN" "SOURCES;LIBS" ${ARGN})
+  add_executable(${F_NAME} ${F_SOURCES})
+  target_compile_options(${F_NAME} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+  target_link_options(${F_NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(${F_NAME} PRIVATE ${F_LIBS})
+  skytrack_warnings(${F_NAME})
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/${F_NAME}.work)
+  file(MAKE_DIRECTORY ${work})
+  add_test(NAME ${F_NAME}
+    COMMAND ${F_NAME} -max_total_time=45 -seed=${SKYTRACK_FUZZ_SEED} -print_final_stats=1 -max_len=${F_MAX_LEN}
+            ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+  set_tests_properties(${F_NAME} PROPERTIES LABELS fuzz TIMEOUT 180)
+endfunction()
+
 # Executables land in build/bin so tests and the demo find them in one place.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")

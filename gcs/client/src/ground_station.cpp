@@ -1,6 +1,8 @@
 #include "skytrack/gcs/client/ground_station.hpp"
 
 #include "ground_station_detail.hpp"
+#include "skytrack/protocol/command_long.hpp"
+#include "skytrack/shared/overloaded.hpp"
 
 #include <cmath>
 #include <limits>
@@ -24,13 +26,6 @@ constexpr auto kHeartbeatPeriod = 1s;
 constexpr auto kTimesyncPeriod = 1s;
 constexpr auto kSelectionGiveUp = 30s;
 constexpr auto kParamGiveUp = 10s;
-
-template <class... Fs>
-struct Overloaded : Fs... {
-  using Fs::operator()...;
-};
-template <class... Fs>
-Overloaded(Fs...) -> Overloaded<Fs...>;
 }  // namespace
 
 double TrackerView::error_px() const {
@@ -320,17 +315,7 @@ void GroundStation::handle(const msg::Timesync& m) {
 
 CommandId GroundStation::command(std::uint16_t mav_cmd, std::array<float, 7> p, std::uint8_t target_component,
                                  std::optional<double> timeout_s) {
-  msg::CommandLong c;
-  c.target_system = config_.identity.payload_system;
-  c.target_component = target_component;
-  c.command = mav_cmd;
-  c.param1 = p[0];
-  c.param2 = p[1];
-  c.param3 = p[2];
-  c.param4 = p[3];
-  c.param5 = p[4];
-  c.param6 = p[5];
-  c.param7 = p[6];
+  const auto c = protocol::make_command_long(config_.identity.payload_system, target_component, mav_cmd, p);
   const CommandId id = commands_.submit(c, clock_.now(), deadline(timeout_s));
   for (const auto& due : commands_.due(clock_.now())) send(due, link::Priority::command);
   return id;

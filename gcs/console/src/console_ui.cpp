@@ -9,6 +9,7 @@
 #include "skytrack/gcs/console/terminal_graphics.hpp"
 #include "skytrack/gcs/joystick/sdl_joystick.hpp"
 #include "skytrack/gcs/mission/runner.hpp"
+#include "skytrack/shared/overloaded.hpp"
 #include "view_window.hpp"
 
 namespace skytrack::gcs {
@@ -16,13 +17,6 @@ namespace skytrack::gcs {
 namespace {
 
 using namespace std::chrono_literals;
-
-template <class... Fs>
-struct Overloaded : Fs... {
-  using Fs::operator()...;
-};
-template <class... Fs>
-Overloaded(Fs...) -> Overloaded<Fs...>;
 
 std::string joystick_line(bool open, const JoystickSample& s, const ManualRates& r) {
   if (!open) return "off";

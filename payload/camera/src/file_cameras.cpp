@@ -25,6 +25,19 @@ cv::Mat finish(cv::Mat image, bool grey) {
   return g;
 }
 
+// The frame that is due now (the pacer says which) read from the source, with its index.
+struct DueFrame {
+  std::uint64_t index = 0;
+  cv::Mat image;
+};
+expected<DueFrame, CameraError> next_due(Pacer& pacer, IndexedSource& source, const std::string& uri) {
+  const auto n = pacer.next();
+  if (!n) return unexpected(CameraError{CameraErrc::timeout, uri, "the clock did not reach the next frame's time"});
+  auto image = source.frame(*n);
+  if (!image) return unexpected(image.error());
+  return DueFrame{*n, std::move(*image)};
+}
+
 class SourceCamera final : public Camera {
  public:
   SourceCamera(CameraKind kind, std::string uri, std::unique_ptr<IndexedSource> source,
@@ -36,13 +49,10 @@ class SourceCamera final : public Camera {
         pacer_{clock, o.pacing, source_fps(*source_, o), o.timeout_ms} {}
 
   expected<Frame, CameraError> read() override {
-    const auto n = pacer_.next();
-    if (!n)
-      return unexpected(
-          CameraError{CameraErrc::timeout, uri_, "the clock did not reach the next frame's time"});
-    auto image = source_->frame(*n);
-    if (!image) return unexpected(image.error());
-    return Frame{*n + 1, pacer_.capture_time(*n), pacer_.capture_wall(*n), finish(std::move(*image), grey_)};
+    auto due = next_due(pacer_, *source_, uri_);
+    if (!due) return unexpected(due.error());
+    const auto n = due->index;
+    return Frame{n + 1, pacer_.capture_time(n), pacer_.capture_wall(n), finish(std::move(due->image), grey_)};
   }
 
   CameraInfo info() const override {
@@ -76,22 +86,20 @@ class CropCamera final : public Camera {
         pacer_{clock, o.pacing, source_fps(*source_, o), o.timeout_ms} {}
 
   expected<Frame, CameraError> read() override {
-    const auto n = pacer_.next();
-    if (!n)
-      return unexpected(
-          CameraError{CameraErrc::timeout, uri_, "the clock did not reach the next frame's time"});
-    auto image = source_->frame(*n);
-    if (!image) return unexpected(image.error());
-    const MonoTime t = pacer_.capture_time(*n);
+    auto due = next_due(pacer_, *source_, uri_);
+    if (!due) return unexpected(due.error());
+    const auto n = due->index;
+    const cv::Mat& image = due->image;
+    const MonoTime t = pacer_.capture_time(n);
     const Pointing p = pointing_ ? pointing_(t) : Pointing{};
-    const cv::Size src = image->size();
+    const cv::Size src = image.size();
     const double cx = src.width / 2.0 + f_px_ * std::tan(p.pan_rad);
     const double cy = src.height / 2.0 - f_px_ * std::tan(p.tilt_rad);
     const int w = std::min(window_.width, src.width);
     const int h = std::min(window_.height, src.height);
     const cv::Rect rect{std::clamp(static_cast<int>(std::lround(cx - w / 2.0)), 0, src.width - w),
                         std::clamp(static_cast<int>(std::lround(cy - h / 2.0)), 0, src.height - h), w, h};
-    Frame f{*n + 1, t, pacer_.capture_wall(*n), finish((*image)(rect).clone(), grey_)};
+    Frame f{n + 1, t, pacer_.capture_wall(n), finish(image(rect).clone(), grey_)};
     if (on_window_) on_window_(CropWindow{f.id, source_->last_source_index(), rect, src});
     return f;
   }
