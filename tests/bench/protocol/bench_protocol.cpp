@@ -7,6 +7,7 @@
 #include <skytrack/protocol/signing.hpp>
 
 #include <random>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -45,17 +46,17 @@ Bytes downlink_stream(std::size_t seconds, bool garbage, Signer* signer) {
   Bytes out;
   for (std::size_t s = 0; s < seconds; ++s) {
     msg::Heartbeat hb;
-    hb.type = 30;
-    hb.autopilot = 8;
+    hb.type = std::to_underlying(MavType::CAMERA);
+    hb.autopilot = std::to_underlying(MavAutopilot::INVALID);
     append(out, camera.encode(hb));
-    hb.type = 26;
+    hb.type = std::to_underlying(MavType::GIMBAL);
     append(out, gimbal.encode(hb));
     for (std::uint32_t k = 0; k < 10; ++k) {
       append(out, camera.encode(tracker_status(static_cast<std::uint32_t>(s * 10 + k))));
       msg::GimbalDeviceAttitudeStatus att;
       att.time_boot_ms = static_cast<std::uint32_t>(s * 1000 + k * 100);
       att.q = {0.99F, 0.01F, -0.1F, 0.05F};
-      att.flags = 16;
+      att.flags = std::to_underlying(GimbalDeviceFlags::YAW_LOCK);
       append(out, gimbal.encode(att));
     }
     for (int f = 0; f < 2; ++f) {
@@ -73,7 +74,7 @@ Bytes downlink_stream(std::size_t seconds, bool garbage, Signer* signer) {
       }
     }
     msg::Statustext t;
-    t.severity = 6;
+    t.severity = std::to_underlying(MavSeverity::INFO);
     wire::set_text(t.text, "tracking");
     append(out, camera.encode(t));
     if (garbage) {
@@ -153,7 +154,7 @@ void encode_rate(benchmark::State& state, const M& m, bool signed_frames) {
 void BM_EncodeSetpoint(benchmark::State& state) {
   msg::GimbalManagerSetManualControl m;
   m.target_system = 1;
-  m.target_component = 154;
+  m.target_component = std::to_underlying(MavComponent::GIMBAL);
   m.pitch_rate = 0.5F;
   m.yaw_rate = -0.25F;
   encode_rate(state, m, state.range(0) != 0);

@@ -50,14 +50,22 @@ inline std::vector<std::string> csv_cells(const std::string& line) {
   return cells;
 }
 
-inline std::map<std::uint64_t, Truth> read_truth(const std::filesystem::path& csv) {
-  std::map<std::uint64_t, Truth> out;
+// The rows of a CSV file the payload writes, as cells, the header left out, and so is a last row
+// still being written (fewer than `cells` cells).
+inline std::vector<std::vector<std::string>> csv_rows(const std::filesystem::path& csv, std::size_t cells) {
+  std::vector<std::vector<std::string>> rows;
   std::ifstream in{csv};
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
-    const std::vector<std::string> f = csv_cells(line);
-    if (f.size() < 12) continue;  // a line being written
+    if (auto f = csv_cells(line); f.size() >= cells) rows.push_back(std::move(f));
+  }
+  return rows;
+}
+
+inline std::map<std::uint64_t, Truth> read_truth(const std::filesystem::path& csv) {
+  std::map<std::uint64_t, Truth> out;
+  for (const auto& f : csv_rows(csv, 12)) {
     Truth t;
     t.frame_id = std::stoull(f[0]);
     t.time_s = std::stod(f[2]);
@@ -83,12 +91,7 @@ struct CropRow {
 
 inline std::map<std::uint64_t, CropRow> read_crop_windows(const std::filesystem::path& csv) {
   std::map<std::uint64_t, CropRow> out;
-  std::ifstream in{csv};
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    const std::vector<std::string> f = csv_cells(line);
-    if (f.size() < 8) continue;  // a line being written
+  for (const auto& f : csv_rows(csv, 8)) {
     CropRow r;
     r.frame_id = std::stoull(f[0]);
     r.source_index = std::stoull(f[1]);

@@ -6,8 +6,7 @@
 #include <random>
 #include <utility>
 
-#include "counters.hpp"
-#include "skytrack/test/link_counters.hpp"
+#include "skytrack/test/counters.hpp"
 #include "skytrack/protocol/frame.hpp"
 #include "system.hpp"
 
@@ -30,17 +29,9 @@ msg::CommandLong point_gimbal(float pitch_deg, float yaw_deg) {
   return c;
 }
 msg::SkytrackTemplateBegin template_begin() {
-  msg::SkytrackTemplateBegin b{};
-  b.target_system = 1;
-  b.target_component = std::to_underlying(protocol::MavComponent::CAMERA);
-  b.transfer_id = 900;
-  b.width = 16;
-  b.height = 16;
-  b.byte_count = 256;
-  b.chunk_size = 200;
-  b.chunk_count = 2;
-  b.flags = std::to_underlying(protocol::SkytrackTemplateFlags::START_TRACKING);
-  return b;
+  return {.target_system = 1, .target_component = std::to_underlying(protocol::MavComponent::CAMERA),
+          .transfer_id = 900, .width = 16, .height = 16, .byte_count = 256, .chunk_size = 200, .chunk_count = 2,
+          .flags = std::to_underlying(protocol::SkytrackTemplateFlags::START_TRACKING)};
 }
 
 // Asks for the payload's link counters until they come (the request crosses the faulty uplink).

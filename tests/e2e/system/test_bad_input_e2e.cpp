@@ -15,28 +15,20 @@ namespace msg = skytrack::protocol::msg;
 
 namespace {
 
+constexpr std::uint8_t kCamera = std::to_underlying(protocol::MavComponent::CAMERA);
+
 std::optional<msg::SkytrackTemplateAck> upload_raw(MavPeer& peer, std::uint16_t id, std::uint16_t w, std::uint16_t h,
                                                    const std::vector<std::uint8_t>& bytes, std::uint32_t crc) {
-  msg::SkytrackTemplateBegin b{};
-  b.target_system = 1;
-  b.target_component = std::to_underlying(protocol::MavComponent::CAMERA);
-  b.transfer_id = id;
-  b.width = w;
-  b.height = h;
-  b.byte_count = static_cast<std::uint32_t>(bytes.size());
-  b.crc32 = crc;
-  b.chunk_size = 200;
-  b.chunk_count = static_cast<std::uint16_t>((bytes.size() + 199) / 200);
-  b.flags = std::to_underlying(protocol::SkytrackTemplateFlags::START_TRACKING);
+  const msg::SkytrackTemplateBegin b{.target_system = 1, .target_component = kCamera, .transfer_id = id, .width = w,
+                                     .height = h, .byte_count = static_cast<std::uint32_t>(bytes.size()), .crc32 = crc,
+                                     .chunk_size = 200,
+                                     .chunk_count = static_cast<std::uint16_t>((bytes.size() + 199) / 200),
+                                     .flags = std::to_underlying(protocol::SkytrackTemplateFlags::START_TRACKING)};
   peer.send(b);
   for (std::uint16_t i = 0; i < b.chunk_count && bytes.size() <= 200U * 64U; ++i) {
-    msg::SkytrackTemplateChunk c{};
-    c.target_system = 1;
-    c.target_component = std::to_underlying(protocol::MavComponent::CAMERA);
-    c.transfer_id = id;
-    c.chunk_index = i;
     const std::size_t n = std::min<std::size_t>(200, bytes.size() - i * 200U);
-    c.data_len = static_cast<std::uint8_t>(n);
+    msg::SkytrackTemplateChunk c{.target_system = 1, .target_component = kCamera, .transfer_id = id, .chunk_index = i,
+                                 .data_len = static_cast<std::uint8_t>(n)};
     std::copy_n(bytes.begin() + i * 200, n, c.data.begin());
     peer.send(c);
   }
@@ -70,17 +62,7 @@ TEST(EndToEnd, BadInputFromTheGroundIsRejectedAndTrackingGoesOn) {
   EXPECT_EQ(big_ack->status, std::to_underlying(protocol::SkytrackTransferStatus::REJECTED_SIZE));
 
   // Selections: outside the frame, and on a frame the payload never had.
-  msg::SkytrackTrackSelection sel{};
-  sel.target_system = 1;
-  sel.target_component = std::to_underlying(protocol::MavComponent::CAMERA);
-  sel.request_id = 1;
-  sel.frame_id = 0xFFFFFF00;
-  sel.x = 10;
-  sel.y = 10;
-  sel.width = 20;
-  sel.height = 20;
-  sel.frame_width = 640;
-  sel.frame_height = 480;
+  auto sel = selection(1, 0xFFFFFF00, 10, 10, 20, 20);
   peer.send(sel);
   auto unknown = peer.wait_message<msg::SkytrackSelectionResult>(5s, [](const auto& r) { return r.request_id == 1; });
   ASSERT_TRUE(unknown);
@@ -105,13 +87,9 @@ TEST(EndToEnd, BadInputFromTheGroundIsRejectedAndTrackingGoesOn) {
   junk[100] = 0xFD;
   junk[101] = 40;
   peer.send_raw(junk);
-  msg::GimbalManagerSetManualControl stick{};
-  stick.target_system = 1;
-  stick.target_component = std::to_underlying(protocol::MavComponent::GIMBAL);
-  stick.pitch = NAN;
-  stick.yaw = NAN;
-  stick.yaw_rate = 0.2f;
-  stick.pitch_rate = 0.f;
+  const msg::GimbalManagerSetManualControl stick{.target_system = 1,
+                                                 .target_component = std::to_underlying(protocol::MavComponent::GIMBAL),
+                                                 .pitch = NAN, .yaw = NAN, .pitch_rate = 0.f, .yaw_rate = 0.2f};
   for (int i = 0; i < 600; ++i) {  // 200 Hz for 3 s, where a joystick streams 20 Hz
     peer.send(stick);
     if (i % 10 == 0) peer.pump();

@@ -14,7 +14,7 @@
 #include <csignal>
 #include <thread>
 
-#include "counters.hpp"
+#include "skytrack/test/counters.hpp"
 #include "system.hpp"
 
 using namespace std::chrono_literals;
@@ -52,15 +52,14 @@ std::unique_ptr<Process> start_gcs(const System& sys, const std::string& name, c
       sys.dir());
 }
 
-}  // namespace
+// Set here, and every bound below derives from them.
+constexpr int kGcsTimeoutMs = 2000;  // watchdogs.gcs_timeout_ms: two heartbeat periods
+constexpr double kYawRate = 0.03;    // the deflected stick, normalised ...
+constexpr double kManRate = 1.0;     // ... times GMB_MAN_RATE (rad/s at full deflection)
+constexpr int kLinkLatencyMs = 20;   // the pass-through's latency
+constexpr auto kSlack = 500ms;       // scheduling on a shared 2-core machine
 
-TEST(EndToEnd, GroundStationKilledThePayloadNoticesZeroesTheStickAndKeepsTracking) {
-  // Set here, and every bound below derives from them.
-  constexpr int kGcsTimeoutMs = 2000;  // watchdogs.gcs_timeout_ms: two heartbeat periods
-  constexpr double kYawRate = 0.03;    // the deflected stick, normalised ...
-  constexpr double kManRate = 1.0;     // ... times GMB_MAN_RATE (rad/s at full deflection)
-  constexpr int kLinkLatencyMs = 20;   // the pass-through's latency
-  constexpr auto kSlack = 500ms;       // scheduling on a shared 2-core machine
+SystemOptions killed_gcs_options() {
   SystemOptions o;
   o.seed = 611;
   o.autonomous = true;
@@ -72,151 +71,89 @@ TEST(EndToEnd, GroundStationKilledThePayloadNoticesZeroesTheStickAndKeepsTrackin
       "watchdogs: {gcs_timeout_ms: " + std::to_string(kGcsTimeoutMs) + ", setpoint_timeout_ms: 60000}\n";
   o.gimbal_yaml =
       "{ backend: sim, control: { GMB_MAN_TOUT: 10, GMB_MAN_RATE: " + std::to_string(kManRate) + " } }";
-  System sys{o};
+  return o;
+}
 
-  // --- the first ground station: finds the payload, sees the lock, holds, then deflects the stick for good
-  // ---
-  auto gcs = start_gcs(sys, "gcs-1",
-                       "name: killed_mid_stick\nsteps:\n"
-                       "  - wait_for_payload: {timeout_s: 40}\n"
-                       "  - wait_for_state: {state: TRACKING, timeout_s: 40}\n"
-                       "  - hold: {duration_s: 3}\n"
-                       "  - point_gimbal: {yaw_rate: " +
-                           std::to_string(kYawRate) + ", duration_s: 600}\n");
-  ASSERT_TRUE(gcs->wait_for_output("[3/4]", 90s))
-      << gcs->stdout_text() << gcs->stderr_text() << "\npayload:\n"
-      << sys.payload().stderr_text();
-  std::this_thread::sleep_for(1s);  // the stick is deflected: setpoints stream at 20 Hz
-  ASSERT_TRUE(gcs->running()) << gcs->stdout_text() << gcs->stderr_text();
-
-  // --- the fault ---
-  SystemClock clock;
-  gcs->signal(SIGKILL);
-  const MonoTime killed = clock.now();
-  const auto code = gcs->wait(10s);
-  ASSERT_TRUE(code);
-  EXPECT_EQ(*code, 128 + SIGKILL);
-  std::cout << "gcs killed: its mission had printed\n" << gcs->stdout_text();
-  const std::size_t payload_log_at_kill = sys.payload().stderr_text().size();
-
-  // The payload's telemetry still comes to the dead ground station's port: receive it here.
-  std::vector<Received> rx;
-  {
-    MavPeer down{sys.ground_down_port(), sys.ground_up_target(), e2e_key()};  // listens only
-    down.idle(std::chrono::milliseconds{kGcsTimeoutMs} + 9s);
-    rx = down.received();
-  }
-  std::optional<MonoTime> lost;
-  for (const auto& r : rx) {
-    if (auto t = r.frame.as<msg::Statustext>();
-        t && protocol::wire::text(t->text).find("link lost") != std::string::npos) {
-      lost = r.at;
-      break;
-    }
-  }
-  ASSERT_TRUE(lost) << "no STATUSTEXT 'link lost' on the downlink\n" << sys.payload().stderr_text();
-  const double noticed_s = seconds_after(killed, *lost);
-  const double timeout_s = kGcsTimeoutMs / 1e3;
-  const double heartbeat_s = std::chrono::duration<double>(kGcsHeartbeatPeriod).count();
-  const double slack_s = std::chrono::duration<double>(kSlack).count();
-  EXPECT_NE(sys.payload().stderr_text().find("event: link lost", payload_log_at_kill), std::string::npos);
-
-  // What the payload reported around that moment.
-  int manual_before = 0, statuses_before = 0, tracking_before = 0, manual_after = 0;
+// What the payload reported on the downlink around the moment it noticed ('link lost').
+struct AroundTheWatchdog {
+  int statuses_before = 0, manual_before = 0, tracking_before = 0;  // until 'link lost'
   std::optional<MonoTime> last_manual;
-  std::vector<double> pan_rate_under_stick;
-  int control_kept_after = 0, control_reports_after = 0;
-  std::vector<msg::SkytrackTrackerStatus>
-      settled;  // 2 s after the watchdog (the gimbal re-centred) to the end
-  int tracking_after = 0, statuses_after = 0;
-  const MonoTime zeroed_by =
-      *lost + 300ms;  // the next frame applies it (33 ms), the next status reports it (100 ms)
+  std::vector<double> pan_rate_under_stick;                         // from the kill to 'link lost'
+  int statuses_after = 0, manual_after = 0, tracking_after = 0;     // once the watchdog has acted
+  int control_reports_after = 0, control_kept_after = 0;            // GIMBAL_MANAGER_STATUS then
+  // From 2 s after the watchdog (the gimbal re-centred) to the end.
+  std::size_t settled = 0;
+  int settled_tracking = 0, autonomous = 0, on_target = 0;
+  std::vector<double> reported_err, truth_err;
+};
+
+void tally_settled(AroundTheWatchdog& a, const msg::SkytrackTrackerStatus& s, const std::map<std::uint64_t, Truth>& truth) {
+  ++a.settled;
+  if (s.mode == kModeAutonomous) ++a.autonomous;
+  if (s.state != kStateTracking) return;
+  ++a.settled_tracking;
+  a.reported_err.push_back(std::hypot(s.x - s.frame_width / 2.0, s.y - s.frame_height / 2.0));
+  if (auto it = truth.find(s.frame_id); it != truth.end() && it->second.visible) {
+    a.truth_err.push_back(std::hypot(it->second.x - s.frame_width / 2.0, it->second.y - s.frame_height / 2.0));
+    if (std::hypot(s.x - it->second.x, s.y - it->second.y) <= 20.0) ++a.on_target;
+  }
+}
+
+AroundTheWatchdog tally(const std::vector<Received>& rx, MonoTime killed, MonoTime lost,
+                        const std::map<std::uint64_t, Truth>& truth) {
+  AroundTheWatchdog a;
+  const MonoTime zeroed_by = lost + 300ms;  // the next frame applies it (33 ms), the next status reports it (100 ms)
   for (const auto& r : rx) {
     if (auto s = r.frame.as<msg::SkytrackTrackerStatus>()) {
-      if (r.at < *lost) {
-        ++statuses_before;
-        if (s->state == kStateTracking) ++tracking_before;
+      if (r.at < lost) {
+        ++a.statuses_before;
+        a.tracking_before += s->state == kStateTracking;
         if (s->mode == kModeManual) {
-          ++manual_before;
-          last_manual = r.at;
+          ++a.manual_before;
+          a.last_manual = r.at;
         }
       } else if (r.at > zeroed_by) {
-        ++statuses_after;
-        if (s->mode == kModeManual) ++manual_after;
-        if (s->state == kStateTracking) ++tracking_after;
-        if (r.at > *lost + 2s) settled.push_back(*s);
+        ++a.statuses_after;
+        a.manual_after += s->mode == kModeManual;
+        a.tracking_after += s->state == kStateTracking;
+        if (r.at > lost + 2s) tally_settled(a, *s, truth);
       }
-    } else if (auto a = r.frame.as<msg::GimbalDeviceAttitudeStatus>()) {
-      if (r.at > killed + 200ms && r.at < *lost) pan_rate_under_stick.push_back(a->angular_velocity_z);
-    } else if (auto m = r.frame.as<msg::GimbalManagerStatus>()) {
-      if (r.at > zeroed_by) {
-        ++control_reports_after;
-        if (m->primary_control_sysid != 0) ++control_kept_after;
-      }
+    } else if (auto att = r.frame.as<msg::GimbalDeviceAttitudeStatus>()) {
+      if (r.at > killed + 200ms && r.at < lost) a.pan_rate_under_stick.push_back(att->angular_velocity_z);
+    } else if (auto m = r.frame.as<msg::GimbalManagerStatus>(); m && r.at > zeroed_by) {
+      ++a.control_reports_after;
+      a.control_kept_after += m->primary_control_sysid != 0;
     }
   }
-  const auto c_truth = sys.truth();
-  std::vector<double> reported_err, truth_err;
-  int on_target = 0, settled_tracking = 0, autonomous = 0;
-  for (const auto& s : settled) {
-    if (s.mode == kModeAutonomous) ++autonomous;
-    if (s.state != kStateTracking) continue;
-    ++settled_tracking;
-    reported_err.push_back(std::hypot(s.x - s.frame_width / 2.0, s.y - s.frame_height / 2.0));
-    if (auto it = c_truth.find(s.frame_id); it != c_truth.end() && it->second.visible) {
-      truth_err.push_back(
-          std::hypot(it->second.x - s.frame_width / 2.0, it->second.y - s.frame_height / 2.0));
-      if (std::hypot(s.x - it->second.x, s.y - it->second.y) <= 20.0) ++on_target;
-    }
+  return a;
+}
+
+void print(const AroundTheWatchdog& a, MonoTime lost) {
+  std::cout << "gcs killed: under the dead ground station's stick until 'link lost': " << a.manual_before << "/"
+            << a.statuses_before << " statuses MANUAL (" << a.tracking_before << " TRACKING), the last "
+            << (a.last_manual ? seconds_after(*a.last_manual, lost) : NAN) << " s before it, pan rate median "
+            << percentile(a.pan_rate_under_stick, 0.5) << " rad/s (stick " << kYawRate * kManRate << " rad/s)\n"
+            << "gcs killed: after 'link lost': " << a.manual_after << "/" << a.statuses_after << " statuses MANUAL, "
+            << a.tracking_after << " TRACKING; gimbal manager primary control still held in " << a.control_kept_after
+            << "/" << a.control_reports_after << " reports\n"
+            << "gcs killed: from 2 s after 'link lost' (" << a.settled << " statuses): " << a.settled_tracking
+            << " TRACKING, " << a.autonomous << " AUTONOMOUS, on the car (20 px) " << a.on_target
+            << "; centring error median " << percentile(a.reported_err, 0.5) << " px (tracker-reported), "
+            << percentile(a.truth_err, 0.5) << " px (sim truth), p95 " << percentile(a.truth_err, 0.95) << " px\n";
+}
+
+// The first STATUSTEXT 'link lost' received, and when.
+std::optional<MonoTime> link_lost_at(const std::vector<Received>& rx) {
+  for (const auto& r : rx) {
+    if (auto t = r.frame.as<msg::Statustext>(); t && protocol::wire::text(t->text).find("link lost") != std::string::npos)
+      return r.at;
   }
-  const double stick_rate = percentile(pan_rate_under_stick, 0.5);
-  std::cout << "gcs killed: the payload noticed after " << noticed_s << " s (gcs_timeout_ms " << kGcsTimeoutMs
-            << ", heartbeats every " << heartbeat_s
-            << " s); under the dead ground station's stick until then: " << manual_before << "/"
-            << statuses_before << " statuses MANUAL (" << tracking_before << " TRACKING), the last "
-            << (last_manual ? seconds_after(*last_manual, *lost) : NAN)
-            << " s before 'link lost', pan rate median " << stick_rate << " rad/s (stick "
-            << kYawRate * kManRate << " rad/s)\n"
-            << "gcs killed: after 'link lost': " << manual_after << "/" << statuses_after
-            << " statuses MANUAL, " << tracking_after
-            << " TRACKING; gimbal manager primary control still held in " << control_kept_after << "/"
-            << control_reports_after << " reports\n"
-            << "gcs killed: from 2 s after 'link lost' (" << settled.size()
-            << " statuses): " << settled_tracking << " TRACKING, " << autonomous
-            << " AUTONOMOUS, on the car (20 px) " << on_target << "; centring error median "
-            << percentile(reported_err, 0.5) << " px (tracker-reported), " << percentile(truth_err, 0.5)
-            << " px (sim truth), p95 " << percentile(truth_err, 0.95) << " px\n";
+  return std::nullopt;
+}
 
-  // It noticed by its watchdog: not before the timeout could have run out after the last heartbeat, and
-  // within the timeout (+ the heartbeat's trip through the pass-through and scheduling) of the kill.
-  EXPECT_GT(noticed_s, timeout_s - heartbeat_s - slack_s);
-  EXPECT_LT(noticed_s, timeout_s + kLinkLatencyMs / 1e3 + slack_s);
-  // The stick was deflected when the ground station died, and stayed so until the watchdog: nothing else
-  // zeroes it within this test's setpoint timeouts.
-  ASSERT_GT(statuses_before, 5);
-  EXPECT_GE(manual_before, statuses_before * 9 / 10)
-      << "the stick was not deflected when the ground station died";
-  EXPECT_GE(tracking_before, statuses_before * 9 / 10) << "the tracker lost the car under the stick";
-  EXPECT_GT(std::abs(stick_rate), 0.5 * kYawRate * kManRate);
-  EXPECT_LT(std::abs(stick_rate), 1.5 * kYawRate * kManRate);
-  // The watchdog zeroed the joystick rates: no manual control after it, the tracker drives the gimbal again.
-  ASSERT_GT(statuses_after, 50);
-  EXPECT_EQ(manual_after, 0)
-      << "joystick rates still applied after the payload noticed the ground station gone";
-  ASSERT_GT(control_reports_after, 10);
-  EXPECT_EQ(control_kept_after, 0)
-      << "the dead ground station still holds the gimbal manager's primary control";
-  // And it kept tracking, centred, for the seconds after.
-  ASSERT_GT(settled.size(), 50U);
-  EXPECT_GE(tracking_after, statuses_after * 9 / 10);
-  EXPECT_GE(settled_tracking, static_cast<int>(settled.size()) * 9 / 10);
-  EXPECT_EQ(autonomous, static_cast<int>(settled.size()));
-  EXPECT_GE(on_target, settled_tracking * 9 / 10);
-  EXPECT_LT(percentile(reported_err, 0.5), 40.0);
-  EXPECT_LT(percentile(truth_err, 0.5), 40.0);
-
-  // --- a new ground station process, the same key: it finds the payload (its requests answered through the
-  // pass-through, so its signed uplink is accepted) and sees the car tracked ---
+// A new ground station process with the same key finds the payload (its requests answered through the
+// pass-through, so its signed uplink is accepted) and sees the car tracked; the payload refused nothing.
+void expect_a_new_ground_station_finds_the_payload(System& sys) {
   const std::size_t payload_log_before_new = sys.payload().stderr_text().size();
   auto again = start_gcs(sys, "gcs-2",
                          "name: after_the_crash\nsteps:\n"
@@ -234,12 +171,84 @@ TEST(EndToEnd, GroundStationKilledThePayloadNoticesZeroesTheStickAndKeepsTrackin
   sys.payload().signal(SIGINT);
   ASSERT_TRUE(sys.payload().wait(15s));
   const auto refused = uplink_refusals(sys.payload().stderr_text());
-  std::cout << "gcs killed: the payload accepted " << refused.accepted
-            << " uplink frames from both ground stations; "
+  std::cout << "gcs killed: the payload accepted " << refused.accepted << " uplink frames from both ground stations; "
             << "refused replay " << refused.replay << ", too old " << refused.too_old << ", bad signature "
             << refused.bad_signature << ", unsigned " << refused.unsigned_frames << "\n";
   ASSERT_GE(refused.accepted, 0) << sys.payload().stderr_text();
-  EXPECT_EQ(refused.replay + refused.too_old, 0)
-      << "the new ground station's signing timestamps were refused";
+  EXPECT_EQ(refused.replay + refused.too_old, 0) << "the new ground station's signing timestamps were refused";
   EXPECT_EQ(refused.bad_signature + refused.unsigned_frames, 0);
+}
+
+}  // namespace
+
+TEST(EndToEnd, GroundStationKilledThePayloadNoticesZeroesTheStickAndKeepsTracking) {
+  System sys{killed_gcs_options()};
+  // The first ground station finds the payload, sees the lock, holds, then deflects the stick for good.
+  auto gcs = start_gcs(sys, "gcs-1",
+                       "name: killed_mid_stick\nsteps:\n"
+                       "  - wait_for_payload: {timeout_s: 40}\n"
+                       "  - wait_for_state: {state: TRACKING, timeout_s: 40}\n"
+                       "  - hold: {duration_s: 3}\n"
+                       "  - point_gimbal: {yaw_rate: " +
+                           std::to_string(kYawRate) + ", duration_s: 600}\n");
+  ASSERT_TRUE(gcs->wait_for_output("[3/4]", 90s))
+      << gcs->stdout_text() << gcs->stderr_text() << "\npayload:\n" << sys.payload().stderr_text();
+  std::this_thread::sleep_for(1s);  // the stick is deflected: setpoints stream at 20 Hz
+  ASSERT_TRUE(gcs->running()) << gcs->stdout_text() << gcs->stderr_text();
+
+  // The fault.
+  SystemClock clock;
+  gcs->signal(SIGKILL);
+  const MonoTime killed = clock.now();
+  const auto code = gcs->wait(10s);
+  ASSERT_TRUE(code);
+  EXPECT_EQ(*code, 128 + SIGKILL);
+  std::cout << "gcs killed: its mission had printed\n" << gcs->stdout_text();
+  const std::size_t payload_log_at_kill = sys.payload().stderr_text().size();
+
+  // The payload's telemetry still comes to the dead ground station's port: receive it here.
+  std::vector<Received> rx;
+  {
+    MavPeer down{sys.ground_down_port(), sys.ground_up_target(), e2e_key()};  // listens only
+    down.idle(std::chrono::milliseconds{kGcsTimeoutMs} + 9s);
+    rx = down.received();
+  }
+  const auto lost = link_lost_at(rx);
+  ASSERT_TRUE(lost) << "no STATUSTEXT 'link lost' on the downlink\n" << sys.payload().stderr_text();
+  EXPECT_NE(sys.payload().stderr_text().find("event: link lost", payload_log_at_kill), std::string::npos);
+  const double noticed_s = seconds_after(killed, *lost);
+  const double heartbeat_s = std::chrono::duration<double>(kGcsHeartbeatPeriod).count();
+  const double slack_s = std::chrono::duration<double>(kSlack).count();
+  std::cout << "gcs killed: the payload noticed after " << noticed_s << " s (gcs_timeout_ms " << kGcsTimeoutMs
+            << ", heartbeats every " << heartbeat_s << " s)\n";
+  const auto a = tally(rx, killed, *lost, sys.truth());
+  print(a, *lost);
+
+  // It noticed by its watchdog: not before the timeout could have run out after the last heartbeat, and
+  // within the timeout (+ the heartbeat's trip through the pass-through and scheduling) of the kill.
+  EXPECT_GT(noticed_s, kGcsTimeoutMs / 1e3 - heartbeat_s - slack_s);
+  EXPECT_LT(noticed_s, kGcsTimeoutMs / 1e3 + kLinkLatencyMs / 1e3 + slack_s);
+  // The stick was deflected when the ground station died, and stayed so until the watchdog: nothing else
+  // zeroes it within this test's setpoint timeouts.
+  ASSERT_GT(a.statuses_before, 5);
+  EXPECT_GE(a.manual_before, a.statuses_before * 9 / 10) << "the stick was not deflected when the ground station died";
+  EXPECT_GE(a.tracking_before, a.statuses_before * 9 / 10) << "the tracker lost the car under the stick";
+  const double stick_rate = percentile(a.pan_rate_under_stick, 0.5);
+  EXPECT_GT(std::abs(stick_rate), 0.5 * kYawRate * kManRate);
+  EXPECT_LT(std::abs(stick_rate), 1.5 * kYawRate * kManRate);
+  // The watchdog zeroed the joystick rates: no manual control after it, the tracker drives the gimbal again.
+  ASSERT_GT(a.statuses_after, 50);
+  EXPECT_EQ(a.manual_after, 0) << "joystick rates still applied after the payload noticed the ground station gone";
+  ASSERT_GT(a.control_reports_after, 10);
+  EXPECT_EQ(a.control_kept_after, 0) << "the dead ground station still holds the gimbal manager's primary control";
+  // And it kept tracking, centred, for the seconds after.
+  ASSERT_GT(a.settled, 50U);
+  EXPECT_GE(a.tracking_after, a.statuses_after * 9 / 10);
+  EXPECT_GE(a.settled_tracking, static_cast<int>(a.settled) * 9 / 10);
+  EXPECT_EQ(a.autonomous, static_cast<int>(a.settled));
+  EXPECT_GE(a.on_target, a.settled_tracking * 9 / 10);
+  EXPECT_LT(percentile(a.reported_err, 0.5), 40.0);
+  EXPECT_LT(percentile(a.truth_err, 0.5), 40.0);
+
+  expect_a_new_ground_station_finds_the_payload(sys);
 }

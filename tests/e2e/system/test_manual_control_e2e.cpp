@@ -10,7 +10,7 @@
 #include <sstream>
 #include <thread>
 
-#include "counters.hpp"
+#include "skytrack/test/counters.hpp"
 #include "operator_station.hpp"
 #include "skytrack/gcs/joystick/sdl_joystick.hpp"
 #include "skytrack/test/virtual_pad.hpp"

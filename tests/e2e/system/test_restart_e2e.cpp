@@ -7,7 +7,7 @@
 
 #include <csignal>
 
-#include "counters.hpp"
+#include "skytrack/test/counters.hpp"
 #include "operator_station.hpp"
 #include "skytrack/protocol/replay_state.hpp"
 #include "skytrack/shared/udp.hpp"
@@ -39,6 +39,88 @@ std::map<std::uint8_t, std::vector<std::uint64_t>> timestamps(const std::vector<
   return out;
 }
 
+// The signed COMMAND_LONG (DO_GIMBAL_MANAGER_PITCHYAW) the ground station sent since `mark`: what an
+// attacker would have recorded.
+std::optional<protocol::Frame> sent_pitchyaw(const OperatorStation& op, std::size_t mark) {
+  for (std::size_t i = mark; i < op.wire().size(); ++i) {
+    const auto& w = op.wire()[i];
+    if (auto c = w.frame.as<msg::CommandLong>(); w.outgoing && c && c->command == kPitchYaw) return w.frame;
+  }
+  return std::nullopt;
+}
+
+// Whether, since `from`, the payload's telemetry came back and it answered on the uplink (a TIMESYNC
+// round trip through the link).
+bool telemetry_and_answers_since(const std::vector<WireFrame>& wire, std::size_t from) {
+  bool telemetry = false, answer = false;
+  for (std::size_t i = from; i < wire.size(); ++i) {
+    if (wire[i].outgoing) continue;
+    telemetry = telemetry || wire[i].frame.as<msg::GimbalDeviceAttitudeStatus>().has_value();
+    const auto t = wire[i].frame.as<msg::Timesync>();
+    answer = answer || (t && t->tc1 != 0);
+  }
+  return telemetry && answer;
+}
+
+// COMMAND_ACKs of DO_GIMBAL_MANAGER_PITCHYAW that came back to the attacker's socket.
+int pitchyaw_acks_to(link::UdpTransport& attacker) {
+  std::array<std::uint8_t, 2048> buf{};
+  protocol::StreamParser parser;
+  int acks = 0;
+  while (auto n = attacker.read(buf)) {
+    if (*n == 0) break;
+    parser.feed({buf.data(), *n}, [&](const protocol::Frame& f) {
+      if (auto a = f.as<msg::CommandAck>(); a && a->command == kPitchYaw) ++acks;
+    });
+  }
+  return acks;
+}
+
+// Signing timestamps: the ground station's strictly increase, and what it sends after the restart is later
+// than everything before the kill; the same for what the payload signs on the uplink. The captured frame is
+// older than the ground station's last before the kill.
+void expect_signing_time_goes_on(const std::vector<WireFrame>& wire, std::size_t at_kill, std::size_t at_restart,
+                                 std::uint64_t captured_timestamp) {
+  std::uint64_t gcs_last_before = 0;
+  for (const bool outgoing : {true, false}) {
+    const auto before = timestamps(wire, outgoing, 0, at_kill);
+    const auto after = timestamps(wire, outgoing, at_restart, wire.size());
+    ASSERT_FALSE(before.empty());
+    ASSERT_FALSE(after.empty());
+    for (const auto& [link_id, ts] : after) {
+      ASSERT_TRUE(before.contains(link_id));
+      const auto& old = before.at(link_id);
+      const std::uint64_t last_before = *std::max_element(old.begin(), old.end());
+      const std::uint64_t first_after = *std::min_element(ts.begin(), ts.end());
+      std::cout << "restart: " << (outgoing ? "ground station" : "payload") << " signing link " << int{link_id}
+                << ": " << old.size() << " frames before the kill, " << ts.size()
+                << " after the restart; last before " << last_before << ", first after " << first_after << " (+"
+                << (first_after - last_before) / 100.0 << " ms)\n";
+      EXPECT_GT(first_after, last_before) << "a signing timestamp went back across the restart";
+      if (outgoing) gcs_last_before = last_before;
+    }
+  }
+  for (const auto& [link_id, ts] : timestamps(wire, true, 0, wire.size())) {
+    EXPECT_TRUE(std::is_sorted(ts.begin(), ts.end()) && std::adjacent_find(ts.begin(), ts.end()) == ts.end())
+        << "the ground station's timestamps on link " << int{link_id} << " are not strictly increasing";
+  }
+  EXPECT_LT(captured_timestamp, gcs_last_before);
+}
+
+// The restarted payload counted the replay as a replay (not as a stale new stream, not as accepted).
+void expect_the_replay_counted_once(Process& payload, int acks_to_attacker) {
+  payload.signal(SIGINT);
+  ASSERT_TRUE(payload.wait(15s));
+  const auto c = uplink_refusals(payload.stderr_text());
+  ASSERT_GE(c.accepted, 0) << payload.stderr_text();
+  std::cout << "restart: the restarted payload accepted " << c.accepted << " uplink frames; refused replay "
+            << c.replay << ", too old " << c.too_old << ", unsigned " << c.unsigned_frames << ", bad signature "
+            << c.bad_signature << "; " << acks_to_attacker << " answers to the attacker\n";
+  EXPECT_EQ(c.replay, 1) << "the captured frame must be refused as a replay";
+  EXPECT_EQ(c.too_old + c.unsigned_frames + c.bad_signature, 0);
+  EXPECT_GT(c.accepted, 0);
+}
+
 }  // namespace
 
 TEST(EndToEnd, PayloadKilledAndRestartedTheGroundStationReconnectsAndACapturedFrameStaysRefused) {
@@ -52,15 +134,11 @@ TEST(EndToEnd, PayloadKilledAndRestartedTheGroundStationReconnectsAndACapturedFr
       << "no session with the payload:\n" << sys.payload().stderr_text();
 
   // The operator points the gimbal. Its signed COMMAND_LONG is what an attacker would have recorded.
-  std::size_t mark = op.wire().size();
+  const std::size_t mark = op.wire().size();
   const auto point = gs.point_gimbal(-20, 40);
   ASSERT_TRUE(op.run_until([&] { return gs.command_outcome(point).has_value(); }, 10s));
   ASSERT_TRUE(gs.command_outcome(point)->accepted()) << gs.command_outcome(point)->describe();
-  std::optional<protocol::Frame> captured;
-  for (std::size_t i = mark; i < op.wire().size() && !captured; ++i) {
-    const auto& w = op.wire()[i];
-    if (auto c = w.frame.as<msg::CommandLong>(); w.outgoing && c && c->command == kPitchYaw) captured = w.frame;
-  }
+  const auto captured = sent_pitchyaw(op, mark);
   ASSERT_TRUE(captured && captured->is_signed());
   ASSERT_TRUE(op.run_until([&] { return near_deg(gs.view().gimbal, -20, 40); }, 10s)) << "the gimbal did not get there";
   const auto centre = gs.centre_gimbal();
@@ -97,18 +175,7 @@ TEST(EndToEnd, PayloadKilledAndRestartedTheGroundStationReconnectsAndACapturedFr
   sys.link("link-up").signal(SIGCONT);
 
   // (a) the same ground station sees telemetry again and gets answers on the uplink, without a restart.
-  const auto heard_again = [&](auto pred) {
-    for (std::size_t i = at_restart; i < op.wire().size(); ++i) {
-      if (!op.wire()[i].outgoing && pred(op.wire()[i].frame)) return true;
-    }
-    return false;
-  };
-  const auto telemetry = [](const protocol::Frame& f) { return f.as<msg::GimbalDeviceAttitudeStatus>().has_value(); };
-  const auto answer = [](const protocol::Frame& f) {
-    auto t = f.as<msg::Timesync>();
-    return t && t->tc1 != 0;  // the payload's answer to our TIMESYNC: a round trip through the link
-  };
-  ASSERT_TRUE(op.run_until([&] { return heard_again(telemetry) && heard_again(answer) && gs.payload_seen(); }, 30s))
+  ASSERT_TRUE(op.run_until([&] { return telemetry_and_answers_since(op.wire(), at_restart) && gs.payload_seen(); }, 30s))
       << sys.payload().stderr_text();
   const MonoTime back = op.now();
   std::cout << "restart: payload killed, restarted in " << ms_between(killed, restarted)
@@ -119,20 +186,12 @@ TEST(EndToEnd, PayloadKilledAndRestartedTheGroundStationReconnectsAndACapturedFr
   op.run_for(3s);
   const auto after_restart = attitudes(op.wire(), at_restart);
   ASSERT_GT(after_restart.size(), 10U);
-  double furthest = 0;
+  double furthest = 0;  // from where the new process started it, rad
   for (const auto& a : after_restart) furthest = std::max({furthest, std::abs(a.pan), std::abs(a.tilt)});
   std::cout << "restart: after the replay the gimbal stayed within " << furthest / kDeg << " deg of where it started ("
             << after_restart.size() << " attitude reports)\n";
   EXPECT_LT(furthest, 1 * kDeg) << "the replayed gimbal move (-20, 40 deg) was executed";
-  std::array<std::uint8_t, 2048> buf{};
-  protocol::StreamParser parser;
-  int acks_to_attacker = 0;
-  while (auto n = attacker->read(buf)) {
-    if (*n == 0) break;
-    parser.feed({buf.data(), *n}, [&](const protocol::Frame& f) {
-      if (auto a = f.as<msg::CommandAck>(); a && a->command == kPitchYaw) ++acks_to_attacker;
-    });
-  }
+  const int acks_to_attacker = pitchyaw_acks_to(*attacker);
   EXPECT_EQ(acks_to_attacker, 0) << "the restarted payload answered the replayed command";
 
   // The operator's own next command is accepted: the kept state holds back only what is old.
@@ -141,43 +200,7 @@ TEST(EndToEnd, PayloadKilledAndRestartedTheGroundStationReconnectsAndACapturedFr
   EXPECT_TRUE(gs.command_outcome(again)->accepted()) << gs.command_outcome(again)->describe();
   EXPECT_TRUE(op.run_until([&] { return near_deg(gs.view().gimbal, 10, -15); }, 10s));
 
-  // (c) signing timestamps: the ground station's strictly increase, and what it sends after the restart is
-  // later than everything before the kill; the same for what the payload signs on the uplink.
-  std::uint64_t gcs_last_before = 0;
-  for (const bool outgoing : {true, false}) {
-    const auto before = timestamps(op.wire(), outgoing, 0, at_kill);
-    const auto after = timestamps(op.wire(), outgoing, at_restart, op.wire().size());
-    ASSERT_FALSE(before.empty());
-    ASSERT_FALSE(after.empty());
-    for (const auto& [link_id, ts] : after) {
-      ASSERT_TRUE(before.contains(link_id));
-      const auto& old = before.at(link_id);
-      const std::uint64_t last_before = *std::max_element(old.begin(), old.end());
-      const std::uint64_t first_after = *std::min_element(ts.begin(), ts.end());
-      std::cout << "restart: " << (outgoing ? "ground station" : "payload") << " signing link " << int{link_id}
-                << ": " << old.size() << " frames before the kill, " << ts.size()
-                << " after the restart; last before " << last_before << ", first after " << first_after << " (+"
-                << (first_after - last_before) / 100.0 << " ms)\n";
-      EXPECT_GT(first_after, last_before) << "a signing timestamp went back across the restart";
-      if (outgoing) gcs_last_before = last_before;
-    }
-  }
-  const auto all_out = timestamps(op.wire(), true, 0, op.wire().size());
-  for (const auto& [link_id, ts] : all_out) {
-    EXPECT_TRUE(std::is_sorted(ts.begin(), ts.end()) && std::adjacent_find(ts.begin(), ts.end()) == ts.end())
-        << "the ground station's timestamps on link " << int{link_id} << " are not strictly increasing";
-  }
-  EXPECT_LT(captured->signature->timestamp, gcs_last_before);
-
-  // The restarted payload counted the replay as a replay (not as a stale new stream, not as accepted).
-  sys.payload().signal(SIGINT);
-  ASSERT_TRUE(sys.payload().wait(15s));
-  const auto c = uplink_refusals(sys.payload().stderr_text());
-  ASSERT_GE(c.accepted, 0) << sys.payload().stderr_text();
-  std::cout << "restart: the restarted payload accepted " << c.accepted << " uplink frames; refused replay "
-            << c.replay << ", too old " << c.too_old << ", unsigned " << c.unsigned_frames << ", bad signature "
-            << c.bad_signature << "; " << acks_to_attacker << " answers to the attacker\n";
-  EXPECT_EQ(c.replay, 1) << "the captured frame must be refused as a replay";
-  EXPECT_EQ(c.too_old + c.unsigned_frames + c.bad_signature, 0);
-  EXPECT_GT(c.accepted, 0);
+  // (c) the signing time lines went on across the restart; the replay was counted as one.
+  expect_signing_time_goes_on(op.wire(), at_kill, at_restart, captured->signature->timestamp);
+  expect_the_replay_counted_once(sys.payload(), acks_to_attacker);
 }

@@ -129,17 +129,7 @@ TEST(EndToEnd, OperatorSelectionOverTheSlowLinkLocksOnTheTargetNotTheDecoy) {
   ASSERT_TRUE(t.visible);
   // The operator draws the box on the frame as received (sampled down); the selection carries it in the
   // camera's pixels, as a ground station scales it.
-  msg::SkytrackTrackSelection sel{};
-  sel.target_system = 1;
-  sel.target_component = std::to_underlying(protocol::MavComponent::CAMERA);
-  sel.request_id = 77;
-  sel.frame_id = frame->frame_id;
-  sel.x = static_cast<std::uint16_t>(t.box_x);
-  sel.y = static_cast<std::uint16_t>(t.box_y);
-  sel.width = static_cast<std::uint16_t>(t.box_w);
-  sel.height = static_cast<std::uint16_t>(t.box_h);
-  sel.frame_width = 640;
-  sel.frame_height = 480;
+  const auto sel = selection(77, frame->frame_id, t.box_x, t.box_y, t.box_w, t.box_h);
   std::optional<msg::SkytrackSelectionResult> result;
   for (int attempt = 0; attempt < 5 && !result; ++attempt) {  // the link loses frames: retry like a GCS
     peer.send(sel);
@@ -185,13 +175,17 @@ TEST(EndToEnd, LinkOutageTheTrackerKeepsTheTargetCentredAndTelemetryReturns) {
   ASSERT_TRUE(gap) << "no tracker statuses around the outage";
   EXPECT_GT(gap->silence, 15s) << "the 20 s outage did not show on the downlink";
   std::vector<double> err;
+  std::size_t captured = 0;
   for (const auto& [id, t] : sys.truth()) {
-    if (id > gap->last_before && id < gap->first_after && t.visible) err.push_back(std::hypot(t.x - 320.0, t.y - 240.0));
+    if (id <= gap->last_before || id >= gap->first_after) continue;
+    ++captured;
+    if (t.visible) err.push_back(std::hypot(t.x - 320.0, t.y - 240.0));
   }
-  std::cout << "outage: " << err.size() << " frames captured unseen (frames " << gap->last_before << " to "
-            << gap->first_after << "); centring error median " << percentile(err, 0.5) << " px, p95 "
-            << percentile(err, 0.95) << " px\n";
-  ASSERT_GT(err.size(), 100U) << "the payload did not go on capturing during the outage";
+  std::cout << "outage: " << captured << " frames captured unseen (frames " << gap->last_before << " to "
+            << gap->first_after << "), the target in view in " << err.size() << "; centring error median "
+            << percentile(err, 0.5) << " px, p95 " << percentile(err, 0.95) << " px\n";
+  ASSERT_GT(captured, 100U) << "the payload did not go on capturing during the outage";
+  EXPECT_GE(err.size(), captured * 95 / 100) << "the target left the view during the outage";
   EXPECT_LT(percentile(err, 0.5), 40.0);
 
   // The payload said it lost the ground station (its own event, not "target lost"), and then that it

@@ -10,21 +10,20 @@
 
 #include "skytrack/shared/serial.hpp"
 #include "skytrack/shared/udp.hpp"
-#include "skytrack/test/link_counters.hpp"
+#include "skytrack/test/counters.hpp"
 #include "skytrack/test/paths.hpp"
 #include "skytrack/test/ports.hpp"
 #include "skytrack/test/process.hpp"
 #include "skytrack/test/transport_wait.hpp"
 
 using namespace std::chrono_literals;
-using skytrack::link::UdpAddress;
-using skytrack::link::UdpOptions;
-using skytrack::link::UdpTransport;
 using skytrack::test::read_exactly;
 using skytrack::test::read_some;
 using skytrack::test::write_all;
 using skytrack::test::link_counter;
 using skytrack::test::Process;
+
+namespace skytrack::link {
 
 namespace {
 
@@ -186,7 +185,7 @@ TEST(SkytrackLink, BridgesAPtyToUdpBinaryClean) {
                dir.path()};
   ASSERT_TRUE(link.wait_for_output("skytrack-link ready", 20s)) << link.stderr_text();
   EXPECT_NE(link.stdout_text().find(" pty=/dev/pts/"), std::string::npos) << link.stdout_text();
-  auto port = skytrack::link::open_serial(pty_link, 57600);
+  auto port = open_serial(pty_link, 57600);
   ASSERT_TRUE(port) << port.error().message();
 
   std::vector<std::uint8_t> data;
@@ -214,7 +213,7 @@ TEST(SkytrackLink, KeepsRelayingASerialPortThatWentIdle) {
   // The emulator opens the serial device itself (the aircraft side of a real pass-through); a
   // drained port reads 0 bytes, which must not end the relay.
   skytrack::test::TempDir dir{"skytrack-link-serial"};
-  auto device = skytrack::link::PtyPair::open();  // the test holds the "cable"'s far end
+  auto device = PtyPair::open();  // the test holds the "cable"'s far end
   ASSERT_TRUE(device) << device.error().message();
   auto server = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, std::nullopt, 1 << 20});
   ASSERT_TRUE(server);
@@ -296,7 +295,7 @@ TEST(SkytrackLink, LosesDuplicatesAndReordersWholeFramesOfAByteStream) {
                 "--loss-pct", "30", "--dup-pct", "5", "--reorder-pct", "5"},
                dir.path()};
   ASSERT_TRUE(link.wait_for_output("skytrack-link ready", 20s)) << link.stderr_text();
-  auto port = skytrack::link::open_serial(pty_link, 57600);
+  auto port = open_serial(pty_link, 57600);
   ASSERT_TRUE(port) << port.error().message();
 
   // 300 distinct frames of varied length, written as one byte stream in odd-sized pieces.
@@ -366,3 +365,5 @@ TEST(SkytrackLink, FaultFlagsCanTargetOneDirectionAndCountersCanBePeriodic) {
   for (auto at = out.find("counters a_to_b:"); at != std::string::npos; at = out.find("counters a_to_b:", at + 1)) ++periodic;
   EXPECT_GE(periodic, 2U) << out;  // at least one periodic print, plus the one at exit
 }
+
+}  // namespace skytrack::link

@@ -8,7 +8,9 @@
 
 #include <opencv2/core.hpp>
 
+#include <skytrack/protocol/command_long.hpp>
 #include <skytrack/protocol/messages.hpp>
+#include <skytrack/test/counters.hpp>
 #include <skytrack/test/mav_messages.hpp>
 #include <skytrack/sim/config.hpp>
 #include <skytrack/sim/simulator.hpp>
@@ -36,19 +38,8 @@ constexpr std::uint8_t kTracking = std::to_underlying(protocol::SkytrackTrackerS
 template <class M>
 constexpr float kIdOf = static_cast<float>(M::ID);
 
-msg::CommandLong command(std::uint16_t cmd, std::array<float, 7> p, std::uint8_t comp = kCamera) {
-  msg::CommandLong c;
-  c.target_system = 1;
-  c.target_component = comp;
-  c.command = cmd;
-  c.param1 = p[0];
-  c.param2 = p[1];
-  c.param3 = p[2];
-  c.param4 = p[3];
-  c.param5 = p[4];
-  c.param6 = p[5];
-  c.param7 = p[6];
-  return c;
+msg::CommandLong command(std::uint16_t cmd, protocol::CommandParams p, std::uint8_t comp = kCamera) {
+  return protocol::make_command_long(1, comp, cmd, p);
 }
 
 std::optional<msg::CommandAck> ack_for(MavPeer& peer, std::uint16_t cmd, std::size_t from,
@@ -173,8 +164,9 @@ TEST(PayloadProcess, RefusesUnsignedAndWronglySignedCommandsAndCountsThem) {
   EXPECT_TRUE(ack_for(peer, kRequestMessage, m)) << "the signed one must be answered";
   run.process->stop();
   const auto err = run.process->stderr_text();
-  EXPECT_NE(err.find("unsigned 1"), std::string::npos) << err;
-  EXPECT_NE(err.find("bad signature 1"), std::string::npos) << err;
+  const auto refused = uplink_refusals(err);
+  EXPECT_EQ(refused.unsigned_frames, 1) << err;
+  EXPECT_EQ(refused.bad_signature, 1) << err;
 }
 
 TEST(PayloadProcess, SelectionByFrameIdStartsTracking) {
@@ -189,17 +181,7 @@ TEST(PayloadProcess, SelectionByFrameIdStartsTracking) {
   peer.idle(300ms);  // the truth file is written by the frame loop: let it catch up
   const auto box = truth_box(run.dir / "truth.csv", status->frame_id);
   ASSERT_TRUE(box) << "frame " << status->frame_id << " not in the truth file";
-  msg::SkytrackTrackSelection sel;
-  sel.target_system = 1;
-  sel.target_component = kCamera;
-  sel.request_id = 7;
-  sel.frame_id = status->frame_id;
-  sel.x = static_cast<std::uint16_t>(std::max(0.0, box->x));
-  sel.y = static_cast<std::uint16_t>(std::max(0.0, box->y));
-  sel.width = static_cast<std::uint16_t>(box->width);
-  sel.height = static_cast<std::uint16_t>(box->height);
-  sel.frame_width = 640;
-  sel.frame_height = 480;
+  auto sel = selection(7, status->frame_id, box->x, box->y, box->width, box->height);
   auto m = peer.mark();
   peer.send(sel);
   const auto result = peer.wait_message<msg::SkytrackSelectionResult>(

@@ -170,14 +170,8 @@ TEST_F(Station, TimesyncGivesRoundTripTime) {
 }
 
 TEST_F(Station, TrackerStatusFillsTheViewAndTheSamples) {
-  msg::SkytrackTrackerStatus s;
-  s.state = std::to_underlying(protocol::SkytrackTrackerState::TRACKING);
-  s.frame_id = 42;
-  s.x = 330;
-  s.y = 240;
-  s.frame_width = 640;
-  s.frame_height = 480;
-  s.score = 0.93f;
+  const msg::SkytrackTrackerStatus s{.frame_id = 42, .state = std::to_underlying(protocol::SkytrackTrackerState::TRACKING),
+                                     .x = 330, .y = 240, .score = 0.93f, .frame_width = 640, .frame_height = 480};
   gs.on_message(s, 1, kCamera);
   EXPECT_EQ(gs.view().tracker.state, "TRACKING");
   EXPECT_DOUBLE_EQ(gs.view().tracker.error_px(), 10.0);

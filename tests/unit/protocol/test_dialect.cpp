@@ -207,18 +207,12 @@ TEST(StandardMessages, MatchTheReferenceTable) {
 TEST(StandardMessages, PitchyawAndManualControlDifferOnlyInCrcExtra) {
   EXPECT_EQ(msg::GimbalManagerSetPitchyaw::CRC_EXTRA, 1);
   EXPECT_EQ(msg::GimbalManagerSetManualControl::CRC_EXTRA, 20);
-  msg::GimbalManagerSetPitchyaw a;
-  a.flags = std::to_underlying(GimbalManagerFlags::YAW_LOCK);
-  a.pitch = -0.5F;
-  a.yaw_rate = 0.25F;
-  a.target_system = 1;
-  a.target_component = std::to_underlying(MavComponent::GIMBAL);
-  msg::GimbalManagerSetManualControl b;
-  b.flags = std::to_underlying(GimbalManagerFlags::YAW_LOCK);
-  b.pitch = -0.5F;
-  b.yaw_rate = 0.25F;
-  b.target_system = 1;
-  b.target_component = std::to_underlying(MavComponent::GIMBAL);
+  constexpr auto gimbal = std::to_underlying(MavComponent::GIMBAL);
+  constexpr auto yaw_lock = std::to_underlying(GimbalManagerFlags::YAW_LOCK);
+  const msg::GimbalManagerSetPitchyaw a{
+      .target_system = 1, .target_component = gimbal, .flags = yaw_lock, .pitch = -0.5F, .yaw_rate = 0.25F};
+  const msg::GimbalManagerSetManualControl b{
+      .target_system = 1, .target_component = gimbal, .flags = yaw_lock, .pitch = -0.5F, .yaw_rate = 0.25F};
   const auto wa = a.serialize();
   const auto wb = b.serialize();
   EXPECT_TRUE(std::equal(wa.begin(), wa.end(), wb.begin(), wb.end()));

@@ -4,6 +4,7 @@
 #include <skytrack/protocol/frame.hpp>
 #include <skytrack/protocol/messages.hpp>
 
+#include <utility>
 #include <vector>
 
 #include "test_support.hpp"
@@ -126,8 +127,8 @@ TEST(MavlinkOne, EncodesAndDecodes) {
 
 TEST(MavlinkOne, ExtensionsAreNotSent) {
   msg::CommandAck ack;
-  ack.command = 512;
-  ack.result = 0;
+  ack.command = std::to_underlying(MavCmd::REQUEST_MESSAGE);
+  ack.result = std::to_underlying(MavResult::ACCEPTED);
   ack.progress = 50;
   const auto f = encode_frame_v1(FrameHeader{1, 100, 0}, msg::CommandAck::ID, ack.serialize());
   ASSERT_TRUE(f.has_value());

@@ -22,6 +22,7 @@
 #include <csignal>
 #include <chrono>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -158,7 +159,8 @@ TEST(SkytrackMav, ReadsUdpUntilInterrupted) {
   const auto code = dump.wait(10s);
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 0);
-  EXPECT_NE(dump.stderr_text().find("frames"), std::string::npos) << "summary on SIGINT: " << dump.stderr_text();
+  EXPECT_TRUE(std::regex_search(dump.stderr_text(), std::regex{R"(skytrack-mav: [1-9]\d* frames \()"}))
+      << "summary on SIGINT: " << dump.stderr_text();
 }
 
 TEST(SkytrackMav, ReadsASerialDevice) {

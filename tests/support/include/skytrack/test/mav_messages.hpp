@@ -34,4 +34,15 @@ inline protocol::msg::CommandLong command_to(protocol::MavComponent component, p
   return c;
 }
 
+// The operator's selection of a box (camera pixels, cut to whole pixels) on frame `frame_id`, as the
+// payload's camera (system 1) sees frames of frame_w x frame_h.
+inline protocol::msg::SkytrackTrackSelection selection(std::uint16_t request_id, std::uint32_t frame_id, double x,
+                                                       double y, double width, double height,
+                                                       std::uint16_t frame_w = 640, std::uint16_t frame_h = 480) {
+  const auto px = [](double v) { return static_cast<std::uint16_t>(v < 0 ? 0 : v); };
+  return {.target_system = 1, .target_component = std::to_underlying(protocol::MavComponent::CAMERA),
+          .request_id = request_id, .frame_id = frame_id, .x = px(x), .y = px(y), .width = px(width),
+          .height = px(height), .frame_width = frame_w, .frame_height = frame_h};
+}
+
 }  // namespace skytrack::test
