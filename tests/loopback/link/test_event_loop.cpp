@@ -131,7 +131,7 @@ TEST(SignalWatcher, DeliversSignalsAsLoopCallbacks) {
   SystemClock clock;
   auto loop = make_loop(clock);
   int got = 0;
-  auto watcher = skytrack::link::SignalWatcher::create(*loop, {SIGUSR2}, [&](int sig) {
+  auto watcher = SignalWatcher::create(*loop, {SIGUSR2}, [&](int sig) {
     got = sig;
     loop->stop();
   });

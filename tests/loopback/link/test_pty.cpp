@@ -8,9 +8,10 @@
 #include "skytrack/test/transport_wait.hpp"
 
 using namespace std::chrono_literals;
-using skytrack::link::PtyPair;
 using skytrack::test::read_exactly;
 using skytrack::test::write_all;
+
+namespace skytrack::link {
 
 namespace {
 std::vector<std::uint8_t> every_byte_value(int repeats) {
@@ -37,7 +38,7 @@ TEST(PtyPair, IsBinaryCleanBothWays) {
 TEST(PtyPair, TheSlavePathOpensAsASerialPort) {
   auto pair = PtyPair::open();
   ASSERT_TRUE(pair) << pair.error().message();
-  auto port = skytrack::link::open_serial(pair->slave_path(), 57600);
+  auto port = open_serial(pair->slave_path(), 57600);
   ASSERT_TRUE(port) << port.error().message();
   const auto data = every_byte_value(2);
   ASSERT_TRUE(write_all(**port, data, 10000ms));
@@ -51,7 +52,7 @@ TEST(PtyPair, MasterReportsClosedWhenTheSlaveIsGone) {
   std::vector<std::uint8_t> buffer(16);
   const auto r = pair->master().read(buffer);
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().code, skytrack::link::LinkErrc::closed);
+  EXPECT_EQ(r.error().code, LinkErrc::closed);
 }
 
 TEST(SerialPort, WithNothingWaitingReadsNothingRatherThanClosed) {
@@ -59,7 +60,7 @@ TEST(SerialPort, WithNothingWaitingReadsNothingRatherThanClosed) {
   // a serial port until it is empty (skytrack-link, the payload's uplink).
   auto pair = PtyPair::open();
   ASSERT_TRUE(pair) << pair.error().message();
-  auto port = skytrack::link::open_serial(pair->slave_path(), 57600);
+  auto port = open_serial(pair->slave_path(), 57600);
   ASSERT_TRUE(port) << port.error().message();
   std::vector<std::uint8_t> buffer(16);
   for (int i = 0; i < 3; ++i) {
@@ -78,24 +79,24 @@ TEST(SerialPort, WithNothingWaitingReadsNothingRatherThanClosed) {
 TEST(SerialPort, ReportsClosedWhenTheOtherEndHangsUp) {
   auto pair = PtyPair::open();
   ASSERT_TRUE(pair) << pair.error().message();
-  auto port = skytrack::link::open_serial(pair->slave_path(), 57600);
+  auto port = open_serial(pair->slave_path(), 57600);
   ASSERT_TRUE(port) << port.error().message();
   pair->master().close();  // the "cable" is pulled
   std::vector<std::uint8_t> buffer(16);
   const auto r = (*port)->read(buffer);
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().code, skytrack::link::LinkErrc::closed);
+  EXPECT_EQ(r.error().code, LinkErrc::closed);
   EXPECT_NE(r.error().message().find(pair->slave_path()), std::string::npos) << r.error().message();
 }
 
 TEST(SerialPort, MissingDeviceAndBadBaudAreNamed) {
-  const auto missing = skytrack::link::open_serial("/dev/does-not-exist", 57600);
+  const auto missing = open_serial("/dev/does-not-exist", 57600);
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.error().message().find("/dev/does-not-exist"), std::string::npos);
   EXPECT_NE(missing.error().message().find("No such file"), std::string::npos) << missing.error().message();
-  const auto bad = skytrack::link::open_serial("/dev/null", 12345);
+  const auto bad = open_serial("/dev/null", 12345);
   ASSERT_FALSE(bad);
-  EXPECT_EQ(bad.error().code, skytrack::link::LinkErrc::invalid_argument);
+  EXPECT_EQ(bad.error().code, LinkErrc::invalid_argument);
   EXPECT_NE(bad.error().message().find("12345"), std::string::npos);
 }
 
@@ -103,12 +104,12 @@ TEST(PtyEndpoint, MakesASymlinkToItsSlaveAndRemovesIt) {
   skytrack::test::TempDir dir;
   const auto link_path = (dir / "gimbal.pty").string();
   {
-    auto spec = skytrack::link::parse_endpoint("pty:" + link_path);
+    auto spec = parse_endpoint("pty:" + link_path);
     ASSERT_TRUE(spec);
-    auto ep = skytrack::link::open_endpoint(*spec);
+    auto ep = open_endpoint(*spec);
     ASSERT_TRUE(ep) << ep.error().message();
     EXPECT_EQ(std::filesystem::read_symlink(link_path).string(), ep->pty_path());
-    auto client = skytrack::link::open_serial(link_path, 115200);
+    auto client = open_serial(link_path, 115200);
     ASSERT_TRUE(client) << client.error().message();
     const std::vector<std::uint8_t> hello{0xFD, 0x11, 0x00, 0x0A};
     ASSERT_TRUE(write_all(**client, hello, 5000ms));
@@ -116,3 +117,5 @@ TEST(PtyEndpoint, MakesASymlinkToItsSlaveAndRemovesIt) {
   }
   EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(link_path)));
 }
+
+}  // namespace skytrack::link

@@ -7,13 +7,9 @@
 #include "skytrack/test/transport_wait.hpp"
 
 using namespace std::chrono_literals;
-using skytrack::SystemClock;
-using skytrack::link::EventLoop;
-using skytrack::link::Priority;
-using skytrack::link::UdpAddress;
-using skytrack::link::UdpOptions;
-using skytrack::link::UdpTransport;
 using skytrack::test::read_some;
+
+namespace skytrack::link {
 
 namespace {
 constexpr std::uint32_t kLoopback = 0x7F000001;
@@ -35,18 +31,18 @@ TEST(RateLimitedSender, DeliversInPriorityOrderAndNoFasterThanTheRate) {
   auto loop = EventLoop::create(clock);
   ASSERT_TRUE(loop);
   auto p = udp_pair();
-  skytrack::link::RateLimiterConfig config;
+  RateLimiterConfig config;
   config.bits_per_second = 20000;  // 2000 byte/s
   config.bucket_depth_bytes = 50;
   config.bulk_queue_bytes = 100000;
-  skytrack::link::RateLimitedSender sender{**loop, *p.tx, config};
+  RateLimitedSender sender{**loop, *p.tx, config};
   const auto start = clock.now();
   // 20 bulk frames of 50 bytes, then a command: the command must overtake all queued bulk.
   for (std::uint8_t i = 0; i < 20; ++i) ASSERT_TRUE(sender.send(Priority::bulk, std::vector<std::uint8_t>(50, i)));
   ASSERT_TRUE(sender.send(Priority::command, std::vector<std::uint8_t>(10, 0xCC)));
   (*loop)->call_after(30s, [&] { (*loop)->stop(); });
   std::vector<std::vector<std::uint8_t>> got;
-  ASSERT_TRUE((*loop)->watch(p.rx->fd(), skytrack::link::IoEvents::readable, [&](skytrack::link::IoEvents) {
+  ASSERT_TRUE((*loop)->watch(p.rx->fd(), IoEvents::readable, [&](IoEvents) {
     std::vector<std::uint8_t> buf(2000);
     while (true) {
       auto n = p.rx->read(buf);
@@ -72,7 +68,7 @@ TEST(BatchingTransport, PacksFramesIntoFewerDatagramsAndFlushesTheRest) {
   auto loop = EventLoop::create(clock);
   ASSERT_TRUE(loop);
   auto p = udp_pair();
-  skytrack::link::BatchingTransport batched{**loop, *p.tx, skytrack::link::BatchConfig{300, 20ms}};
+  BatchingTransport batched{**loop, *p.tx, BatchConfig{300, 20ms}};
   for (std::uint8_t i = 0; i < 10; ++i) ASSERT_TRUE(batched.write(std::vector<std::uint8_t>(100, i)));
   EXPECT_EQ(batched.datagrams_sent(), 3U);  // 3 x 300 bytes; the 10th frame waits for its deadline
   (*loop)->run_for(100ms);
@@ -93,11 +89,11 @@ TEST(RateLimitedSender, BulkSpaceCallbackMaySendMoreFromInsideThePump) {
   auto loop = EventLoop::create(clock);
   ASSERT_TRUE(loop);
   auto p = udp_pair();
-  skytrack::link::RateLimiterConfig config;
+  RateLimiterConfig config;
   config.bits_per_second = 400000;
   config.bucket_depth_bytes = 1000;
   config.bulk_queue_bytes = 200;
-  skytrack::link::RateLimitedSender sender{**loop, *p.tx, config};
+  RateLimitedSender sender{**loop, *p.tx, config};
   std::uint8_t next = 0;
   auto refill = [&] {
     while (next < 50 && sender.can_accept(Priority::bulk, 100)) {
@@ -121,3 +117,5 @@ TEST(RateLimitedSender, BulkSpaceCallbackMaySendMoreFromInsideThePump) {
   ASSERT_EQ(firsts.size(), 50U);
   for (std::size_t k = 0; k < firsts.size(); ++k) EXPECT_EQ(firsts[k], k);
 }
+
+}  // namespace skytrack::link

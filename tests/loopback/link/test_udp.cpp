@@ -6,11 +6,9 @@
 #include "skytrack/test/transport_wait.hpp"
 
 using namespace std::chrono_literals;
-using skytrack::link::LinkErrc;
-using skytrack::link::UdpAddress;
-using skytrack::link::UdpOptions;
-using skytrack::link::UdpTransport;
 using skytrack::test::read_some;
+
+namespace skytrack::link {
 
 namespace {
 constexpr std::uint32_t kLoopback = 0x7F000001;
@@ -109,11 +107,11 @@ TEST(UdpTransport, BindingAPortInUseNamesAddressAndErrno) {
 
 TEST(UdpTransport, EndpointStringsOpenBothRoles) {
   const auto port = skytrack::test::free_udp_port();
-  auto in_spec = skytrack::link::parse_endpoint("udpin:127.0.0.1:" + std::to_string(port));
-  auto out_spec = skytrack::link::parse_endpoint("udp:localhost:" + std::to_string(port));
+  auto in_spec = parse_endpoint("udpin:127.0.0.1:" + std::to_string(port));
+  auto out_spec = parse_endpoint("udp:localhost:" + std::to_string(port));
   ASSERT_TRUE(in_spec && out_spec);
-  auto in = skytrack::link::open_endpoint(*in_spec);
-  auto out = skytrack::link::open_endpoint(*out_spec);
+  auto in = open_endpoint(*in_spec);
+  auto out = open_endpoint(*out_spec);
   ASSERT_TRUE(in) << in.error().message();
   ASSERT_TRUE(out) << out.error().message();
   const std::vector<std::uint8_t> data(1200, 0xA5);
@@ -123,10 +121,12 @@ TEST(UdpTransport, EndpointStringsOpenBothRoles) {
 }
 
 TEST(UdpTransport, AnUnknownHostIsAResolveError) {
-  auto spec = skytrack::link::parse_endpoint("udp:no-such-host.invalid:5");
+  auto spec = parse_endpoint("udp:no-such-host.invalid:5");
   ASSERT_TRUE(spec);
-  auto ep = skytrack::link::open_endpoint(*spec);
+  auto ep = open_endpoint(*spec);
   ASSERT_FALSE(ep);
   EXPECT_EQ(ep.error().code, LinkErrc::resolve_failed);
   EXPECT_NE(ep.error().message().find("no-such-host.invalid"), std::string::npos);
 }
+
+}  // namespace skytrack::link

@@ -6,12 +6,8 @@
 #include "skytrack/shared/rate_limiter.hpp"
 
 using namespace std::chrono_literals;
-using skytrack::FakeClock;
-using skytrack::link::EnqueueError;
-using skytrack::link::EnqueueResult;
-using skytrack::link::Priority;
-using skytrack::link::RateLimiter;
-using skytrack::link::RateLimiterConfig;
+
+namespace skytrack::link {
 
 namespace {
 std::vector<std::uint8_t> frame(std::size_t n, std::uint8_t fill) { return std::vector<std::uint8_t>(n, fill); }
@@ -152,3 +148,5 @@ TEST(RateLimiter, ValidateNamesEveryBadField) {
                                               "command_queue_frames", "setpoint_queue_frames", "bulk_queue_bytes"}));
   EXPECT_TRUE(RateLimiterConfig{}.validate().empty());
 }
+
+}  // namespace skytrack::link
