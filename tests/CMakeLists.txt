@@ -13,7 +13,7 @@ if(SKYTRACK_FUZZ)
 else()
   set(areas
     unit/camera unit/eval unit/gcs unit/gimbal unit/link unit/payload unit/protocol unit/shared unit/sim
-    unit/tracking unit/transfer unit/video
+    unit/tools unit/tracking unit/transfer unit/video
     loopback/camera loopback/gcs loopback/gimbal loopback/link loopback/payload loopback/startup
     loopback/transfer loopback/video
     conformance/protocol conformance/ecosystem e2e/system eval/tracking
