@@ -16,13 +16,13 @@
 #include "skytrack/test/paths.hpp"
 #include "skytrack/test/ports.hpp"
 #include "skytrack/test/process.hpp"
-#include "wait.hpp"
+#include "skytrack/test/transport_wait.hpp"
 
 using namespace std::chrono_literals;
 using skytrack::link::UdpAddress;
 using skytrack::link::UdpOptions;
 using skytrack::link::UdpTransport;
-using skytrack::link::test::read_some;
+using skytrack::test::read_some;
 namespace protocol = skytrack::protocol;
 namespace msg = skytrack::protocol::msg;
 
