@@ -108,7 +108,10 @@ struct SystemOptions {
   std::string world_yaml;                 // the sim world ("" = the embedded default)
   bool autonomous = false;                // stored template (the sim's car) + autostart
   bool uplink_through_link = true;        // skytrack-link between the ground and the payload's uplink
-  std::vector<std::string> uplink_flags;  // its faults, e.g. {"--loss-pct", "5"}
+  std::vector<std::string> uplink_flags;  // its faults, e.g. {"--loss-pct", "0.1"} (per byte: see below)
+  // The pass-through is a serial line: its faults act on bytes (skytrack-link --framing bytes), so frames
+  // arrive cut and merged and the payload's parser resynchronises. "auto" = whole frames (a packet radio).
+  std::string uplink_framing = "bytes";
   bool downlink_through_link = false;     // a second skytrack-link on the downlink (the 2.4 GHz link)
   std::vector<std::string> downlink_flags;
   std::uint32_t seed = 1;
@@ -134,7 +137,9 @@ class System {
     if (options_.uplink_through_link) {
       const auto a = free_udp_port();
       const auto b = free_udp_port();
-      start_link("link-up", a, payload_up_, b, options_.uplink_flags);
+      std::vector<std::string> flags{"--framing", options_.uplink_framing};
+      flags.insert(flags.end(), options_.uplink_flags.begin(), options_.uplink_flags.end());
+      start_link("link-up", a, payload_up_, b, flags);
       ground_up_target_ = a;
     }
     if (options_.downlink_through_link) {

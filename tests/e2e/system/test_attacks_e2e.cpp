@@ -1,5 +1,5 @@
 // Issue 6's security and link-fault scenarios: signing on (the default), an attacker on the same UDP
-// path as the ground station, and a link that corrupts, duplicates and reorders.
+// path as the ground station, and a serial link that corrupts, inserts and loses bytes inside frames.
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -124,10 +124,11 @@ TEST(EndToEnd, AttackerFramesChangeNothingAndAreCountedByReason) {
   EXPECT_EQ(c.replay + c.too_old, 15);
 }
 
-TEST(EndToEnd, CorruptingDuplicatingLinkExecutesNoWrongCommandAndCountsBadFrames) {
+TEST(EndToEnd, CorruptingSerialLinkExecutesNoWrongCommandAndCountsBadFrames) {
   SystemOptions o;
   o.seed = 612;
-  o.uplink_flags = {"--rate-bps", "57600", "--corrupt-pct", "20", "--dup-pct", "10", "--reorder-pct", "10"};
+  // About a fifth of the frames mangled on the serial line: bytes changed, added and lost inside them.
+  o.uplink_flags = {"--rate-bps", "57600", "--corrupt-pct", "0.25", "--insert-pct", "0.15", "--loss-pct", "0.1"};
   System sys{o};
   ASSERT_TRUE(sys.wait_for_payload());
   auto& peer = sys.peer();
@@ -158,17 +159,18 @@ TEST(EndToEnd, CorruptingDuplicatingLinkExecutesNoWrongCommandAndCountsBadFrames
 
   // Corrupted frames fail the CRC (or the signature) and are counted, never executed: the payload's own
   // uplink counters say so (SKYTRACK_LINK_STATS, asked for over the same mangling link), against what
-  // the link says it corrupted.
+  // the link says it mangled.
   const auto uplink_stats = request_link_stats(peer, protocol::SkytrackLinkId::UPLINK);
   ASSERT_TRUE(uplink_stats) << "no SKYTRACK_LINK_STATS for the uplink";
   sys.link("link-up").signal(SIGUSR1);
-  ASSERT_TRUE(sys.link("link-up").wait_for_output("corrupted=", 5s));
-  const auto corrupted = link_counter(sys.link("link-up").stdout_text() + sys.link("link-up").stderr_text(), "a_to_b",
-                                      "corrupted");
-  std::cout << "the link corrupted " << corrupted << " frames; the payload counted " << uplink_stats->rx_bad_crc
+  ASSERT_TRUE(sys.link("link-up").wait_for_output("damaged_frames=", 5s));
+  const auto damaged = link_counter(sys.link("link-up").stdout_text() + sys.link("link-up").stderr_text(), "a_to_b",
+                                    "damaged_frames");
+  std::cout << "the link mangled " << damaged << " frames on the way up; the payload counted " << uplink_stats->rx_bad_crc
             << " bad CRC, " << uplink_stats->rx_rejected << " refused\n";
-  ASSERT_GT(corrupted, 0U) << "the link corrupted nothing: the test proves nothing";
+  ASSERT_GT(damaged, 5U) << "the link mangled nothing: the test proves nothing";
   EXPECT_GT(uplink_stats->rx_bad_crc, 0U);
-  // A corruption in the CRC-covered part (most of a frame) fails the CRC; one in the signature is refused.
-  EXPECT_GE(uplink_stats->rx_bad_crc + uplink_stats->rx_rejected, corrupted / 2);
+  // A frame with a byte changed, lost or added inside fails the CRC (or, in the signature, is refused);
+  // one with a byte added only after its end is intact.
+  EXPECT_GE(uplink_stats->rx_bad_crc + uplink_stats->rx_rejected, damaged / 2);
 }

@@ -115,7 +115,9 @@ TEST(EndToEnd, AutonomousStoredTemplateTracksWithNoGroundStation) {
 TEST(EndToEnd, OperatorSelectionOverTheSlowLinkLocksOnTheTargetNotTheDecoy) {
   SystemOptions o;
   o.seed = 602;
-  o.uplink_flags = {"--rate-bps", "57600", "--latency-ms", "80", "--jitter-ms", "20", "--loss-pct", "5"};
+  // Bytes lost, changed and added on the serial pass-through: about 5 % of 48-byte frames are cut or mangled.
+  o.uplink_flags = {"--rate-bps", "57600", "--latency-ms", "80",   "--jitter-ms",  "20",
+                    "--loss-pct", "0.06",  "--corrupt-pct", "0.02", "--insert-pct", "0.02"};
   // A look-alike (same car, slightly other tint) driving the same loop 3 s behind the target.
   o.world_yaml = "decoys:\n  - {follow_path: true, lag_s: 3, tint_bgr: [0.92, 0.95, 1.08]}\n";
   System sys{o};

@@ -1,6 +1,6 @@
 skytrack_test(NAME loopback_link
               SOURCES test_udp.cpp test_pty.cpp test_event_loop.cpp test_sender.cpp test_skytrack_link.cpp
-              LIBS skytrack::shared skytrack::testsupport
+              LIBS skytrack::shared skytrack::protocol skytrack::testsupport
               LABELS loopback TIMEOUT 180)
 # The emulator is started as a real process.
 add_dependencies(loopback_link skytrack-link)

@@ -2,12 +2,17 @@
 // checked as a lower bound (the emulated bit rate); upper bounds depend on the machine's load.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
 #include <fstream>
 #include <iostream>
 #include <regex>
 #include <thread>
+#include <utility>
 
+#include "skytrack/protocol/frame.hpp"
+#include "skytrack/protocol/messages.hpp"
+#include "skytrack/protocol/parser.hpp"
 #include "skytrack/shared/serial.hpp"
 #include "skytrack/shared/udp.hpp"
 #include "skytrack/test/counters.hpp"
@@ -364,6 +369,50 @@ TEST(SkytrackLink, FaultFlagsCanTargetOneDirectionAndCountersCanBePeriodic) {
   std::size_t periodic = 0;
   for (auto at = out.find("counters a_to_b:"); at != std::string::npos; at = out.find("counters a_to_b:", at + 1)) ++periodic;
   EXPECT_GE(periodic, 2U) << out;  // at least one periodic print, plus the one at exit
+}
+
+// The serial mode: bytes are lost, changed and added inside frames, so what arrives is frames cut in the
+// middle and glued to the next one; the project's own MAVLink parser takes the stream apart again and
+// finds every frame the link let through untouched, in order, and no other.
+TEST(SkytrackLink, SerialModeCutsAndMergesFramesAndTheParserResynchronises) {
+  UdpRig rig{{"--framing", "bytes", "--loss-pct", "0.3", "--corrupt-pct", "0.1", "--insert-pct", "0.1",
+              "--burst-good-to-bad-pct", "0.05", "--burst-bad-to-good-pct", "10", "--burst-loss-in-bad-pct", "100"}};
+  constexpr int kFrames = 400;
+  protocol::Encoder enc{1, 100};
+  protocol::StreamParser parser;
+  std::vector<int> decoded;  // param1 of every COMMAND_LONG the parser found
+  const auto take = [&](const std::vector<std::vector<std::uint8_t>>& datagrams) {
+    for (const auto& d : datagrams) {
+      parser.feed(d, [&](const protocol::Frame& f) {
+        if (const auto c = f.as<protocol::msg::CommandLong>()) decoded.push_back(static_cast<int>(c->param1));
+      });
+    }
+  };
+  for (int w = 0; w < kFrames; w += 20) {  // windows of 20, as above: no loss in the kernel's buffers
+    for (int i = w; i < w + 20; ++i) {
+      protocol::msg::CommandLong c{};
+      c.command = std::to_underlying(protocol::MavCmd::USER_1);
+      c.param1 = static_cast<float>(i);
+      ASSERT_TRUE(rig.client->write(enc.encode(c).span()));
+    }
+    take(receive(*rig.server, 1000, 150ms));
+  }
+  rig.link->signal(SIGINT);
+  ASSERT_TRUE(rig.link->wait(10s));
+  const std::string out = rig.link->stdout_text();
+  std::cout << out;
+  EXPECT_EQ(link_counter(out, "a_to_b", "frames_in"), static_cast<std::uint64_t>(kFrames)) << out;
+  const auto damaged = link_counter(out, "a_to_b", "damaged_frames");
+  EXPECT_GT(damaged, 20U) << out;
+  EXPECT_GT(link_counter(out, "a_to_b", "inserted"), 0U) << out;
+  EXPECT_GT(link_counter(out, "a_to_b", "corrupted"), 0U) << out;
+  EXPECT_GT(link_counter(out, "a_to_b", "dropped_burst_loss"), 0U) << out;
+  // The parser saw the damage (checksums failed on cut and merged frames) and recovered from it.
+  EXPECT_GT(parser.stats().bad_crc + parser.stats().garbage_bytes, 0U);
+  EXPECT_EQ(decoded.size(), link_counter(out, "a_to_b", "delivered_frames")) << "every untouched frame, no other";
+  EXPECT_EQ(decoded.size() + damaged, static_cast<std::size_t>(kFrames));
+  EXPECT_TRUE(std::is_sorted(decoded.begin(), decoded.end()));
+  EXPECT_EQ(std::adjacent_find(decoded.begin(), decoded.end()), decoded.end()) << "none twice";
 }
 
 }  // namespace skytrack::link

@@ -15,6 +15,7 @@ void read_direction(const config::Node& n, DirectionConfig& d) {
   n.read("reorder_pct", d.reorder_pct);
   n.read("reorder_max_hold_ms", d.reorder_max_hold_ms);
   n.read("corrupt_pct", d.corrupt_pct);
+  n.read("insert_pct", d.insert_pct);
   n.read("mtu_bytes", d.mtu_bytes);
   n.read("poll_interval_ms", d.poll_interval_ms);
   n.read("queue_limit_bytes", d.queue_limit_bytes);
@@ -52,6 +53,7 @@ void read_direction(const config::Node& n, DirectionConfig& d) {
 std::optional<Framing> parse_framing(const std::string& text) {
   if (text == "auto") return Framing::automatic;
   if (text == "raw") return Framing::raw;
+  if (text == "bytes") return Framing::bytes;
   return std::nullopt;
 }
 
@@ -77,6 +79,15 @@ FieldErrors EmulatorConfig::validate() const {
   }
   append_prefixed(errors, "a_to_b", a_to_b.validate());
   append_prefixed(errors, "b_to_a", b_to_a.validate());
+  for (const auto& [name, d] : {std::pair{"a_to_b", &a_to_b}, std::pair{"b_to_a", &b_to_a}}) {
+    const std::string at = name;
+    if (framing == Framing::bytes) {
+      if (d->duplicate_pct != 0.0) errors.push_back({at + ".duplicate_pct", "must be 0 with framing: bytes (a serial line does not duplicate)"});
+      if (d->reorder_pct != 0.0) errors.push_back({at + ".reorder_pct", "must be 0 with framing: bytes (a serial line keeps order)"});
+    } else if (d->insert_pct != 0.0) {
+      errors.push_back({at + ".insert_pct", "needs framing: bytes (insertion acts on a byte stream)"});
+    }
+  }
   return errors;
 }
 
@@ -85,7 +96,7 @@ std::vector<config::ConfigError> load_emulator_config(config::Reader& reader, Em
   root.read("a", cfg.a);
   root.read("b", cfg.b);
   if (std::uint64_t seed = 0; root.read("seed", seed)) cfg.seed = seed;
-  (void)root.read_choice("framing", cfg.framing, {{"auto", Framing::automatic}, {"raw", Framing::raw}});
+  (void)root.read_choice("framing", cfg.framing, {{"auto", Framing::automatic}, {"raw", Framing::raw}, {"bytes", Framing::bytes}});
   root.read("frame_timeout_ms", cfg.frame_timeout_ms);
   root.read("stats_interval_s", cfg.stats_interval_s);
   (void)root.read_choice("return_path", cfg.return_path,

@@ -20,7 +20,14 @@ std::chrono::nanoseconds from_ms(double ms) {
 
 }  // namespace
 
-const char* to_string(Framing f) { return f == Framing::automatic ? "auto" : "raw"; }
+const char* to_string(Framing f) {
+  switch (f) {
+    case Framing::automatic: return "auto";
+    case Framing::raw: return "raw";
+    case Framing::bytes: return "bytes";
+  }
+  return "unknown";
+}
 
 const char* to_string(DropReason r) {
   switch (r) {
@@ -63,6 +70,7 @@ FieldErrors DirectionConfig::validate() const {
   check_pct(errors, "reorder_pct", reorder_pct);
   check_non_negative(errors, "reorder_max_hold_ms", reorder_max_hold_ms);
   check_pct(errors, "corrupt_pct", corrupt_pct);
+  check_pct(errors, "insert_pct", insert_pct);
   for (std::size_t i = 0; i < outages.size(); ++i) {
     const std::string at = "outages[" + std::to_string(i) + "]";
     if (!(outages[i].start_s >= 0.0)) errors.push_back({at + ".start_s", "must be >= 0"});
@@ -76,7 +84,7 @@ FieldErrors DirectionConfig::validate() const {
 
 bool DirectionConfig::transparent() const {
   return rate_bps == 0.0 && latency_ms == 0.0 && jitter_ms == 0.0 && loss.random_pct == 0.0 &&
-         !loss.burst.enabled() && duplicate_pct == 0.0 && reorder_pct == 0.0 && corrupt_pct == 0.0 &&
+         !loss.burst.enabled() && duplicate_pct == 0.0 && reorder_pct == 0.0 && corrupt_pct == 0.0 && insert_pct == 0.0 &&
          outages.empty() && poll_interval_ms == 0.0;
 }
 
@@ -95,17 +103,15 @@ std::string DirectionCounters::to_string() const {
     s += std::string{" dropped_"} + emu::to_string(static_cast<DropReason>(i)) + "=" + std::to_string(dropped_units[i]);
   }
   s += " duplicated=" + std::to_string(duplicated) + " reordered=" + std::to_string(reordered) +
-       " corrupted=" + std::to_string(corrupted) + " queued_units=" + std::to_string(queued_units) +
+       " corrupted=" + std::to_string(corrupted) + " inserted=" + std::to_string(inserted) +
+       " lost_bytes=" + std::to_string(lost_bytes) + " damaged_frames=" + std::to_string(damaged_frames) +
+       " queued_units=" + std::to_string(queued_units) +
        " queued_bytes=" + std::to_string(queued_bytes) + " queue_high_water_bytes=" + std::to_string(queue_high_water_bytes);
   return s;
 }
 
 Direction::Direction(const DirectionConfig& config, Framing framing, std::uint64_t seed, MonoTime start)
-    : config_{config}, framing_{framing}, start_{start}, rng_{seed}, link_free_at_{start}, last_due_{start} {}
-
-double Direction::uniform() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
-
-bool Direction::chance(double pct) { return pct > 0.0 && uniform() * 100.0 < pct; }
+    : config_{config}, framing_{framing}, start_{start}, dice_{seed}, link_free_at_{start}, last_due_{start} {}
 
 MonoTime Direction::after_start(double seconds) const {
   return start_ + std::chrono::nanoseconds{static_cast<std::int64_t>(std::llround(seconds * 1e9))};
@@ -132,7 +138,12 @@ void Direction::input(std::span<const std::uint8_t> bytes, bool datagram, MonoTi
     if (!was_holding && scanner_.held_bytes() > 0) held_since_ = now;
   }
   for (auto& c : chunks) {
-    if (!c.bytes.empty()) admit(std::move(c), now);
+    if (c.bytes.empty()) continue;
+    if (framing_ == Framing::bytes) {
+      admit_bytes(std::move(c), now);
+    } else {
+      admit(std::move(c), now);
+    }
   }
 }
 
@@ -140,7 +151,13 @@ void Direction::advance(MonoTime now) {
   if (scanner_.held_bytes() > 0 && now - held_since_ >= frame_timeout_) {
     std::vector<Chunk> chunks;
     scanner_.flush(chunks);
-    for (auto& c : chunks) admit(std::move(c), now);
+    for (auto& c : chunks) {
+      if (framing_ == Framing::bytes) {
+        admit_bytes(std::move(c), now);
+      } else {
+        admit(std::move(c), now);
+      }
+    }
   }
   if (reorder_held_ && now >= reorder_held_->release) {
     Chunk c = std::move(reorder_held_->chunk);
@@ -153,6 +170,7 @@ void Direction::drop(const Chunk& chunk, DropReason reason) {
   const auto i = static_cast<std::size_t>(reason);
   ++counters_.dropped_units[i];
   counters_.dropped_bytes[i] += chunk.bytes.size();
+  counters_.lost_bytes += chunk.bytes.size();
 }
 
 void Direction::admit(Chunk chunk, MonoTime now) {
@@ -165,19 +183,19 @@ void Direction::admit(Chunk chunk, MonoTime now) {
   // two processes stay independent.
   bool burst_lost = false;
   if (config_.loss.burst.enabled()) {
-    burst_bad_ = burst_bad_ ? !chance(config_.loss.burst.bad_to_good_pct) : chance(config_.loss.burst.good_to_bad_pct);
-    burst_lost = chance(burst_bad_ ? config_.loss.burst.loss_in_bad_pct : config_.loss.burst.loss_in_good_pct);
+    burst_bad_ = burst_bad_ ? !dice_.chance(config_.loss.burst.bad_to_good_pct) : dice_.chance(config_.loss.burst.good_to_bad_pct);
+    burst_lost = dice_.chance(burst_bad_ ? config_.loss.burst.loss_in_bad_pct : config_.loss.burst.loss_in_good_pct);
   }
-  if (chance(config_.loss.random_pct)) return drop(chunk, DropReason::random_loss);
+  if (dice_.chance(config_.loss.random_pct)) return drop(chunk, DropReason::random_loss);
   if (burst_lost) return drop(chunk, DropReason::burst_loss);
 
-  if (chance(config_.corrupt_pct)) {
-    const auto at = static_cast<std::size_t>(uniform() * static_cast<double>(chunk.bytes.size()));
-    const auto flip = static_cast<std::uint8_t>(1 + static_cast<unsigned>(uniform() * 255.0));  // never 0
+  if (dice_.chance(config_.corrupt_pct)) {
+    const auto at = static_cast<std::size_t>(dice_.uniform() * static_cast<double>(chunk.bytes.size()));
+    const auto flip = static_cast<std::uint8_t>(1 + static_cast<unsigned>(dice_.uniform() * 255.0));  // never 0
     chunk.bytes[std::min(at, chunk.bytes.size() - 1)] ^= flip;
     ++counters_.corrupted;
   }
-  const bool duplicate = chance(config_.duplicate_pct);
+  const bool duplicate = dice_.chance(config_.duplicate_pct);
 
   if (reorder_held_) {
     // This unit overtakes the held one, which follows right after it.
@@ -196,7 +214,7 @@ void Direction::admit(Chunk chunk, MonoTime now) {
     ++counters_.duplicated;
     schedule(chunk, now);
   }
-  if (chance(config_.reorder_pct)) {
+  if (dice_.chance(config_.reorder_pct)) {
     reorder_held_ = Held{std::move(chunk), now + from_ms(config_.reorder_max_hold_ms)};
     return;
   }
@@ -216,7 +234,7 @@ void Direction::schedule(Chunk chunk, MonoTime now) {
   if (in_outage(tx_start, tx_end)) return drop(chunk, DropReason::outage);
 
   MonoTime due = tx_end + from_ms(config_.latency_ms);
-  if (config_.jitter_ms > 0.0) due += from_ms(uniform() * config_.jitter_ms);
+  if (config_.jitter_ms > 0.0) due += from_ms(dice_.uniform() * config_.jitter_ms);
   due = std::max(due, last_due_);  // jitter does not reorder
   if (config_.poll_interval_ms > 0.0) {
     const auto period = from_ms(config_.poll_interval_ms);
@@ -273,6 +291,7 @@ void Direction::output_dropped(const Delivery& d, DropReason reason) {
   const auto i = static_cast<std::size_t>(reason);
   counters_.dropped_units[i] += d.units;
   counters_.dropped_bytes[i] += d.bytes.size();
+  counters_.lost_bytes += d.bytes.size();
 }
 
 std::optional<MonoTime> Direction::next_event() const {

@@ -42,6 +42,7 @@ void say(const std::string& line) {
 // Fault flags given on the command line; each overrides the config file in the chosen directions.
 struct FaultFlags {
   double rate_bps = 0, latency_ms = 0, jitter_ms = 0, loss_pct = 0, dup_pct = 0, reorder_pct = 0, corrupt_pct = 0;
+  double insert_pct = 0;
   double burst_good_to_bad_pct = 0, burst_bad_to_good_pct = 0, burst_loss_in_bad_pct = 0;
   double poll_ms = 0;
   std::uint32_t bits_per_byte = 10;
@@ -69,7 +70,8 @@ bool parse_outage(const std::string& text, skytrack::link::emu::Outage& out) {
 int run(int argc, char** argv) {
   CLI::App app{"skytrack-link: relays bytes between endpoint A and endpoint B and models the slow, lossy\n"
                "autopilot pass-through (bit rate, latency, jitter, random and burst loss, duplication,\n"
-               "reordering, corruption, outages, polling). With no --config and no fault flags it is a plain\n"
+               "reordering, corruption, insertion, outages, polling), on whole frames (a packet radio) or, with\n"
+               "--framing bytes, on single bytes (a serial radio). With no --config and no fault flags it is a plain\n"
                "bridge. Endpoints: udp:HOST:PORT[@LPORT] (send to), udpin:ADDR:PORT (listen, reply to the\n"
                "sender whose MAVLink frames authenticated: --return-path, --key), serial:PATH[:BAUD] (default\n"
                "57600), pty:[LINK] (create a pty; its path is printed).\n"
@@ -90,8 +92,12 @@ int run(int argc, char** argv) {
   auto* a_opt = app.add_option("-a,--a", a, "endpoint A (overrides the config's a)");
   auto* b_opt = app.add_option("-b,--b", b, "endpoint B (overrides the config's b)");
   auto* seed_opt = app.add_option("--seed", seed, "random seed (default: from the config, else random; always printed)");
-  auto* framing_opt = app.add_option("--framing", framing, "auto (MAVLink frames where found) or raw (per read/datagram)")
-                          ->check(CLI::IsMember({"auto", "raw"}));
+  auto* framing_opt =
+      app.add_option("--framing", framing,
+                     "what a fault acts on: auto (whole MAVLink frames where found: a packet radio), raw (whole "
+                     "reads/datagrams), bytes (a serial radio: loss, bursts, corruption and insertion per byte, so "
+                     "frames arrive cut and merged; --dup-pct/--reorder-pct refused)")
+          ->check(CLI::IsMember({"auto", "raw", "bytes"}));
   app.add_option("--direction", direction, "which directions the fault flags set: both, a_to_b, b_to_a")
       ->check(CLI::IsMember({"both", "a_to_b", "b_to_a"}));
   std::string return_path;
@@ -110,13 +116,14 @@ int run(int argc, char** argv) {
   auto* bpb = app.add_option("--bits-per-byte", f.bits_per_byte, "bits counted per byte (10 = UART 8N1)")->check(CLI::Range(8, 12));
   auto* lat = app.add_option("--latency-ms", f.latency_ms, "fixed delay")->check(CLI::NonNegativeNumber);
   auto* jit = app.add_option("--jitter-ms", f.jitter_ms, "extra delay, uniform in [0, N] (order kept)")->check(CLI::NonNegativeNumber);
-  auto* loss = app.add_option("--loss-pct", f.loss_pct, "random loss per frame/unit, %")->check(CLI::Range(0.0, 100.0));
+  auto* loss = app.add_option("--loss-pct", f.loss_pct, "random loss per frame/unit (per byte with --framing bytes), %")->check(CLI::Range(0.0, 100.0));
   auto* bgb = app.add_option("--burst-good-to-bad-pct", f.burst_good_to_bad_pct, "Gilbert-Elliott: chance per unit of entering a burst, %")->check(CLI::Range(0.0, 100.0));
   auto* bbg = app.add_option("--burst-bad-to-good-pct", f.burst_bad_to_good_pct, "Gilbert-Elliott: chance per unit of leaving it, %")->check(CLI::Range(0.0, 100.0));
   auto* bbl = app.add_option("--burst-loss-in-bad-pct", f.burst_loss_in_bad_pct, "loss inside a burst, %")->check(CLI::Range(0.0, 100.0));
   auto* dup = app.add_option("--dup-pct", f.dup_pct, "duplication, %")->check(CLI::Range(0.0, 100.0));
   auto* reo = app.add_option("--reorder-pct", f.reorder_pct, "reordering (a unit is delivered after the next), %")->check(CLI::Range(0.0, 100.0));
-  auto* cor = app.add_option("--corrupt-pct", f.corrupt_pct, "one byte of a unit changed, %")->check(CLI::Range(0.0, 100.0));
+  auto* cor = app.add_option("--corrupt-pct", f.corrupt_pct, "one byte of a unit changed (each byte with --framing bytes), %")->check(CLI::Range(0.0, 100.0));
+  auto* ins = app.add_option("--insert-pct", f.insert_pct, "--framing bytes: a random byte inserted after each byte, %")->check(CLI::Range(0.0, 100.0));
   auto* out = app.add_option("--outage", f.outages, "T1:T2 seconds since start, link down (repeatable; replaces the config's)");
   auto* mtu = app.add_option("--mtu", f.mtu, "most bytes per write/datagram out (0 = one unit per write)");
   auto* poll = app.add_option("--poll-ms", f.poll_ms, "deliver only every N ms, in bursts (Piccolo polling)")->check(CLI::NonNegativeNumber);
@@ -167,6 +174,7 @@ int run(int argc, char** argv) {
     if (*dup) d->duplicate_pct = f.dup_pct;
     if (*reo) d->reorder_pct = f.reorder_pct;
     if (*cor) d->corrupt_pct = f.corrupt_pct;
+    if (*ins) d->insert_pct = f.insert_pct;
     if (*out) d->outages = outages;
     if (*mtu) d->mtu_bytes = f.mtu;
     if (*poll) d->poll_interval_ms = f.poll_ms;

@@ -5,7 +5,8 @@
 //   a: udpin:127.0.0.1:14600        # endpoint strings, see skytrack/shared/endpoint.hpp
 //   b: serial:/dev/ttyUSB0:57600
 //   seed: 42                        # optional; random (and printed) when absent
-//   framing: auto                   # auto: MAVLink frames where found, else per read | raw
+//   framing: auto                   # auto: MAVLink frames where found, else per read | raw | bytes
+//                                   # (bytes: a serial line, faults per byte; no duplicate/reorder)
 //   frame_timeout_ms: 250           # a partial frame held this long goes out as raw bytes
 //   stats_interval_s: 0             # print counters every N s (0 = only on SIGUSR1 and exit)
 //   return_path: authenticated      # who a udpin side answers: authenticated | any (see relay.hpp)
@@ -57,7 +58,7 @@ struct EmulatorConfig {
 [[nodiscard]] std::vector<config::ConfigError> load_emulator_config_file(const std::filesystem::path& file,
                                                                          EmulatorConfig& config);
 
-// "auto" / "raw"
+// "auto" / "raw" / "bytes"
 [[nodiscard]] std::optional<Framing> parse_framing(const std::string& text);
 
 }  // namespace skytrack::link::emu

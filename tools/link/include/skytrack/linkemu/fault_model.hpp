@@ -6,6 +6,12 @@
 //   ─▶ serialisation at rate_bps (bits_per_byte per byte, as a UART) ─▶ latency + jitter
 //   ─▶ polling cadence ─▶ writes of at most mtu_bytes
 //
+// Framing::bytes is the serial radio: loss (random and burst), corruption and insertion act on single
+// bytes (byte_faults.hpp), so a frame arrives cut in the middle, glued to the next one, or with garbage
+// inside; the receiver's parser has to resynchronise. A serial line neither duplicates nor reorders, so
+// those faults are refused in that mode (EmulatorConfig::validate). The other framings keep whole units:
+// a packet radio loses whole packets.
+//
 // Outages are windows [start_s, end_s) in seconds since the emulator started: a unit is lost if it
 // arrives in one, or if its transmission on the emulated link overlaps one. Jitter never reorders
 // (a serial line keeps order); only reorder_pct does.
@@ -31,7 +37,8 @@ struct Outage {
   friend bool operator==(const Outage&, const Outage&) = default;
 };
 
-// Gilbert–Elliott two-state burst loss, evaluated once per unit. Off while good_to_bad_pct is 0.
+// Gilbert–Elliott two-state burst loss, evaluated once per unit (per byte with framing bytes). Off while
+// good_to_bad_pct is 0.
 //
 //        good_to_bad_pct
 //   GOOD ───────────────▶ BAD        a unit is lost with loss_in_good_pct in GOOD,
@@ -47,7 +54,7 @@ struct BurstLossConfig {
 };
 
 struct LossConfig {
-  double random_pct = 0.0;  // independent loss per unit
+  double random_pct = 0.0;  // independent loss per unit (framing bytes: per byte)
   BurstLossConfig burst;
   [[nodiscard]] FieldErrors validate() const;
 };
@@ -61,7 +68,8 @@ struct DirectionConfig {
   double duplicate_pct = 0.0;  // chance a unit is delivered twice
   double reorder_pct = 0.0;    // chance a unit is held back and delivered after the next one
   double reorder_max_hold_ms = 200.0;  // a held unit goes anyway after this long
-  double corrupt_pct = 0.0;    // chance one byte of a unit is changed
+  double corrupt_pct = 0.0;    // chance one byte of a unit is changed (framing bytes: each byte)
+  double insert_pct = 0.0;     // framing bytes only: chance a random byte is inserted after each byte
   std::vector<Outage> outages;
   std::size_t mtu_bytes = 0;         // most bytes per write out; 0 = one unit per write
   double poll_interval_ms = 0.0;     // deliver only at poll ticks (the Piccolo ground station polls)
@@ -72,13 +80,30 @@ struct DirectionConfig {
   [[nodiscard]] bool transparent() const;
 };
 
-enum class Framing { automatic, raw };  // automatic: MAVLink frames where found, else per read
+// automatic: MAVLink frames where found, else per read; raw: per read/datagram; bytes: a serial line,
+// faults per byte (frames found only to count the damaged ones).
+enum class Framing { automatic, raw, bytes };
 [[nodiscard]] const char* to_string(Framing f);
+
+// The emulator's random source: one seeded generator per direction, so a seed replays a run.
+class Dice {
+ public:
+  explicit Dice(std::uint64_t seed) : rng_{seed} {}
+  [[nodiscard]] double uniform() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }  // [0, 1)
+  [[nodiscard]] bool chance(double pct) { return pct > 0.0 && uniform() * 100.0 < pct; }
+  [[nodiscard]] std::uint8_t byte() { return static_cast<std::uint8_t>(rng_() >> 56); }
+
+ private:
+  std::mt19937_64 rng_;
+};
 
 enum class DropReason : std::uint8_t { outage, random_loss, burst_loss, queue_full, output_blocked, no_peer, write_error };
 inline constexpr std::size_t kDropReasonCount = 7;
 [[nodiscard]] const char* to_string(DropReason r);
 
+// With framing bytes a unit is what one read brought (one frame or a run between frames); dropped_*
+// for random_loss and burst_loss count runs of lost bytes (dropped_bytes their bytes), corrupted counts
+// bytes changed, and frames_delivered only frames that left without a fault in them.
 struct DirectionCounters {
   std::uint64_t bytes_in = 0;
   std::uint64_t units_in = 0;   // frames + raw chunks
@@ -91,6 +116,9 @@ struct DirectionCounters {
   std::uint64_t duplicated = 0;
   std::uint64_t reordered = 0;
   std::uint64_t corrupted = 0;
+  std::uint64_t inserted = 0;        // bytes added (framing bytes)
+  std::uint64_t lost_bytes = 0;      // all reasons
+  std::uint64_t damaged_frames = 0;  // framing bytes: frames with a byte lost, changed or added
   std::uint64_t queued_units = 0;  // inside the link now
   std::uint64_t queued_bytes = 0;
   std::uint64_t queue_high_water_bytes = 0;
@@ -140,17 +168,16 @@ class Direction {
   };
 
   void admit(Chunk chunk, MonoTime now);
+  void admit_bytes(Chunk chunk, MonoTime now);
   void schedule(Chunk chunk, MonoTime now);
   void drop(const Chunk& chunk, DropReason reason);
-  [[nodiscard]] bool chance(double pct);
-  [[nodiscard]] double uniform();  // [0, 1)
   [[nodiscard]] bool in_outage(MonoTime from, MonoTime to) const;
   [[nodiscard]] MonoTime after_start(double seconds) const;
 
   DirectionConfig config_;
   Framing framing_;
   MonoTime start_;
-  std::mt19937_64 rng_;
+  Dice dice_;
   FrameScanner scanner_;
   std::chrono::nanoseconds frame_timeout_{std::chrono::milliseconds{250}};
   MonoTime held_since_{};
