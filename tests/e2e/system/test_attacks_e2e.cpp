@@ -127,8 +127,10 @@ TEST(EndToEnd, AttackerFramesChangeNothingAndAreCountedByReason) {
 TEST(EndToEnd, CorruptingSerialLinkExecutesNoWrongCommandAndCountsBadFrames) {
   SystemOptions o;
   o.seed = 612;
-  // About a fifth of the frames mangled on the serial line: bytes changed, added and lost inside them.
-  o.uplink_flags = {"--rate-bps", "57600", "--corrupt-pct", "0.25", "--insert-pct", "0.15", "--loss-pct", "0.1"};
+  // About a fifth of the frames mangled on the serial line up: bytes changed, added and lost inside them
+  // (the answers come back clean: a 260-byte CAMERA_INFORMATION, sent once, would rarely survive).
+  o.uplink_flags = {"--direction", "a_to_b", "--rate-bps", "57600", "--corrupt-pct", "0.25", "--insert-pct", "0.15",
+                    "--loss-pct", "0.1"};
   System sys{o};
   ASSERT_TRUE(sys.wait_for_payload());
   auto& peer = sys.peer();
