@@ -199,6 +199,15 @@ skytrack::expected<void, TrackError> TrackerImpl::init_from_template(const cv::M
   return {};
 }
 
+skytrack::expected<void, TrackError> TrackerImpl::init_from_template(const cv::Mat& patch, double t_s,
+                                                                    cv::Point2d centre_px) {
+  if (!std::isfinite(centre_px.x) || !std::isfinite(centre_px.y)) return skytrack::unexpected(TrackError::NonFiniteInput);
+  if (auto ok = init_from_template(patch, t_s); !ok) return ok;
+  kf_.reset({centre_px.x, centre_px.y});
+  whole_frame_next_ = false;
+  return {};
+}
+
 void TrackerImpl::set_scale_hint(double scale) {
   if (std::isfinite(scale) && scale > 0.0) scale_hint_ = scale;
 }
@@ -335,9 +344,14 @@ skytrack::expected<void, TrackError> Tracker::init(const cv::Mat& frame, const c
 skytrack::expected<void, TrackError> Tracker::init_from_template(const cv::Mat& patch, double t_s) {
   return impl_->init_from_template(patch, t_s);
 }
+skytrack::expected<void, TrackError> Tracker::init_from_template(const cv::Mat& patch, double t_s,
+                                                                cv::Point2d centre_px) {
+  return impl_->init_from_template(patch, t_s, centre_px);
+}
 skytrack::expected<TrackResult, TrackError> Tracker::update(const cv::Mat& frame, double t_s) {
   return impl_->update(frame, t_s);
 }
+void Tracker::redetect_next() { impl_->redetect_next(); }
 void Tracker::set_scale_hint(double scale) { impl_->set_scale_hint(scale); }
 void Tracker::add_image_shift(cv::Point2d shift_px) { impl_->add_image_shift(shift_px); }
 const Params& Tracker::params() const { return impl_->params; }

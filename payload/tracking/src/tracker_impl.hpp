@@ -43,6 +43,8 @@ class TrackerImpl {
 
   skytrack::expected<void, TrackError> init(const cv::Mat& frame, const cv::Rect& box, double t_s);
   skytrack::expected<void, TrackError> init_from_template(const cv::Mat& patch, double t_s);
+  skytrack::expected<void, TrackError> init_from_template(const cv::Mat& patch, double t_s, cv::Point2d centre_px);
+  void redetect_next() { whole_frame_next_ = true; }
   skytrack::expected<TrackResult, TrackError> update(const cv::Mat& frame, double t_s);
   void set_scale_hint(double scale);
   void add_image_shift(cv::Point2d shift_px);

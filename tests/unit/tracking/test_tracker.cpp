@@ -176,6 +176,28 @@ TEST(TrackerStored, StoredTemplateIsFoundByWholeFrameSearch) {
   }
 }
 
+// The ground station's patch of a selection whose frame the payload no longer has: it says where it was,
+// and the first search is a window around that place, not the whole frame.
+TEST(TrackerStored, APlacedTemplateIsSearchedAroundItsPlaceFirst) {
+  SyntheticScene scene(3, {320, 240}, 32);
+  const cv::Point2d at(200, 90);
+  const cv::Mat first = scene.render({at});
+  for (const Params& p : {Params::paper(), Params::defaults()}) {
+    Tracker t(p);
+    ASSERT_TRUE(t.init_from_template(first(scene.box_at(at)).clone(), 0.0, {204, 86}).has_value());
+    const auto r = t.update(first, kFrameS);
+    ASSERT_TRUE(r.has_value());
+    EXPECT_TRUE(r->found);
+    EXPECT_NE(r->search_window, cv::Rect(0, 0, 320, 240)) << "searched the whole frame";
+    EXPECT_TRUE(r->search_window.contains(cv::Point(200, 90)));
+    EXPECT_NEAR(r->position.x, at.x, 1.5);
+    EXPECT_NEAR(r->position.y, at.y, 1.5);
+  }
+  Tracker t;
+  EXPECT_EQ(t.init_from_template(first(scene.box_at(at)).clone(), 0.0, {std::nan(""), 5}).error(),
+            TrackError::NonFiniteInput);
+}
+
 TEST(TrackerHints, ImageShiftMovesThePrediction) {
   SyntheticScene scene(4, {320, 240}, 32);
   Params p = Params::paper();

@@ -27,7 +27,7 @@ namespace skytrack::tracking {
 //      └── new template ────┴──────found─────────┴──────────────found──────────────────┘
 //
 // ACQUIRING: after init(); init() searches a window around the given box, init_from_template() the
-// whole frame. COASTING: no detection this frame, the Kalman prediction goes on and its window grows.
+// whole frame (or, given a centre, a window around it). COASTING: no detection this frame, the Kalman prediction goes on and its window grows.
 // LOST: the window is no longer worth searching; every update() searches the whole frame.
 enum class TrackState { Acquiring, Tracking, Coasting, Lost };
 [[nodiscard]] std::string_view to_string(TrackState state);
@@ -184,9 +184,19 @@ class Tracker {
   [[nodiscard]] skytrack::expected<void, TrackError> init(const cv::Mat& frame, const cv::Rect& box, double t_s);
   // Stored template (autonomous mode): whole-frame search from the next update.
   [[nodiscard]] skytrack::expected<void, TrackError> init_from_template(const cv::Mat& patch, double t_s);
+  // A template from elsewhere with a prior on where the target was at t_s (frame pixels of the frames
+  // to come): the Kalman filter starts there, so the first update searches the window around its
+  // prediction, not the whole frame; not found there, the window grows and LOST searches everywhere.
+  // (The ground station's own patch of a selection whose frame the payload no longer has.)
+  [[nodiscard]] skytrack::expected<void, TrackError> init_from_template(const cv::Mat& patch, double t_s,
+                                                                        cv::Point2d centre_px);
   // t_s: capture time in seconds (any epoch, increasing) → the real dt in A and Q.
   [[nodiscard]] skytrack::expected<TrackResult, TrackError> update(const cv::Mat& frame, double t_s);
 
+  // The next update searches the whole frame (re-detection, as in LOST): the caller knows the target may
+  // be anywhere by now (a selection seconds old), where a window around the old place would hold only
+  // background, whose best peak the first search (no score history yet) would take.
+  void redetect_next();
   // Scale of the target relative to the template, e.g. from altitude (altitude_at_init / altitude_now).
   void set_scale_hint(double scale);
   // Image motion the gimbal itself causes since the last update (px, added to the next prediction).
