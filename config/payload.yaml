@@ -59,8 +59,11 @@ watchdogs:
   setpoint_timeout_ms: 500  # a joystick setpoint older than this means zero rate (the gimbal parameter
                             # GMB_MAN_TOUT, settable in flight, is a second such limit: the shorter wins)
 
-frame_buffer:
-  frames: 90              # recent full-resolution frames kept for selections by frame id
+frame_buffer:             # full-resolution frames kept for selections by frame id: by time, within a byte bound
+  keep_s: 30              # the frames sent to the ground (the only ones an operator draws on) are kept this long
+  recent_s: 1             # every frame is kept this long
+  max_mib: 64             # never more than this for all of them (64 MiB: ~70 640x480 BGR frames, on a
+                          # PC/104-class computer with 512 MiB); a camera whose one frame exceeds it is refused
   max_target_speed_px_s: 150  # search window growth per second of the selection's age
   min_window_px: 32
 

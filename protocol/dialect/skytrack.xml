@@ -156,6 +156,12 @@
       <field type="uint8_t" name="chunk_size" units="bytes">Data bytes in every chunk but the last (1..200).</field>
       <field type="uint16_t" name="chunk_count">Number of chunks (= ceil(byte_count / chunk_size)).</field>
       <field type="uint8_t" name="flags" enum="SKYTRACK_TEMPLATE_FLAGS" display="bitmask">What to do with the template once complete.</field>
+      <extensions/>
+      <field type="uint32_t" name="frame_id">Where the patch was cut, when it was: the payload frame (SKYTRACK_FRAME_CHUNK.frame_id) the ground station cut it from because the payload no longer had it (SKYTRACK_SELECTION_STATUS_UNKNOWN_FRAME). With box_width and box_height 0 the patch has no place and the whole frame is searched.</field>
+      <field type="uint16_t" name="box_x" units="pix">Left edge of the patch in that frame, in the camera's full-resolution pixels.</field>
+      <field type="uint16_t" name="box_y" units="pix">Top edge of the patch in that frame, in camera pixels.</field>
+      <field type="uint16_t" name="box_width" units="pix">Its width in camera pixels; the payload scales the patch (cut from a sampled-down frame) to it.</field>
+      <field type="uint16_t" name="box_height" units="pix">Its height in camera pixels.</field>
     </message>
     <message id="60203" name="SKYTRACK_TEMPLATE_CHUNK">
       <description>Sender to receiver: one piece of a template patch.

@@ -22,21 +22,17 @@ using detail::short_name;
 
 namespace {
 constexpr std::size_t kMaxEvents = 200;
+// Sampled frames kept for a selection's fallback: an operator may take a minute to draw (1 Hz, ~10 KB each).
+constexpr std::size_t kRecentFrames = 64;
+constexpr std::size_t kRecentFrameBytes = std::size_t{8} << 20;
 constexpr auto kHeartbeatPeriod = 1s;
 constexpr auto kTimesyncPeriod = 1s;
-constexpr auto kSelectionGiveUp = 30s;
 constexpr auto kParamGiveUp = 10s;
 }  // namespace
 
 double TrackerView::error_px() const {
   if (!std::isfinite(x_px) || !std::isfinite(y_px) || frame_w <= 0 || frame_h <= 0) return std::nan("");
   return std::hypot(x_px - frame_w / 2.0, y_px - frame_h / 2.0);
-}
-
-std::string SelectionOutcome::describe() const {
-  if (!answered) return "no SKYTRACK_SELECTION_RESULT";
-  return short_name(protocol::to_string(static_cast<protocol::SkytrackSelectionStatus>(result)),
-                    "SKYTRACK_SELECTION_STATUS_");
 }
 
 GroundStation::GroundStation(const GcsConfig& config, const Clock& clock)
@@ -146,21 +142,7 @@ void GroundStation::tick() {
     send(ts, link::Priority::command);
   }
   for (const auto& c : commands_.due(now)) send(c, link::Priority::command);
-  for (auto it = selections_.begin(); it != selections_.end();) {
-    auto& s = it->second;
-    if (now - s.last_sent >= std::chrono::milliseconds{config_.commands.ack_timeout_ms}) {
-      if (s.attempts * config_.commands.ack_timeout_ms >= std::chrono::milliseconds{kSelectionGiveUp}.count()) {
-        event("selection " + std::to_string(it->first) + ": no answer, given up");
-        selection_results_[it->first] = SelectionOutcome{false, 0};
-        it = selections_.erase(it);
-        continue;
-      }
-      s.last_sent = now;
-      ++s.attempts;
-      send(s.message, link::Priority::command);
-    }
-    ++it;
-  }
+  resend_selections(now);
   for (auto it = param_resend_.begin(); it != param_resend_.end();) {
     auto& pending = it->second;
     if (now - pending.since >= kParamGiveUp) {
@@ -227,6 +209,7 @@ void GroundStation::tick() {
       event(text);
     }
   }
+  fallback_progress();
 }
 
 std::optional<protocol::Message> GroundStation::next_bulk() {
@@ -266,15 +249,7 @@ void GroundStation::on_message(const protocol::Message& message, std::uint8_t sy
                            short_name(protocol::to_string(static_cast<protocol::MavResult>(m.result)), "MAV_RESULT_"));
                    }
                  },
-                 [&](const msg::SkytrackSelectionResult& m) {
-                   uplink_heard();
-                   if (selections_.erase(m.request_id) > 0) {
-                     SelectionOutcome o{true, m.result};
-                     selection_results_[m.request_id] = o;
-                     event("selection " + std::to_string(m.request_id) + " (frame " + std::to_string(m.frame_id) +
-                           "): " + o.describe());
-                   }
-                 },
+                 [&](const msg::SkytrackSelectionResult& m) { on_selection_result(m); },
                  [&](const msg::SkytrackTemplateAck& m) {
                    uplink_heard();
                    if (upload_) upload_->on_ack(m, now);
@@ -282,6 +257,12 @@ void GroundStation::on_message(const protocol::Message& message, std::uint8_t sy
                  [&](const msg::SkytrackFrameChunk& m) {
                    if (auto done = reassembler_.on_chunk(m, now)) {
                      latest_frame_ = ReceivedFrame{done->header, std::move(done->jpeg), now};
+                     recent_frames_.push_back(*latest_frame_);
+                     recent_frame_bytes_ += latest_frame_->jpeg.size();
+                     while (recent_frames_.size() > kRecentFrames || recent_frame_bytes_ > kRecentFrameBytes) {
+                       recent_frame_bytes_ -= recent_frames_.front().jpeg.size();
+                       recent_frames_.pop_front();
+                     }
                      if (on_frame_) on_frame_(*latest_frame_);
                    }
                  },
@@ -346,51 +327,24 @@ CommandId GroundStation::point_gimbal(double pitch_deg, double yaw_deg, std::opt
                  config_.identity.gimbal_component, timeout_s);  // gimbal commands go to (and are acked by) the gimbal
 }
 
-std::uint16_t GroundStation::select(std::uint32_t frame_id, PixelRect box, int frame_w, int frame_h) {
-  const std::uint16_t id = next_request_id_++;
-  // The box is in the pixels of the frame as shown; sampled frames may be scaled down from the camera's,
-  // whose size the tracker status reports. The payload cuts from its own full-size copy, so scale up.
-  const int cam_w = view_.tracker.frame_w, cam_h = view_.tracker.frame_h;
-  if (cam_w > 0 && cam_h > 0 && frame_w > 0 && frame_h > 0 && (cam_w != frame_w || cam_h != frame_h)) {
-    const double sx = static_cast<double>(cam_w) / frame_w, sy = static_cast<double>(cam_h) / frame_h;
-    box = PixelRect{static_cast<int>(std::lround(box.x * sx)), static_cast<int>(std::lround(box.y * sy)),
-                    static_cast<int>(std::lround(box.w * sx)), static_cast<int>(std::lround(box.h * sy))};
-    frame_w = cam_w;
-    frame_h = cam_h;
-  }
-  msg::SkytrackTrackSelection s;
-  s.target_system = config_.identity.payload_system;
-  s.target_component = config_.identity.camera_component;
-  s.request_id = id;
-  s.frame_id = frame_id;
-  s.x = static_cast<std::uint16_t>(std::max(0, box.x));
-  s.y = static_cast<std::uint16_t>(std::max(0, box.y));
-  s.width = static_cast<std::uint16_t>(std::max(0, box.w));
-  s.height = static_cast<std::uint16_t>(std::max(0, box.h));
-  s.frame_width = static_cast<std::uint16_t>(frame_w);
-  s.frame_height = static_cast<std::uint16_t>(frame_h);
-  selections_[id] = PendingSelection{s, clock_.now(), 1};
-  send(s, link::Priority::command);
-  event("selection " + std::to_string(id) + " sent: frame " + std::to_string(frame_id) + " box " +
-        std::to_string(box.x) + "," + std::to_string(box.y) + " " + std::to_string(box.w) + "x" + std::to_string(box.h));
-  return id;
-}
-
-std::optional<SelectionOutcome> GroundStation::selection_outcome(std::uint16_t request_id) const {
-  if (auto it = selection_results_.find(request_id); it != selection_results_.end()) return it->second;
-  return std::nullopt;
-}
-
-expected<void, std::string> GroundStation::upload_template(transfer::TemplateImage image, std::uint8_t flags) {
+expected<void, std::string> GroundStation::upload_template(transfer::TemplateImage image, std::uint8_t flags,
+                                                           std::optional<transfer::Placement> placement) {
   transfer::SenderConfig sc;
   sc.target_system = config_.identity.payload_system;
   sc.target_component = config_.identity.camera_component;
   sc.flags = flags;
+  sc.placement = placement;
   const auto w = image.width, h = image.height;
   const std::uint16_t transfer_id = next_transfer_id_;
   next_transfer_id_ = static_cast<std::uint16_t>(transfer_id == 0xFFFF ? 1 : transfer_id + 1);  // 0 is no transfer
   auto sender = transfer::make_sender(std::move(image), transfer_id, sc, clock_.now());
   if (!sender) return unexpected(std::string{"template refused before sending: "} + std::string{transfer::to_string(sender.error())});
+  if (fallback_) {  // a selection's fallback upload is replaced: that selection has failed
+    selection_results_[fallback_->request_id] =
+        SelectionOutcome{true, static_cast<std::uint8_t>(protocol::SkytrackSelectionStatus::UNKNOWN_FRAME), true, false,
+                         "the fallback upload was replaced by another upload"};
+    fallback_.reset();
+  }
   upload_.emplace(std::move(*sender));
   last_upload_state_ = transfer::UploadState::InProgress;
   view_.upload = UploadView{true, std::string{transfer::to_string(transfer::UploadState::InProgress)}, upload_->progress().chunks_total, 0, 0, {}};

@@ -190,7 +190,13 @@ void read_config(Node root, PayloadConfig& c) {
     r.read("setpoint_timeout_ms", c.watchdogs.setpoint_timeout_ms);
   }
   if (const Node r = root.child("frame_buffer"); r.expect_map()) {
-    r.read("frames", c.frame_buffer.frames);
+    if (r.has("frames")) {  // known, so refused by this reason alone
+      (void)r.child("frames");
+      r.error("frames", "the ring is bounded by time and bytes now, not a count: use keep_s, recent_s and max_mib");
+    }
+    r.read("keep_s", c.frame_buffer.keep_s);
+    r.read("recent_s", c.frame_buffer.recent_s);
+    r.read("max_mib", c.frame_buffer.max_mib);
     r.read("max_target_speed_px_s", c.frame_buffer.max_target_speed_px_s);
     r.read("min_window_px", c.frame_buffer.min_window_px);
   }
@@ -239,7 +245,9 @@ void validate_links_and_rates(const PayloadConfig& c, FieldErrors& p) {
   check_range(p, "telemetry.frame_max_width", t.frame_max_width, 16, 4096);
   check_range(p, "watchdogs.gcs_timeout_ms", c.watchdogs.gcs_timeout_ms, 100, 600000);
   check_range(p, "watchdogs.setpoint_timeout_ms", c.watchdogs.setpoint_timeout_ms, 10, 60000);
-  check_range(p, "frame_buffer.frames", c.frame_buffer.frames, 1, 1000);
+  check_range(p, "frame_buffer.keep_s", c.frame_buffer.keep_s, 0.1, 3600);
+  check_range(p, "frame_buffer.recent_s", c.frame_buffer.recent_s, 0, 60);
+  check_range(p, "frame_buffer.max_mib", c.frame_buffer.max_mib, 1, 65536);
   check_range(p, "frame_buffer.max_target_speed_px_s", c.frame_buffer.max_target_speed_px_s, 0, 10000);
   check_range(p, "frame_buffer.min_window_px", c.frame_buffer.min_window_px, 0, 4096);
   check_range(p, "stats.print_interval_s", c.stats.print_interval_s, 0, 3600);

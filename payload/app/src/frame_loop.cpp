@@ -12,10 +12,6 @@
 namespace skytrack::payload {
 namespace {
 
-// Templates are initialised this long before the frame they come from, so that update() on that
-// very frame (or any later one) sees increasing time.
-constexpr double init_lead_s = 1e-3;
-
 TrackPhase to_phase(tracking::TrackState s) {
   switch (s) {
     case tracking::TrackState::Acquiring: return TrackPhase::acquiring;
@@ -26,30 +22,7 @@ TrackPhase to_phase(tracking::TrackState s) {
   return TrackPhase::idle;
 }
 
-std::string size_text(const cv::Size& s, TemplateSource src) {
-  return std::to_string(s.width) + "x" + std::to_string(s.height) + " (" + std::string{to_string(src)} + ")";
-}
-
-// The patch in the frame's pixel type, since the tracker matches like with like.
-cv::Mat like_frame(const cv::Mat& patch, const cv::Mat& frame) {
-  if (patch.channels() == frame.channels()) return patch;
-  cv::Mat out;
-  cv::cvtColor(patch, out, frame.channels() == 3 ? cv::COLOR_GRAY2BGR : cv::COLOR_BGR2GRAY);
-  return out;
-}
-
 }  // namespace
-
-SelectionOutcome to_outcome(SelectionError e) {
-  switch (e) {
-    case SelectionError::unknown_frame: return SelectionOutcome::unknown_frame;
-    case SelectionError::outside_frame: return SelectionOutcome::out_of_frame;
-    case SelectionError::too_small: return SelectionOutcome::too_small;
-    case SelectionError::too_large: return SelectionOutcome::too_large;
-    case SelectionError::zero_variance: return SelectionOutcome::zero_variance;
-  }
-  return SelectionOutcome::rejected;
-}
 
 FrameLoop::FrameLoop(FrameLoopSettings settings, camera::Camera& camera, gimbal::GimbalDriver& driver,
                      const Clock& clock, LoopStats& stats, EventSink on_event)
@@ -62,7 +35,7 @@ FrameLoop::FrameLoop(FrameLoopSettings settings, camera::Camera& camera, gimbal:
       epoch_{clock.now()},
       tracker_{settings_.tracker},
       law_{settings_.control, gimbal::CameraModel{}, driver.capabilities()},
-      ring_{static_cast<std::size_t>(std::max(1, settings_.ring_frames))},
+      ring_{settings_.ring},
       manual_{settings_.setpoint_timeout},
       camera_backoff_{settings_.camera_backoff} {
   const auto info = camera_.info();
@@ -190,7 +163,8 @@ void FrameLoop::step_with_frame(const camera::Frame& frame, std::deque<LoopReque
     att_cap.tilt_rad -= att_cap.tilt_rate_rads * back_s;
     att_cap.stamp = frame.capture_time;
   }
-  ring_.push(BufferedFrame{frame.id, frame.capture_time, frame.image, att_cap.pan_rad, att_cap.tilt_rad});
+  ring_.push(BufferedFrame{frame.id, frame.capture_time, frame.image, att_cap.pan_rad, att_cap.tilt_rad, false});
+  history_.push(FrameMeta{frame.id, frame.capture_time, att_cap.pan_rad, att_cap.tilt_rad});
 
   for (auto& r : batch) apply(r, &frame);
 
@@ -265,104 +239,6 @@ void FrameLoop::apply(LoopRequest& request, const camera::Frame* current) {
         }
       },
       request);
-}
-
-bool FrameLoop::start_on_frame(const cv::Mat& image, const cv::Rect& box, MonoTime capture, TemplateSource source) {
-  tracking::Tracker fresh{settings_.tracker};
-  auto ok = fresh.init(image, box, t_s(capture) - init_lead_s);
-  if (!ok) {
-    emit(StatusDone{make_event(EventKind::template_rejected, tracking::to_string(ok.error()))});
-    return false;
-  }
-  tracker_ = std::move(fresh);
-  tracker_ready_ = true;
-  last_result_.reset();
-  mode_.engage(source);
-  manual_.release();
-  law_.reset();
-  emit(StatusDone{make_event(EventKind::template_accepted, size_text(box.size(), source))});
-  return true;
-}
-
-void FrameLoop::apply_selection(const SelectRequest& r, const camera::Frame& current) {
-  const auto reject = [&](SelectionOutcome o, std::string_view why) {
-    emit(SelectionDone{r.reply, r.request_id, r.frame_id, o});
-    emit(StatusDone{make_event(EventKind::template_rejected, why)});
-  };
-  if ((r.frame_width > 0 && r.frame_width != current.image.cols) ||
-      (r.frame_height > 0 && r.frame_height != current.image.rows)) {
-    reject(SelectionOutcome::out_of_frame, "frame size differs from the camera's");
-    return;
-  }
-  const auto source = ring_.find(r.frame_id);
-  const gimbal::Attitude now_att = last_capture_attitude_.value_or(driver_.attitude());
-  cv::Point2d shift{0, 0};
-  if (source) {
-    gimbal::Attitude then;
-    then.pan_rad = source->pan_rad;
-    then.tilt_rad = source->tilt_rad;
-    shift = image_shift(then, now_att);
-  }
-  const auto cut = cut_selection(ring_, r.frame_id, r.box, current.capture_time, current.image.size(), shift,
-                                 settings_.selection);
-  if (!cut) {
-    reject(to_outcome(cut.error()), to_string(cut.error()));
-    return;
-  }
-  // The template comes from the frame the operator saw; the tracker then predicts across the
-  // elapsed time (its window grows with it) and is told how far the gimbal moved the scene since.
-  if (!start_on_frame(source->image, cut->box, source->capture_time, TemplateSource::selection)) {
-    emit(SelectionDone{r.reply, r.request_id, r.frame_id, SelectionOutcome::rejected});
-    return;
-  }
-  last_capture_attitude_ = gimbal::Attitude{source->pan_rad, source->tilt_rad, 0, 0, source->capture_time, true};
-  emit(SelectionDone{r.reply, r.request_id, r.frame_id, SelectionOutcome::accepted});
-}
-
-void FrameLoop::apply_track_command(const TrackCommandRequest& r, const camera::Frame& current) {
-  const double w = current.image.cols;
-  const double h = current.image.rows;
-  cv::Rect2d box;
-  if (const auto* p = std::get_if<TrackPoint>(&r.what)) {
-    const double side = p->radius > 0 ? 2.0 * p->radius * w : settings_.track_point_side_px;
-    box = {p->x * w - side / 2, p->y * h - side / 2, side, side};
-  } else {
-    const auto& q = std::get<TrackRectangle>(r.what);
-    box = {q.x0 * w, q.y0 * h, (q.x1 - q.x0) * w, (q.y1 - q.y0) * h};
-  }
-  const cv::Rect px = cv::Rect{static_cast<int>(std::lround(box.x)), static_cast<int>(std::lround(box.y)),
-                               static_cast<int>(std::lround(box.width)), static_cast<int>(std::lround(box.height))} &
-                      cv::Rect{0, 0, current.image.cols, current.image.rows};
-  if (auto bad = check_template(px.area() > 0 ? current.image(px) : cv::Mat{}, current.image.size(),
-                                settings_.selection)) {
-    emit(StatusDone{make_event(EventKind::template_rejected, to_string(*bad))});
-    emit(CommandDone{r.reply, r.command, MavResult::failed});
-    return;
-  }
-  const bool ok = start_on_frame(current.image, px, current.capture_time, TemplateSource::track_command);
-  emit(CommandDone{r.reply, r.command, ok ? MavResult::accepted : MavResult::failed});
-}
-
-void FrameLoop::apply_template(const TemplateRequest& r, const camera::Frame* current) {
-  if (current == nullptr) return;  // (deferred by step() until a frame exists)
-  if (auto bad = check_template(r.patch, current->image.size(), settings_.selection)) {
-    emit(StatusDone{make_event(EventKind::template_rejected, to_string(*bad))});
-    return;
-  }
-  if (!r.start) return;
-  tracking::Tracker fresh{settings_.tracker};
-  auto ok = fresh.init_from_template(like_frame(r.patch, current->image), t_s(current->capture_time) - init_lead_s);
-  if (!ok) {
-    emit(StatusDone{make_event(EventKind::template_rejected, tracking::to_string(ok.error()))});
-    return;
-  }
-  tracker_ = std::move(fresh);
-  tracker_ready_ = true;
-  last_result_.reset();
-  mode_.engage(r.source);
-  manual_.release();
-  law_.reset();
-  emit(StatusDone{make_event(EventKind::template_accepted, size_text(r.patch.size(), r.source))});
 }
 
 void FrameLoop::track(const camera::Frame& frame, const gimbal::Attitude& /*att_at_capture*/) {

@@ -94,6 +94,7 @@ void FrameLoop::sample_frame(const camera::Frame& frame) {
   out.width = small.cols;
   out.height = small.rows;
   if (!cv::imencode(".jpg", small, out.jpeg, {cv::IMWRITE_JPEG_QUALITY, settings_.frame_jpeg_quality})) return;
+  ring_.mark_sampled(frame.id);  // the operator may draw on this one: kept keep_s, not recent_s
   emit(std::move(out));
 }
 

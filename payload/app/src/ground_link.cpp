@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <skytrack/gimbal/params.hpp>
 #include <skytrack/payload/command_int.hpp>
@@ -387,10 +388,22 @@ void GroundLink::finish_template(const ReplyTo& from) {
   if (!img) return;
   using TS = protocol::SkytrackTransferStatus;
   const int type = img->format == transfer::PixelFormat::Bgr8 ? CV_8UC3 : CV_8UC1;
-  const cv::Mat patch = cv::Mat(img->height, img->width, type, img->bytes.data()).clone();
+  cv::Mat patch = cv::Mat(img->height, img->width, type, img->bytes.data()).clone();
   const auto snap = frames_.snapshot();
   const cv::Size frame_size = snap.have_frame ? cv::Size{snap.width, snap.height} : cv::Size{640, 480};
-  const auto bad = check_template(patch, frame_size, settings_.selection);
+  std::optional<SelectionError> bad;
+  const auto& b = templates_.completed_begin();
+  std::optional<TemplatePlacement> placement;  // a selection's patch, cut on the ground: search where it was
+  if (b.box_width > 0 && b.box_height > 0) {
+    placement = TemplatePlacement{b.frame_id, {b.box_x, b.box_y, b.box_width, b.box_height}};
+    if (b.box_width > frame_size.width || b.box_height > frame_size.height) {
+      bad = SelectionError::too_large;  // before the resize spends memory on it
+    } else if (patch.size() != placement->box.size()) {
+      // Cut from the ground's sampled-down copy: back to the camera's scale, which the tracker matches at.
+      cv::resize(patch.clone(), patch, placement->box.size(), 0, 0, cv::INTER_LINEAR);
+    }
+  }
+  if (!bad) bad = check_template(patch, frame_size, settings_.selection);
   std::uint8_t status = static_cast<std::uint8_t>(TS::COMPLETE);
   if (bad) {
     status = static_cast<std::uint8_t>(*bad == SelectionError::zero_variance ? TS::REJECTED_ZERO_VARIANCE
@@ -407,7 +420,7 @@ void GroundLink::finish_template(const ReplyTo& from) {
     }
   }
   const bool start = (flags & static_cast<std::uint8_t>(protocol::SkytrackTemplateFlags::START_TRACKING)) != 0;
-  frames_.push(TemplateRequest{patch, TemplateSource::upload, start});
+  frames_.push(TemplateRequest{patch, TemplateSource::upload, start, placement});
 }
 
 void GroundLink::on_timesync(const msg::Timesync& m, const ReplyTo& from) {

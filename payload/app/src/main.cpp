@@ -223,6 +223,9 @@ int run(int argc, char** argv) {
   const auto info = camera.info();
   log->info("{}; camera {} {}x{} at {:.1f} fps; gimbal {}", skytrack::version_string(), info.uri, info.width_px,
             info.height_px, info.fps, driver.capabilities().backend);
+  const sp::FrameRingLimits ring{config.frame_buffer.keep_s, config.frame_buffer.recent_s,
+                                 static_cast<std::size_t>(config.frame_buffer.max_mib * 1024.0 * 1024.0)};
+  if (auto refusal = sp::ring_refusal(ring, info.width_px, info.height_px)) return fail(*refusal);
   if (!stored_template.empty()) {
     if (auto bad = sp::check_template(stored_template, {info.width_px, info.height_px}, sp::SelectionRules{})) {
       return fail("mode.template " + config.mode.template_file + ": " + std::string{sp::to_string(*bad)});
@@ -255,7 +258,7 @@ int run(int argc, char** argv) {
   sp::FrameLoopSettings fs;
   fs.tracker = config.tracker.params;
   fs.control = config.control;
-  fs.ring_frames = config.frame_buffer.frames;
+  fs.ring = ring;
   fs.selection.max_target_speed_px_s = config.frame_buffer.max_target_speed_px_s;
   fs.selection.min_window_px = config.frame_buffer.min_window_px;
   fs.setpoint_timeout = std::chrono::milliseconds{config.watchdogs.setpoint_timeout_ms};
@@ -324,7 +327,7 @@ int run(int argc, char** argv) {
   if (auto ok = ground_link.start(); !ok) return fail("links: " + ok.error().message());
 
   if (!stored_template.empty() && config.mode.autostart) {
-    frames.push(sp::TemplateRequest{stored_template, sp::TemplateSource::stored, true});
+    frames.push(sp::TemplateRequest{stored_template, sp::TemplateSource::stored, true, std::nullopt});
     log->info("autonomous mode: searching for {} from the first frame", config.mode.template_file);
   }
   if (config.stats.print_interval_s > 0) {
@@ -360,6 +363,10 @@ int run(int argc, char** argv) {
                  v.offered > 0 ? static_cast<double>(v.offer_ns_total) / static_cast<double>(v.offered) / 1e3 : 0.0,
                  static_cast<double>(v.offer_ns_max) / 1e3);
   }
+  const auto& ring_now = frames.ring();  // the frame thread has stopped
+  std::fprintf(stderr, "skytrack-payload: frame ring: %llu frames captured, high water %.1f MiB of %.1f MiB, %zu held\n",
+               static_cast<unsigned long long>(frames.frames()), static_cast<double>(ring_now.high_water_bytes()) / 1048576.0,
+               static_cast<double>(ring.max_bytes) / 1048576.0, ring_now.size());
   if (signer && !signer->save_state()) log->warn("signing state {} could not be saved at exit", state.string());
   if (downlink_signer && !downlink_signer->save_state()) {
     log->warn("signing state {}.downlink could not be saved at exit", state.string());

@@ -126,6 +126,13 @@ msg::SkytrackTemplateBegin TemplateSender::make_begin() const {
   b.chunk_size = config_.chunk_size;
   b.chunk_count = static_cast<std::uint16_t>(chunks_.size());
   b.flags = config_.flags;
+  if (const auto& at = config_.placement) {
+    b.frame_id = at->frame_id;
+    b.box_x = at->x;
+    b.box_y = at->y;
+    b.box_width = at->width;
+    b.box_height = at->height;
+  }
   return b;
 }
 
@@ -371,6 +378,7 @@ std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_chunk(const msg::Sk
     }
     a.assembled = true;
     flags_ = a.begin.flags;
+    completed_begin_ = a.begin;
     completed_ = TemplateImage{a.begin.width, a.begin.height, static_cast<PixelFormat>(a.begin.pixel_format), a.bytes};
     return std::nullopt;  // the caller's verdict (finish) is the ACK
   }

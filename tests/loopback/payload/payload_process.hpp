@@ -15,6 +15,8 @@
 #include <skytrack/test/ports.hpp>
 #include <skytrack/test/process.hpp>
 
+#include <skytrack/transfer/template_upload.hpp>
+
 #include "mav_peer.hpp"
 
 namespace skytrack::test {
@@ -67,5 +69,30 @@ struct PayloadRun {
   std::unique_ptr<MavPeer> peer;
   std::unique_ptr<Process> process;
 };
+
+// Uploads a template to the payload with the real sender; checks how it ended.
+inline void upload(MavPeer& peer, const transfer::TemplateImage& image, std::uint16_t id, transfer::UploadState want,
+                   std::uint8_t want_status = 0, const transfer::SenderConfig& config = {}) {
+  using namespace std::chrono_literals;
+  namespace msg = protocol::msg;
+  SystemClock clock;
+  auto sender = transfer::make_sender(image, id, config, clock.now());
+  ASSERT_TRUE(sender);
+  const auto end = clock.now() + 30s;
+  std::size_t seen = peer.mark();
+  while (sender->state() == transfer::UploadState::InProgress && clock.now() < end) {
+    while (auto out = sender->next(clock.now())) {
+      std::visit([&peer](const auto& x) { peer.send(x); }, *out);
+    }
+    peer.idle(10ms);
+    for (; seen < peer.received().size(); ++seen) {
+      if (auto a = peer.received()[seen].frame.as<msg::SkytrackTemplateAck>()) sender->on_ack(*a, clock.now());
+    }
+  }
+  EXPECT_EQ(sender->state(), want);
+  if (want == transfer::UploadState::Rejected) {
+    EXPECT_EQ(sender->remote_status(), want_status);
+  }
+}
 
 }  // namespace skytrack::test

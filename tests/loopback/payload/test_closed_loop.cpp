@@ -71,7 +71,7 @@ TEST(PayloadClosedLoop, SimTargetStaysCentredForSixtySimulatedSeconds) {
   Rig rig{"sim:", o};
   const cv::Mat patch = sim::snapshot_template(sim::default_sim_config(), 0.0, 4);
   ASSERT_FALSE(patch.empty());
-  rig.loop->push(TemplateRequest{patch, TemplateSource::stored, true});
+  rig.loop->push(TemplateRequest{patch, TemplateSource::stored, true, std::nullopt});
 
   const auto info = rig.camera->info();
   const cv::Point2d centre{info.width_px / 2.0, info.height_px / 2.0};

@@ -206,28 +206,6 @@ TEST(PayloadProcess, SelectionByFrameIdStartsTracking) {
   EXPECT_EQ(unknown->result, std::to_underlying(protocol::SkytrackSelectionStatus::UNKNOWN_FRAME));
 }
 
-void upload(MavPeer& peer, const transfer::TemplateImage& image, std::uint16_t id, transfer::UploadState want,
-            std::uint8_t want_status = 0) {
-  SystemClock clock;
-  auto sender = transfer::make_sender(image, id, transfer::SenderConfig{}, clock.now());
-  ASSERT_TRUE(sender);
-  const auto end = clock.now() + 30s;
-  std::size_t seen = peer.mark();
-  while (sender->state() == transfer::UploadState::InProgress && clock.now() < end) {
-    while (auto out = sender->next(clock.now())) {
-      std::visit([&peer](const auto& x) { peer.send(x); }, *out);
-    }
-    peer.idle(10ms);
-    for (; seen < peer.received().size(); ++seen) {
-      if (auto a = peer.received()[seen].frame.as<msg::SkytrackTemplateAck>()) sender->on_ack(*a, clock.now());
-    }
-  }
-  EXPECT_EQ(sender->state(), want);
-  if (want == transfer::UploadState::Rejected) {
-    EXPECT_EQ(sender->remote_status(), want_status);
-  }
-}
-
 TEST(PayloadProcess, TemplateUploadStartsTrackingAndAFlatOneIsRejected) {
   PayloadRun run;
   ASSERT_TRUE(run.ready());

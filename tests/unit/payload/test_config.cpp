@@ -42,11 +42,11 @@ TEST(PayloadConfig, ValidateNamesEveryBadField) {
   c.telemetry.frame_jpeg_quality = 0;
   c.watchdogs.gcs_timeout_ms = 0;
   c.watchdogs.setpoint_timeout_ms = -5;
-  c.frame_buffer.frames = 0;
+  c.frame_buffer.max_mib = 0;
   const auto p = c.validate();
   for (const char* f : {"system_id", "camera.fov_h_deg", "camera.uri", "mode.autostart", "links.downlink",
                         "links.uplink", "telemetry.frames_hz", "telemetry.frame_jpeg_quality",
-                        "watchdogs.gcs_timeout_ms", "watchdogs.setpoint_timeout_ms", "frame_buffer.frames"}) {
+                        "watchdogs.gcs_timeout_ms", "watchdogs.setpoint_timeout_ms", "frame_buffer.max_mib"}) {
     EXPECT_TRUE(names(p, f)) << "not named: " << f;
   }
   EXPECT_EQ(p.size(), 11U) << to_string(p);
@@ -69,7 +69,7 @@ links: { downlink: "udp:10.0.0.2:14550", uplink: "serial:/dev/ttyS1:57600" }
 signing: { required: false, key_file: k.key, state_file: s.state }
 telemetry: { frames_hz: 2, attitude_hz: 5, frame_jpeg_quality: 80 }
 watchdogs: { gcs_timeout_ms: 2000, setpoint_timeout_ms: 300 }
-frame_buffer: { frames: 30 }
+frame_buffer: { keep_s: 12, recent_s: 0.5, max_mib: 200 }
 gimbal:
   backend: faulhaber-serial
   tilt: { min_rad: -1.2, max_rad: 0.3 }
@@ -89,7 +89,9 @@ tracker: { preset: paper, match_threshold: 0.85, rotation_copies: 72 }
   EXPECT_DOUBLE_EQ(c->telemetry.frames_hz, 2);
   EXPECT_EQ(c->telemetry.frame_jpeg_quality, 80);
   EXPECT_EQ(c->watchdogs.setpoint_timeout_ms, 300);
-  EXPECT_EQ(c->frame_buffer.frames, 30);
+  EXPECT_DOUBLE_EQ(c->frame_buffer.keep_s, 12);
+  EXPECT_DOUBLE_EQ(c->frame_buffer.recent_s, 0.5);
+  EXPECT_DOUBLE_EQ(c->frame_buffer.max_mib, 200);
   EXPECT_EQ(c->gimbal.backend, gimbal::Backend::faulhaber_serial);
   EXPECT_DOUBLE_EQ(c->gimbal.tilt.min_rad, -1.2);
   EXPECT_EQ(c->gimbal.faulhaber.device, "/dev/ttyUSB1");

@@ -16,7 +16,7 @@
 //   telemetry: { heartbeat_hz: 1, attitude_hz: 10, tracking_status_hz: 10, tracker_status_hz: 10,
 //                frames_hz: 1, frame_jpeg_quality: 60, frame_max_width: 320 }
 //   watchdogs: { gcs_timeout_ms: 3000, setpoint_timeout_ms: 500 }
-//   frame_buffer: { frames: 90, max_target_speed_px_s: 150, min_window_px: 32 }
+//   frame_buffer: { keep_s: 30, recent_s: 1, max_mib: 64, max_target_speed_px_s: 150, min_window_px: 32 }
 //   stats:     { print_interval_s: 5 }
 //   video:     { enabled: false, transport: udp | rtsp, udp_host, udp_port: 5600, rtsp_address, rtsp_port: 8554,
 //                rtsp_path: /skytrack, rtsp_max_clients: 4, width: 0, height: 0, fps: 15, bitrate_kbps: 1500,
@@ -77,8 +77,12 @@ struct WatchdogSection {
   int setpoint_timeout_ms = 500;    // a joystick setpoint older than this = zero rate
 };
 
+// The full-resolution frames kept for selections by frame id (FrameRing): by time, within a byte bound.
 struct FrameBufferSection {
-  int frames = 90;                  // recent full-resolution frames kept for selections by id
+  double keep_s = 30.0;             // frames sent to the ground (what an operator draws on) are kept this long
+  double recent_s = 1.0;            // every frame is kept this long
+  double max_mib = 64.0;            // all the images together never exceed this (MiB); a camera whose one
+                                    // frame does not fit is refused at start-up
   double max_target_speed_px_s = 150.0;  // how fast the search window grows with the selection's age
   int min_window_px = 32;           // margin around the selection even when it is fresh
 };

@@ -36,7 +36,7 @@ namespace skytrack::payload {
 struct FrameLoopSettings {
   tracking::Params tracker = tracking::Params::defaults();
   gimbal::ControlParams control;
-  int ring_frames = 90;
+  FrameRingLimits ring;
   SelectionRules selection;
   std::chrono::milliseconds setpoint_timeout{500};
   double frames_hz = 1.0;             // sampled frames for the ground (0 = none)
@@ -75,6 +75,7 @@ class FrameLoop {
   // For tests: the tracker phase and the last command.
   [[nodiscard]] const gimbal::Setpoint& last_setpoint() const { return last_setpoint_; }
   [[nodiscard]] std::uint64_t frames() const { return frames_; }
+  [[nodiscard]] const FrameRing& ring() const { return ring_; }  // frame-loop thread only
 
  private:
   bool step_once();
@@ -87,7 +88,9 @@ class FrameLoop {
   void apply_selection(const SelectRequest& r, const camera::Frame& current);
   void apply_track_command(const TrackCommandRequest& r, const camera::Frame& current);
   void apply_template(const TemplateRequest& r, const camera::Frame* current);
+  bool start_placed(const cv::Mat& patch, const TemplatePlacement& at, const camera::Frame& current, TemplateSource source);
   bool start_on_frame(const cv::Mat& image, const cv::Rect& box, MonoTime capture, TemplateSource source);
+  void adopt(tracking::Tracker fresh, TemplateSource source, cv::Size size);
   void track(const camera::Frame& frame, const gimbal::Attitude& att_at_capture);
   void command_gimbal(const camera::Frame* frame, const gimbal::Attitude& att_at_capture);
   void sample_frame(const camera::Frame& frame);
@@ -120,6 +123,7 @@ class FrameLoop {
   gimbal::ControlLaw law_;
   gimbal::CameraModel camera_model_;
   FrameRing ring_;
+  FrameHistory history_;
   ModeLogic mode_;
   ManualControl manual_;
   std::deque<SelectRequest> pending_selections_;  // wait for a frame

@@ -4,11 +4,24 @@
 // and a rectangle cross the slow link), then searched for in the current frame with a window that
 // grows with the selection's age.
 //
+// Bounded by time and by bytes, never by a count (a count is 977 MB at 1000 frames of 640x480 BGR, and
+// unbounded for a large camera):
+//   - every frame is kept recent_s (a selection may name any frame id the ground heard of);
+//   - frames sent to the ground (mark_sampled: the only ones an operator can draw a box on) are kept
+//     keep_s, since the operator is slow and the sampled frame is already seconds old when shown;
+//   - whatever the times, the images never hold more than max_bytes: the oldest go first, and a frame
+//     alone larger than that is not kept (main refuses such a camera at start-up: ring_fits()).
+// FrameHistory keeps what is small (id, capture time, gimbal attitude) much longer, so a template that
+// comes back from the ground for a frame the ring no longer has can still be placed where it was.
+//
 // Owned and used by the frame-loop thread only (no locking). Images are cv::Mat headers sharing the
-// camera's buffer, so keeping a frame costs no copy as long as the camera does not reuse it.
+// camera's buffer, so keeping a frame costs no copy as long as the camera does not reuse it; the byte
+// count is that of the image either way.
+#include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include <opencv2/core.hpp>
@@ -24,20 +37,60 @@ struct BufferedFrame {
   cv::Mat image;                  // full resolution, as captured (grey or BGR)
   double pan_rad = 0.0;           // gimbal attitude when it was captured, for the image shift since
   double tilt_rad = 0.0;
+  bool sampled = false;           // sent to the ground (kept keep_s, not recent_s)
 };
+
+struct FrameRingLimits {
+  double keep_s = 30.0;                      // frames sent to the ground
+  double recent_s = 1.0;                     // every frame
+  std::size_t max_bytes = std::size_t{64} << 20;  // the images, all together
+};
+
+// Whether one camera frame of width x height (3 bytes per pixel, the most a camera here delivers) fits
+// the ring; else the message names the limit and the sizes.
+[[nodiscard]] std::optional<std::string> ring_refusal(const FrameRingLimits& limits, int width_px, int height_px);
 
 class FrameRing {
  public:
-  explicit FrameRing(std::size_t capacity);
-  void push(BufferedFrame frame);  // drops the oldest when full
+  explicit FrameRing(FrameRingLimits limits);
+  // Adds the frame, then forgets what is past its time and, oldest first, what is over max_bytes.
+  void push(BufferedFrame frame);
+  void mark_sampled(std::uint64_t id);
   [[nodiscard]] std::optional<BufferedFrame> find(std::uint64_t id) const;
   [[nodiscard]] std::optional<BufferedFrame> newest() const;
   [[nodiscard]] std::size_t size() const { return frames_.size(); }
-  [[nodiscard]] std::size_t capacity() const { return capacity_; }
+  [[nodiscard]] std::size_t bytes() const { return bytes_; }
+  [[nodiscard]] std::size_t high_water_bytes() const { return high_water_bytes_; }
+  [[nodiscard]] std::uint64_t too_large() const { return too_large_; }  // frames not kept at all
+  [[nodiscard]] const FrameRingLimits& limits() const { return limits_; }
 
  private:
-  std::size_t capacity_;
+  void forget(std::deque<BufferedFrame>::iterator it);
+
+  FrameRingLimits limits_;
   std::deque<BufferedFrame> frames_;
+  std::size_t bytes_ = 0;
+  std::size_t high_water_bytes_ = 0;
+  std::uint64_t too_large_ = 0;
+};
+
+// When and from where each recent frame was captured, for much longer than the images are kept.
+struct FrameMeta {
+  std::uint64_t id = 0;
+  MonoTime capture_time{};
+  double pan_rad = 0.0;
+  double tilt_rad = 0.0;
+};
+
+class FrameHistory {
+ public:
+  static constexpr std::size_t kMaxEntries = 32768;  // ~18 min at 30 fps, 1 MiB
+  void push(const FrameMeta& m);
+  [[nodiscard]] std::optional<FrameMeta> find(std::uint64_t id) const;
+  [[nodiscard]] std::size_t size() const { return entries_.size(); }
+
+ private:
+  std::deque<FrameMeta> entries_;
 };
 
 enum class SelectionError {
@@ -63,6 +116,14 @@ struct SelectionCut {
   cv::Rect search_window;     // where to look for it in the current frame (px, clipped)
   double age_s = 0.0;         // source frame capture → now
 };
+
+// Where to look for a target boxed `age_s` ago in a frame of `current_size`: the box moved by
+// `image_shift_px` (how far the gimbal moved the scene since), grown by rules.min_window_px +
+// rules.max_target_speed_px_s * age on each side, clipped; the whole frame when that left it.
+[[nodiscard]] cv::Rect search_window_for(const cv::Rect& box, double age_s, cv::Point2d image_shift_px,
+                                         cv::Size current_size, const SelectionRules& rules);
+// A window that large is searched as the whole frame (re-detection: the best match anywhere).
+[[nodiscard]] bool covers_most_of(const cv::Rect& window, cv::Size frame);
 
 // Cuts `box` (source-frame pixels) out of frame `frame_id` and sizes the search window in a frame of
 // `current_size`: centred on the box moved by `image_shift_px` (how far the scene moved in the image

@@ -48,10 +48,17 @@ struct StopRequest {
   ReplyTo reply;
   std::optional<CommandLong> command;
 };
+// Where an uploaded patch was cut (SKYTRACK_TEMPLATE_BEGIN's frame_id and box): the ground station's
+// own copy of a selection whose frame the payload no longer has.
+struct TemplatePlacement {
+  std::uint32_t frame_id = 0;     // the payload frame it came from
+  cv::Rect box;                   // there, in camera pixels; the patch is scaled to its size
+};
 struct TemplateRequest {          // a stored or uploaded patch
   cv::Mat patch;
   TemplateSource source = TemplateSource::upload;
   bool start = true;              // start tracking with it now
+  std::optional<TemplatePlacement> placement;  // none: search the whole frame
 };
 struct ManualRequest {
   ManualSetpoint setpoint;        // rad and rad/s, NaN = not given

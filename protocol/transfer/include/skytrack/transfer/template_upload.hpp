@@ -47,10 +47,18 @@ struct TemplateImage {
 enum class UploadState : std::uint8_t { InProgress, Complete, Rejected, TimedOut };
 [[nodiscard]] std::string_view to_string(UploadState);
 
+// Where a patch was cut (SKYTRACK_TEMPLATE_BEGIN's extension fields): a payload frame and a box in the
+// camera's pixels. The ground station's fallback sends it when the payload no longer has that frame.
+struct Placement {
+  std::uint32_t frame_id = 0;
+  std::uint16_t x = 0, y = 0, width = 0, height = 0;
+};
+
 struct SenderConfig {
   std::uint8_t target_system = 1;
   std::uint8_t target_component = 100;
   std::uint8_t flags = 1;                           // SKYTRACK_TEMPLATE_FLAGS (START_TRACKING by default)
+  std::optional<Placement> placement;               // where the patch was cut, if it was
   std::uint8_t chunk_size = 200;                    // data bytes per chunk, 1..200
   std::chrono::milliseconds initial_rtt{800};       // before the first ACK measures it
   std::chrono::milliseconds max_probe_interval{2000};  // backoff cap while no ACK arrives (an outage):
@@ -155,6 +163,8 @@ class TemplateReceiver {
   // (e.g. a zero-variance patch) and answers with finish(), which is then repeated on request.
   [[nodiscard]] std::optional<TemplateImage> take_completed();
   [[nodiscard]] std::uint8_t completed_flags() const { return flags_; }
+  // The BEGIN of the transfer take_completed() handed out (its placement fields, frame_id and box_*).
+  [[nodiscard]] const msg::SkytrackTemplateBegin& completed_begin() const { return completed_begin_; }
   [[nodiscard]] msg::SkytrackTemplateAck finish(std::uint8_t final_status);
 
   struct Stats {
@@ -201,6 +211,7 @@ class TemplateReceiver {
   std::optional<Finished> finished_;
   std::optional<TemplateImage> completed_;
   std::uint8_t flags_ = 0;
+  msg::SkytrackTemplateBegin completed_begin_{};
   Stats stats_;
 };
 

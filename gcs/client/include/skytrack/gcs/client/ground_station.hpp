@@ -19,6 +19,7 @@
 #include "skytrack/gcs/client/command_queue.hpp"
 #include "skytrack/gcs/client/config.hpp"
 #include "skytrack/gcs/client/payload_view.hpp"
+#include "skytrack/gcs/client/selection_fallback.hpp"
 #include "skytrack/gcs/joystick/streamer.hpp"
 #include "skytrack/protocol/messages.hpp"
 #include "skytrack/shared/rate_limiter.hpp"
@@ -41,10 +42,15 @@ struct TrackSample {
   double error_px;  // NaN when the target position is unknown
 };
 
+// A selection's outcome, known once final: the payload's answer, or, when it answered UNKNOWN_FRAME and
+// the ground had the frame, the result of uploading the ground's own patch instead (selection_fallback.hpp).
 struct SelectionOutcome {
   bool answered = false;
-  std::uint8_t result = 0;  // SKYTRACK_SELECTION_STATUS
-  [[nodiscard]] bool accepted() const { return answered && result == 0; }
+  std::uint8_t result = 0;       // SKYTRACK_SELECTION_STATUS
+  bool fell_back = false;        // UNKNOWN_FRAME, and the ground's patch was uploaded in its place
+  bool upload_complete = false;  // ... and the payload took it (tracking started there)
+  std::string detail;            // why the fallback was not made, or how it failed
+  [[nodiscard]] bool accepted() const { return answered && (result == 0 || (fell_back && upload_complete)); }
   [[nodiscard]] std::string describe() const;
 };
 
@@ -87,12 +93,15 @@ class GroundStation {
   CommandId centre_gimbal() { return point_gimbal(0.0, 0.0); }
   [[nodiscard]] std::optional<CommandOutcome> command_outcome(CommandId id) const { return commands_.outcome(id); }
 
-  // A selection in the pixels of frame `frame_id` (of size frame_w x frame_h); resent until answered.
+  // A selection in the pixels of frame `frame_id` (of size frame_w x frame_h); resent until answered. When
+  // the payload no longer has that frame and this station received it, the patch is uploaded instead.
   std::uint16_t select(std::uint32_t frame_id, PixelRect box, int frame_w, int frame_h);
   [[nodiscard]] std::optional<SelectionOutcome> selection_outcome(std::uint16_t request_id) const;
 
-  // Starts a template upload (replacing one in progress). Errors name the problem.
-  [[nodiscard]] expected<void, std::string> upload_template(transfer::TemplateImage image, std::uint8_t flags = 1);
+  // Starts a template upload (replacing one in progress). Errors name the problem. `placement`: where the
+  // patch was cut (a payload frame and a box in camera pixels), so the payload searches there first.
+  [[nodiscard]] expected<void, std::string> upload_template(transfer::TemplateImage image, std::uint8_t flags = 1,
+                                                            std::optional<transfer::Placement> placement = {});
 
   // Joystick / keyboard rates, normalised; streamed by the fixed-rate streamer.
   void set_manual_rates(const ManualRates& rates) { rates_ = rates; }
@@ -120,6 +129,12 @@ class GroundStation {
   void handle(const protocol::msg::SkytrackLinkStats& m);
   void handle(const protocol::msg::CameraTrackingImageStatus& m);
   void uplink_heard();
+  void on_selection_result(const protocol::msg::SkytrackSelectionResult& m);
+  [[nodiscard]] expected<void, std::string> start_fallback(std::uint16_t request_id,
+                                                           const protocol::msg::SkytrackTrackSelection& sent,
+                                                           const SelectionSource& source);
+  void fallback_progress();
+  void resend_selections(MonoTime now);
   [[nodiscard]] MonoTime deadline(std::optional<double> timeout_s) const;
 
   GcsConfig config_;
@@ -140,11 +155,19 @@ class GroundStation {
     protocol::msg::SkytrackTrackSelection message;
     MonoTime last_sent;
     int attempts = 0;
+    std::optional<SelectionSource> source;  // the frame it was drawn on, if this station received it
   };
   std::map<std::uint16_t, PendingSelection> selections_;
   std::map<std::uint16_t, SelectionOutcome> selection_results_;
   std::uint16_t next_request_id_ = 1;
 
+  struct Fallback {
+    std::uint16_t request_id = 0;
+    std::uint16_t transfer_id = 0;
+  };
+  std::optional<Fallback> fallback_;  // the upload in progress stands for this selection
+  std::deque<ReceivedFrame> recent_frames_;  // the last sampled frames, for select()'s fallback (bounded)
+  std::size_t recent_frame_bytes_ = 0;
   std::optional<transfer::TemplateSender> upload_;
   std::uint16_t next_transfer_id_ = 1;  // random start (see the constructor)
   transfer::UploadState last_upload_state_ = transfer::UploadState::InProgress;
