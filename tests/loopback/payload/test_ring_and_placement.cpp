@@ -44,14 +44,15 @@ TEST(FrameRingBound, ALargeCameraCannotGrowTheRingPastItsBytes) {
   constexpr double kFrameMib = kW * kH * 3 / 1048576.0;
   constexpr double kMaxMib = 40;                               // 4 frames
   TempDir world;
-  // By time alone every frame would stay 60 s (all of this run): only the byte bound holds it.
+  // By time alone every frame would stay 60 s (all of this run): only the byte bound holds it. Without it
+  // the process grew by 460 MiB in these few seconds (62 frames of 9 MiB).
   PayloadRun run{"frame_buffer: { keep_s: 600, recent_s: 60, max_mib: 40 }\n",
                  {"--camera", big_camera_world(world, kW, kH)}};
   ASSERT_TRUE(run.ready(60s));
-  std::this_thread::sleep_for(2s);  // the first frames are in; the libraries and buffers are allocated
+  std::this_thread::sleep_for(1500ms);  // the first frames are in; the libraries and buffers are allocated
   const double base = rss_mib(run.process->pid());
   double peak = base;
-  for (int i = 0; i < 40 && run.process->running(); ++i) {  // 10 s
+  for (int i = 0; i < 16 && run.process->running(); ++i) {  // 4 s
     std::this_thread::sleep_for(250ms);
     peak = std::max(peak, rss_mib(run.process->pid()));
   }
@@ -64,7 +65,7 @@ TEST(FrameRingBound, ALargeCameraCannotGrowTheRingPastItsBytes) {
   const int frames = std::stoi(m[1]);
   std::cout << "camera " << kW << "x" << kH << " (" << kFrameMib << " MiB a frame): " << frames
             << " frames captured; ring high water " << m[2] << " MiB of " << m[3] << " MiB; process RSS " << base
-            << " MiB after 2 s, peak " << peak << " MiB over the next 10 s\n";
+            << " MiB after 1.5 s, peak " << peak << " MiB over the next 4 s\n";
   ASSERT_GT(frames, 3 * static_cast<int>(kMaxMib / kFrameMib)) << "too few frames to fill the ring: nothing tested";
   EXPECT_LE(std::stod(m[2]), kMaxMib);
   // The process grows by at most the ring's bound (it may not be full at 2 s) plus a few frames in flight
