@@ -130,6 +130,17 @@ TEST(PayloadConfig, UnknownKeysWrongTypesAndRangesCarryTheirLine) {
   EXPECT_NE(text.find("bad.yaml:7: bogus: unknown key"), std::string::npos) << text;
 }
 
+// The ring's old count is refused by name, with what to use instead, and once (not also as unknown).
+TEST(PayloadConfig, TheRemovedFrameCountIsRefusedByName) {
+  const auto c = parse_config("frame_buffer:\n  frames: 90\n", "old.yaml");
+  ASSERT_FALSE(c.has_value());
+  ASSERT_EQ(c.error().size(), 1U) << text_of(c.error());
+  EXPECT_EQ(c.error()[0].field, "frame_buffer.frames");
+  EXPECT_EQ(c.error()[0].line, 2);
+  EXPECT_NE(text_of(c.error()).find("not a count: use keep_s, recent_s and max_mib"), std::string::npos)
+      << text_of(c.error());
+}
+
 TEST(PayloadConfig, GimbalAndTrackerSectionsAreCheckedToo) {
   const auto c = parse_config("gimbal:\n"
                               "  backend: stepper\n"
