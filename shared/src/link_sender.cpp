@@ -62,7 +62,7 @@ void RateLimitedSender::pump_once() {
     if (on_leave_) on_leave_(frame->bytes, frame->priority);
     pending_ = std::move(frame->bytes);
     pending_offset_ = 0;
-    if (frame->priority == Priority::bulk) notify_bulk_space();
+    if (frame->priority == Priority::bulk || frame->priority == Priority::transfer) notify_bulk_space();
   }
   if (const auto next = limiter_.next_ready(loop_.now())) {
     schedule(*next);

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace skytrack::link {
 
 const char* to_string(Priority p) {
   switch (p) {
     case Priority::command: return "command";
+    case Priority::transfer: return "transfer";
     case Priority::setpoint: return "setpoint";
     case Priority::bulk: return "bulk";
   }
@@ -30,8 +32,18 @@ FieldErrors RateLimiterConfig::validate() const {
   if (bits_per_byte < 8 || bits_per_byte > 12) errors.push_back({"bits_per_byte", "must be in [8, 12]"});
   if (bucket_depth_bytes == 0) errors.push_back({"bucket_depth_bytes", "must be > 0"});
   if (command_queue_frames == 0) errors.push_back({"command_queue_frames", "must be > 0"});
+  if (transfer_queue_bytes == 0) errors.push_back({"transfer_queue_bytes", "must be > 0"});
   if (setpoint_queue_frames == 0) errors.push_back({"setpoint_queue_frames", "must be > 0"});
   if (bulk_queue_bytes == 0) errors.push_back({"bulk_queue_bytes", "must be > 0"});
+  double shares = 0;
+  for (std::size_t i = 0; i < kPriorityCount; ++i) {
+    if (!(min_share[i] >= 0.0 && min_share[i] <= 1.0)) {
+      errors.push_back({"min_share." + std::string{to_string(static_cast<Priority>(i))}, "must be in [0, 1]"});
+    } else {
+      shares += min_share[i];
+    }
+  }
+  if (shares > 1.0 + 1e-9) errors.push_back({"min_share", "the shares add up to more than the whole rate"});
   return errors;
 }
 
@@ -39,11 +51,19 @@ RateLimiter::RateLimiter(const RateLimiterConfig& config, MonoTime start)
     : config_{config},
       depth_bits_{static_cast<double>(config.bucket_depth_bytes) * config.bits_per_byte},
       tokens_bits_{depth_bits_},
-      last_refill_{start} {}
+      credit_depth_bits_{static_cast<double>(std::max(config.share_burst_bytes, config.bucket_depth_bytes)) *
+                         config.bits_per_byte},
+      last_refill_{start} {
+  credit_bits_.fill(credit_depth_bits_);
+}
 
 void RateLimiter::refill(MonoTime now) {
   if (now <= last_refill_) return;
-  tokens_bits_ = std::min(depth_bits_, tokens_bits_ + seconds_between(last_refill_, now) * config_.bits_per_second);
+  const double earned_bits = seconds_between(last_refill_, now) * config_.bits_per_second;
+  tokens_bits_ = std::min(depth_bits_, tokens_bits_ + earned_bits);
+  for (std::size_t i = 0; i < kPriorityCount; ++i) {
+    credit_bits_[i] = std::min(credit_depth_bits_, credit_bits_[i] + earned_bits * config_.min_share[i]);
+  }
   last_refill_ = now;
 }
 
@@ -65,6 +85,8 @@ bool RateLimiter::can_accept(Priority priority, std::size_t frame_bytes) const {
   const std::size_t i = index(priority);
   switch (priority) {
     case Priority::command: return queues_[i].size() < config_.command_queue_frames;
+    case Priority::transfer:
+      return queues_[i].empty() || queued_bytes_[i] + frame_bytes <= config_.transfer_queue_bytes;
     case Priority::setpoint: return true;  // drops the oldest instead
     case Priority::bulk:
       // An empty bulk queue takes any one frame, so a frame larger than the bound still goes.
@@ -93,38 +115,53 @@ expected<EnqueueResult, EnqueueError> RateLimiter::enqueue(Priority priority, st
   return result;
 }
 
-const std::deque<std::vector<std::uint8_t>>* RateLimiter::head_queue() const {
-  for (const auto& q : queues_) {
-    if (!q.empty()) return &q;
-  }
-  return nullptr;
+bool RateLimiter::within_share(std::size_t i) const {
+  // A frame larger than what a class may save up is never within its share: it borrows.
+  return config_.min_share[i] <= 0.0 || credit_bits_[i] >= cost_bits(queues_[i].front().size());
 }
 
-bool RateLimiter::empty() const { return head_queue() == nullptr; }
-
-std::optional<QueuedFrame> RateLimiter::pop(MonoTime now) {
-  refill(now);
+std::optional<std::size_t> RateLimiter::next_class() const {
   for (std::size_t i = 0; i < kPriorityCount; ++i) {
-    auto& q = queues_[i];
-    if (q.empty()) continue;
-    // Strict priority: if the head of this queue may not leave yet, nothing below it may either.
-    if (tokens_bits_ < needed_bits(q.front().size())) return std::nullopt;
-    QueuedFrame out{static_cast<Priority>(i), std::move(q.front())};
-    q.pop_front();
-    queued_bytes_[i] -= out.bytes.size();
-    tokens_bits_ -= cost_bits(out.bytes.size());
-    ++stats_.sent_frames[i];
-    stats_.sent_bytes[i] += out.bytes.size() + config_.added_at_send_bytes;
-    return out;
+    if (!queues_[i].empty() && within_share(i)) return i;
+  }
+  for (std::size_t i = 0; i < kPriorityCount; ++i) {
+    if (!queues_[i].empty()) return i;  // all are beyond their shares: borrowing what is unused
   }
   return std::nullopt;
 }
 
-std::optional<MonoTime> RateLimiter::next_ready(MonoTime now) {
-  const auto* q = head_queue();
-  if (q == nullptr) return std::nullopt;
+bool RateLimiter::empty() const {
+  for (const auto& q : queues_) {
+    if (!q.empty()) return false;
+  }
+  return true;
+}
+
+std::optional<QueuedFrame> RateLimiter::pop(MonoTime now) {
   refill(now);
-  const double missing = needed_bits(q->front().size()) - tokens_bits_;
+  const auto i = next_class();
+  if (!i) return std::nullopt;
+  auto& q = queues_[*i];
+  // One frame at a time, in that order: if it may not leave yet, nothing behind it may either.
+  if (tokens_bits_ < needed_bits(q.front().size())) return std::nullopt;
+  const bool in_share = within_share(*i);
+  QueuedFrame out{static_cast<Priority>(*i), std::move(q.front())};
+  q.pop_front();
+  queued_bytes_[*i] -= out.bytes.size();
+  const double cost = cost_bits(out.bytes.size());
+  tokens_bits_ -= cost;
+  // What it borrowed (the link would have been idle otherwise) is not charged to its share.
+  if (in_share) credit_bits_[*i] = std::max(0.0, credit_bits_[*i] - cost);
+  ++stats_.sent_frames[*i];
+  stats_.sent_bytes[*i] += out.bytes.size() + config_.added_at_send_bytes;
+  return out;
+}
+
+std::optional<MonoTime> RateLimiter::next_ready(MonoTime now) {
+  refill(now);
+  const auto i = next_class();
+  if (!i) return std::nullopt;
+  const double missing = needed_bits(queues_[*i].front().size()) - tokens_bits_;
   if (missing <= 0.0) return now;
   const auto wait = std::chrono::duration<double>(missing / config_.bits_per_second);
   // Round up so that at the returned time the bucket really holds enough.

@@ -21,15 +21,51 @@ RateLimiterConfig config_8000bps() {
 }
 }  // namespace
 
-TEST(RateLimiter, CommandsLeaveBeforeSetpointsBeforeBulk) {
+TEST(RateLimiter, CommandsLeaveBeforeTransfersBeforeSetpointsBeforeBulk) {
   FakeClock clock;
   RateLimiter rl{config_8000bps(), clock.now()};
   ASSERT_TRUE(rl.enqueue(Priority::bulk, frame(10, 3)));
   ASSERT_TRUE(rl.enqueue(Priority::setpoint, frame(10, 2)));
+  ASSERT_TRUE(rl.enqueue(Priority::transfer, frame(10, 4)));
   ASSERT_TRUE(rl.enqueue(Priority::command, frame(10, 1)));
   std::vector<Priority> order;
   while (auto f = rl.pop(clock.now())) order.push_back(f->priority);
-  EXPECT_EQ(order, (std::vector<Priority>{Priority::command, Priority::setpoint, Priority::bulk}));
+  EXPECT_EQ(order, (std::vector<Priority>{Priority::command, Priority::transfer, Priority::setpoint, Priority::bulk}));
+}
+
+// The ground station's case at 2400 bit/s: a template upload (transfer) wants the whole link for half a
+// minute; heartbeats (bulk, the lowest) must still get their share, and the upload everything else.
+TEST(RateLimiter, AClassWithAShareGetsItWhileAHigherOneWantsEverything) {
+  FakeClock clock;
+  auto c = config_8000bps();  // 800 byte/s
+  c.min_share[index(Priority::transfer)] = 0.6;
+  c.min_share[index(Priority::bulk)] = 0.2;
+  RateLimiter rl{c, clock.now()};
+  std::size_t sent[kPriorityCount] = {};
+  for (int ms = 0; ms < 20000; ++ms) {  // 20 s, both always backlogged
+    if (rl.can_accept(Priority::transfer, 50)) (void)rl.enqueue(Priority::transfer, frame(50, 1));
+    if (rl.can_accept(Priority::bulk, 20)) (void)rl.enqueue(Priority::bulk, frame(20, 2));
+    while (auto f = rl.pop(clock.now())) sent[index(f->priority)] += f->bytes.size();
+    clock.advance(1ms);
+  }
+  const double total = static_cast<double>(sent[index(Priority::transfer)] + sent[index(Priority::bulk)]);
+  EXPECT_NEAR(total, 16000.0, 200.0);  // the link stays full
+  // The lower class gets its 20 % (not more: the higher one takes what is left, as its priority says).
+  EXPECT_NEAR(static_cast<double>(sent[index(Priority::bulk)]) / total, 0.2, 0.02);
+}
+
+TEST(RateLimiter, WithoutContentionAClassUsesTheWholeRateWhateverItsShare) {
+  FakeClock clock;
+  auto c = config_8000bps();
+  c.min_share[index(Priority::bulk)] = 0.1;
+  RateLimiter rl{c, clock.now()};
+  std::size_t sent = 0;
+  for (int ms = 0; ms < 10000; ++ms) {
+    if (rl.can_accept(Priority::bulk, 50)) (void)rl.enqueue(Priority::bulk, frame(50, 0));
+    while (auto f = rl.pop(clock.now())) sent += f->bytes.size();
+    clock.advance(1ms);
+  }
+  EXPECT_NEAR(static_cast<double>(sent), 8100.0, 60.0);
 }
 
 TEST(RateLimiter, HoldsTheConfiguredRateOverTime) {
@@ -78,7 +114,7 @@ TEST(RateLimiter, OnlyTheNewestSetpointsAreKept) {
     ASSERT_TRUE(r);
     EXPECT_EQ(*r, i <= 2 ? EnqueueResult::queued : EnqueueResult::queued_dropped_oldest);
   }
-  EXPECT_EQ(rl.stats().dropped_oldest[1], 3U);
+  EXPECT_EQ(rl.stats().dropped_oldest[index(Priority::setpoint)], 3U);
   clock.advance(1s);
   const auto first = rl.pop(clock.now());
   const auto second = rl.pop(clock.now());
@@ -99,7 +135,7 @@ TEST(RateLimiter, BulkIsRefusedWhenFullSoTheSenderBacksOff) {
   const auto refused = rl.enqueue(Priority::bulk, frame(60, 0));
   ASSERT_FALSE(refused);
   EXPECT_EQ(refused.error(), EnqueueError::queue_full);
-  EXPECT_EQ(rl.stats().refused[2], 1U);
+  EXPECT_EQ(rl.stats().refused[index(Priority::bulk)], 1U);
   EXPECT_EQ(rl.queued_bytes(Priority::bulk), 60U);
 }
 
@@ -140,12 +176,19 @@ TEST(RateLimiter, ValidateNamesEveryBadField) {
   c.bits_per_byte = 3;
   c.bucket_depth_bytes = 0;
   c.command_queue_frames = 0;
+  c.transfer_queue_bytes = 0;
   c.setpoint_queue_frames = 0;
   c.bulk_queue_bytes = 0;
+  c.min_share[index(Priority::bulk)] = -0.1;
   std::vector<std::string> fields;
   for (const auto& e : c.validate()) fields.push_back(e.field);
   EXPECT_EQ(fields, (std::vector<std::string>{"bits_per_second", "bits_per_byte", "bucket_depth_bytes",
-                                              "command_queue_frames", "setpoint_queue_frames", "bulk_queue_bytes"}));
+                                              "command_queue_frames", "transfer_queue_bytes",
+                                              "setpoint_queue_frames", "bulk_queue_bytes", "min_share.bulk"}));
+  RateLimiterConfig over;
+  over.min_share = {0.5, 0.3, 0.2, 0.1};
+  ASSERT_EQ(over.validate().size(), 1U);
+  EXPECT_EQ(over.validate()[0].field, "min_share");
   EXPECT_TRUE(RateLimiterConfig{}.validate().empty());
 }
 

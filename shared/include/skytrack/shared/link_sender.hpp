@@ -29,8 +29,8 @@ class RateLimitedSender {
   [[nodiscard]] bool can_accept(Priority priority, std::size_t frame_bytes) const {
     return limiter_.can_accept(priority, frame_bytes);
   }
-  // on_error: a write failed (the frame is dropped). on_bulk_space: bulk frames have left, so there is
-  // room for more (back-pressure release); it runs from the loop as posted work, never inside send().
+  // on_error: a write failed (the frame is dropped). on_bulk_space: bulk or transfer frames have left, so
+  // there is room for more (back-pressure release); it runs from the loop as posted work, never inside send().
   void set_on_error(std::function<void(const LinkError&)> callback) { on_error_ = std::move(callback); }
   void set_on_bulk_space(std::function<void()> callback) { on_bulk_space_ = std::move(callback); }
   // Runs on each frame at the moment the limiter lets it leave, just before it is written: the place
