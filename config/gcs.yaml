@@ -11,6 +11,16 @@ links:
   downlink: "udpin:0.0.0.0:14550"   # telemetry + sampled frames from the payload (fast, lossy)
   uplink: "udp:127.0.0.1:14555"     # to skytrack-link / the autopilot pass-through; or "serial:/dev/ttyUSB0:57600"
   uplink_bits_per_second: 57600     # the pass-through's rate: our token bucket never sends faster
+uplink_budget:            # how that rate is divided (gcs/client/.../uplink_budget.hpp); stop tracking and
+                          # gimbal pointing/centring always go first
+  bits_per_byte: 10       # the pass-through is a UART on the aircraft (start + 8 data + stop bits)
+  max_queue_s: 0.5        # our sender never holds more than this much of the rate, and cuts template
+                          # chunks so one frame holds the line no longer (88 data bytes at 2400 bit/s)
+  shares:                 # guaranteed when every class wants more; each uses what the others leave
+    selection: 0.3        # selections and template chunks
+    joystick: 0.4         # manual-control setpoints; also caps their rate (2 a second at 2400 bit/s)
+    rest: 0.25            # heartbeats, time sync (every 1 s, slower below 9600 bit/s), discovery,
+                          # parameters, other commands
 signing:
   key_file: ""            # from `skytrack-gcs keygen`; relative to this file; empty = unsigned uplink and
                           # nothing received is verified
@@ -33,7 +43,13 @@ session:
 joystick:
   enabled: true
   device: ""              # substring of the SDL joystick name; empty = the first joystick
-  stream_rate_hz: 20      # GIMBAL_MANAGER_SET_MANUAL_CONTROL rate while the stick is off centre
+  stream_rate_hz: 20      # the highest GIMBAL_MANAGER_SET_MANUAL_CONTROL rate (sent when the stick moves);
+                          # the joystick's share of the uplink may cap it lower
+  keepalive_ms: 300       # an unchanged stick is resent this often: under the payload's
+                          # watchdogs.setpoint_timeout_ms (500); at least one setpoint interval of the
+                          # joystick's share (refused otherwise: at 2400 bit/s use 600 and a payload
+                          # watchdog of 1000)
+  min_change: 0.01        # a smaller change of the normalised rates waits for the keepalive
   yaw:   {axis: 0, deadband: 0.05, expo: 0.2, invert: false}
   pitch: {axis: 1, deadband: 0.05, expo: 0.2, invert: true}
   buttons: {0: track, 1: stop, 2: centre, 3: select}

@@ -3,6 +3,10 @@
 
 #include <charconv>
 
+#include <fmt/format.h>
+
+#include "skytrack/gcs/client/uplink_budget.hpp"
+
 #include "skytrack/shared/endpoint.hpp"
 
 namespace skytrack::gcs {
@@ -47,6 +51,8 @@ void read_joystick(const Node& js, JoystickConfig& j) {
   js.read("enabled", j.enabled);
   js.read("device", j.device);
   js.read("stream_rate_hz", j.stream_rate_hz);
+  js.read("keepalive_ms", j.keepalive_ms);
+  js.read("min_change", j.min_change);
   read_axis(js.child("yaw"), j.yaw);
   read_axis(js.child("pitch"), j.pitch);
   read_buttons(js.child("buttons"), j.buttons);
@@ -84,6 +90,15 @@ void read_config(Node root, const std::filesystem::path& base_dir, GcsConfig& c)
     links.read("uplink", c.links.uplink);
     links.read("uplink_bits_per_second", c.links.uplink_bits_per_second);
   }
+  if (const Node b = root.child("uplink_budget"); b.expect_map()) {
+    b.read("bits_per_byte", c.uplink_budget.bits_per_byte);
+    b.read("max_queue_s", c.uplink_budget.max_queue_s);
+    if (const Node shares = b.child("shares"); shares.expect_map()) {
+      shares.read("selection", c.uplink_budget.selection_share);
+      shares.read("joystick", c.uplink_budget.joystick_share);
+      shares.read("rest", c.uplink_budget.rest_share);
+    }
+  }
   if (const Node signing = root.child("signing"); signing.expect_map()) {
     read_path_from(signing, "key_file", c.signing.key_file, base_dir);
     signing.read("sign_uplink", c.signing.sign_uplink);
@@ -106,6 +121,33 @@ void read_config(Node root, const std::filesystem::path& base_dir, GcsConfig& c)
 
 void check_id(FieldErrors& out, const char* field, std::uint8_t v) {
   if (v < 1) out.push_back({std::string{"identity."} + field, "must be in [1, 255], got 0"});
+}
+
+// The budget's fields, and what they imply together with the rate: a keepalive the joystick's share
+// can carry. (The payload's watchdog is not known here; the message names it.)
+void validate_budget(const GcsConfig& c, FieldErrors& out) {
+  const auto& b = c.uplink_budget;
+  if (b.bits_per_byte < 8 || b.bits_per_byte > 12) out.push_back({"uplink_budget.bits_per_byte", "not in [8, 12]"});
+  if (!(b.max_queue_s >= 0.05 && b.max_queue_s <= 10)) out.push_back({"uplink_budget.max_queue_s", "not in [0.05, 10]"});
+  const std::pair<const char*, double> shares[] = {
+      {"selection", b.selection_share}, {"joystick", b.joystick_share}, {"rest", b.rest_share}};
+  double sum = 0;
+  for (const auto& [name, v] : shares) {
+    if (!(v >= 0 && v <= 1)) out.push_back({std::string{"uplink_budget.shares."} + name, "not in [0, 1]"});
+    sum += v;
+  }
+  if (sum > 1.0 + 1e-9) out.push_back({"uplink_budget.shares", fmt::format("add up to {:.2f}, more than the whole rate", sum)});
+  if (!out.empty() || !(c.links.uplink_bits_per_second >= 300) || !(b.joystick_share > 0)) return;
+  const UplinkBudget budget{c.links, b, true};
+  const auto interval = std::chrono::duration<double, std::milli>(budget.setpoint_interval(c.joystick.stream_rate_hz));
+  if (c.joystick.keepalive_ms < interval.count()) {
+    out.push_back({"joystick.keepalive_ms",
+                   fmt::format("{} ms is shorter than the {:.0f} ms between two setpoints that the joystick's share "
+                               "({:.0f} % of {:.0f} bit/s) carries: raise it, and the payload's "
+                               "watchdogs.setpoint_timeout_ms above it",
+                               c.joystick.keepalive_ms, interval.count(), 100 * b.joystick_share,
+                               c.links.uplink_bits_per_second)});
+  }
 }
 
 expected<GcsConfig, config::ConfigErrors> read(expected<config::Reader, config::ConfigError> reader,
@@ -153,6 +195,7 @@ FieldErrors GcsConfig::validate() const {
   if (!(console.jog_rate >= 0 && console.jog_rate <= 1)) out.push_back({"console.jog_rate", "not in [0, 1]"});
   if (console.jog_hold_ms < 20) out.push_back({"console.jog_hold_ms", "must be >= 20"});
   append_prefixed(out, "joystick", joystick.validate());
+  validate_budget(*this, out);
   return out;
 }
 

@@ -66,10 +66,9 @@ expected<std::unique_ptr<GroundLink>, std::string> GroundLink::open(const GcsCon
     if (!kept) return unexpected("signing replay state: " + kept.error());
     self->replay_state_ = std::move(*kept);
   }
-  link::RateLimiterConfig rl;
-  rl.bits_per_second = config.links.uplink_bits_per_second;
-  rl.bits_per_byte = self->up_->transport().is_datagram() ? 8 : 10;
-  rl.bucket_depth_bytes = protocol::max_frame_len;
+  // The pass-through's budget by class, whatever carries the bytes to it (a datagram to skytrack-link
+  // or the autopilot's ground station ends on the aircraft's UART all the same).
+  const link::RateLimiterConfig rl = station.budget().limiter();
   self->sender_ = std::make_unique<protocol::PacedSender>(loop, self->up_->transport(), rl, config.identity.system_id,
                                                           self->signer_ ? &*self->signer_ : nullptr);
   GroundLink* raw = self.get();
@@ -151,10 +150,11 @@ void GroundLink::send(const protocol::Message& m, link::Priority p) {
 }
 
 void GroundLink::pump_bulk() {
-  while (sender_->can_accept(link::Priority::bulk)) {
+  const auto p = priority_of(UplinkClass::selection);
+  while (sender_->can_accept(p)) {
     auto m = station_.next_bulk();
     if (!m) break;
-    send(*m, link::Priority::bulk);
+    send(*m, p);
   }
 }
 
@@ -162,8 +162,13 @@ void GroundLink::every_tick() {
   const auto& d = down_parser_.stats();
   const auto& u = up_parser_.stats();
   station_.note_link_counters(d.good + u.good, d.lost + u.lost, d.bad_crc + u.bad_crc, sender_->frames_sent(),
-                              send_refused_ + sender_->limiter().stats().dropped_oldest[1], signer_.has_value());
+                              send_refused_ + sender_->limiter().stats().dropped_oldest[link::index(link::Priority::setpoint)], signer_.has_value());
   station_.note_rx_signing(check_->verifying(), check_->require_signed(), check_->stats());
+  ClassMeter::Counts sent{};
+  for (std::size_t c = 0; c < kUplinkClassCount; ++c) {
+    sent[c] = sender_->limiter().stats().sent_bytes[link::index(priority_of(static_cast<UplinkClass>(c)))];
+  }
+  station_.note_uplink_sent(sent);
   station_.tick();
   pump_bulk();
 }

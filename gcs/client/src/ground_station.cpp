@@ -4,6 +4,7 @@
 #include "skytrack/protocol/command_long.hpp"
 #include "skytrack/shared/overloaded.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -38,8 +39,12 @@ double TrackerView::error_px() const {
 GroundStation::GroundStation(const GcsConfig& config, const Clock& clock)
     : config_{config},
       clock_{clock},
-      commands_{std::chrono::milliseconds{config.commands.ack_timeout_ms}},
-      streamer_{config.joystick.stream_rate_hz} {
+      budget_{config.links, config.uplink_budget, !config.signing.key_file.empty() && config.signing.sign_uplink},
+      commands_{budget_.ack_timeout(std::chrono::milliseconds{config.commands.ack_timeout_ms})},
+      streamer_{StreamPolicy{budget_.setpoint_interval(config.joystick.stream_rate_hz),
+                             std::chrono::milliseconds{config.joystick.keepalive_ms}, config.joystick.min_change}},
+      timesync_period_{budget_.rest_period(kTimesyncPeriod)},
+      discovery_period_{budget_.rest_period(std::chrono::milliseconds{config.discovery_interval_ms})} {
   const auto start = clock_.now() - 1h;
   last_heartbeat_sent_ = last_discovery_ = last_timesync_ = start;
   // Transfer ids must differ between ground-station processes: a second one counting from 1 had its
@@ -54,8 +59,8 @@ void GroundStation::event(const std::string& text) {
   if (on_event_) on_event_(text);
 }
 
-void GroundStation::send(const protocol::Message& m, link::Priority p) {
-  if (sink_) sink_(m, p);
+void GroundStation::send(const protocol::Message& m, UplinkClass c) {
+  if (sink_) sink_(m, priority_of(c));
 }
 
 MonoTime GroundStation::deadline(std::optional<double> timeout_s) const {
@@ -77,6 +82,12 @@ void GroundStation::note_link_counters(std::uint64_t rx_frames, std::uint64_t rx
   view_.link.tx_frames = tx_frames;
   view_.link.tx_dropped = tx_dropped;
   view_.link.signing = signing;
+}
+
+void GroundStation::note_uplink_sent(const ClassMeter::Counts& sent_bytes) {
+  class_meter_.sample(sent_bytes, clock_.now());
+  view_.link.uplink_budget_bps = budget_.bits_per_second();
+  view_.link.uplink_class_bps = class_meter_.bits_per_second(budget_.bits_per_byte());
 }
 
 namespace {
@@ -122,67 +133,36 @@ void GroundStation::tick() {
     hb.type = std::to_underlying(protocol::MavType::GCS);
     hb.autopilot = std::to_underlying(protocol::MavAutopilot::INVALID);
     hb.system_status = std::to_underlying(protocol::MavState::ACTIVE);
-    send(hb, link::Priority::command);
+    send(hb, UplinkClass::rest);
   }
-  if (!view_.camera_information &&
-      now - last_discovery_ >= std::chrono::milliseconds{config_.discovery_interval_ms}) {
+  if (!view_.camera_information && now - last_discovery_ >= discovery_period_) {
     last_discovery_ = now;
     msg::CommandLong c;
     c.target_system = id.payload_system;
     c.target_component = id.camera_component;
     c.command = std::to_underlying(protocol::MavCmd::REQUEST_MESSAGE);
     c.param1 = static_cast<float>(msg::CameraInformation::ID);
-    send(c, link::Priority::command);
+    send(c, UplinkClass::rest);
   }
-  if (now - last_timesync_ >= kTimesyncPeriod) {
+  if (now - last_timesync_ >= timesync_period_) {
     last_timesync_ = now;
     msg::Timesync ts;
     ts.tc1 = 0;
     ts.ts1 = mono_ns(now);
-    send(ts, link::Priority::command);
+    send(ts, UplinkClass::rest);
   }
-  for (const auto& c : commands_.due(now)) send(c, link::Priority::command);
+  for (const auto& c : commands_.due(now)) send(c, command_class(c.command));
   resend_selections(now);
-  for (auto it = param_resend_.begin(); it != param_resend_.end();) {
-    auto& pending = it->second;
-    if (now - pending.since >= kParamGiveUp) {
-      event("PARAM_SET " + it->first + ": no PARAM_VALUE, given up");
-      it = param_resend_.erase(it);
-      continue;
-    }
-    if (pending.last_sent && now - *pending.last_sent < std::chrono::milliseconds{config_.commands.ack_timeout_ms}) {
-      ++it;
-      continue;
-    }
-    pending.last_sent = now;
-    msg::ParamSet ps;
-    ps.target_system = id.payload_system;
-    ps.target_component = id.camera_component;
-    protocol::wire::set_text(ps.param_id, it->first);
-    ps.param_value = pending.value;
-    ps.param_type = view_.params.contains(it->first) ? view_.params[it->first].type
-                                                    : std::to_underlying(protocol::MavParamType::REAL32);
-    send(ps, link::Priority::command);
-    ++it;
-  }
-  if (auto sp = streamer_.update(rates_, now)) {
-    msg::GimbalManagerSetManualControl m;
-    m.target_system = id.payload_system;
-    m.target_component = 0;  // every component of the payload system; the gimbal manager acts on it
-    m.gimbal_device_id = id.gimbal_component;
-    m.pitch = std::nanf("");
-    m.yaw = std::nanf("");
-    m.pitch_rate = static_cast<float>(sp->pitch);
-    m.yaw_rate = static_cast<float>(sp->yaw);
-    send(m, link::Priority::setpoint);
-    ++setpoints_sent_;
-  }
+  resend_params(now);
+  send_setpoint(now);
   reassembler_.expire(now);
   view_.link.images_received = reassembler_.stats().completed;
   view_.link.images_dropped = reassembler_.stats().dropped_incomplete;
 
   const bool down = payload_seen();
-  const bool up = last_uplink_heard_ && now - *last_uplink_heard_ < kLinkTimeout;
+  // Answers come at least every time sync period (slower below 9600 bit/s): silence is news after it.
+  const auto uplink_timeout = std::max<std::chrono::nanoseconds>(kLinkTimeout, timesync_period_ + 1s);
+  const bool up = last_uplink_heard_ && now - *last_uplink_heard_ < uplink_timeout;
   view_.link.downlink_up = down;
   view_.link.uplink_up = up;
   if (down != downlink_was_up_) event(down ? "downlink up (payload heartbeats)" : "downlink down (no heartbeat for 3 s)");
@@ -210,6 +190,48 @@ void GroundStation::tick() {
     }
   }
   fallback_progress();
+}
+
+void GroundStation::resend_params(MonoTime now) {
+  const auto& id = config_.identity;
+  for (auto it = param_resend_.begin(); it != param_resend_.end();) {
+    auto& pending = it->second;
+    if (now - pending.since >= kParamGiveUp) {
+      event("PARAM_SET " + it->first + ": no PARAM_VALUE, given up");
+      it = param_resend_.erase(it);
+      continue;
+    }
+    if (pending.last_sent && now - *pending.last_sent < std::chrono::milliseconds{config_.commands.ack_timeout_ms}) {
+      ++it;
+      continue;
+    }
+    pending.last_sent = now;
+    msg::ParamSet ps;
+    ps.target_system = id.payload_system;
+    ps.target_component = id.camera_component;
+    protocol::wire::set_text(ps.param_id, it->first);
+    ps.param_value = pending.value;
+    ps.param_type = view_.params.contains(it->first) ? view_.params[it->first].type
+                                                    : std::to_underlying(protocol::MavParamType::REAL32);
+    send(ps, UplinkClass::rest);
+    ++it;
+  }
+}
+
+void GroundStation::send_setpoint(MonoTime now) {
+  const auto& id = config_.identity;
+  if (auto sp = streamer_.update(rates_, now)) {
+    msg::GimbalManagerSetManualControl m;
+    m.target_system = id.payload_system;
+    m.target_component = 0;  // every component of the payload system; the gimbal manager acts on it
+    m.gimbal_device_id = id.gimbal_component;
+    m.pitch = std::nanf("");
+    m.yaw = std::nanf("");
+    m.pitch_rate = static_cast<float>(sp->pitch);
+    m.yaw_rate = static_cast<float>(sp->yaw);
+    send(m, UplinkClass::joystick);
+    ++setpoints_sent_;
+  }
 }
 
 std::optional<protocol::Message> GroundStation::next_bulk() {
@@ -284,7 +306,7 @@ void GroundStation::handle(const msg::Timesync& m) {
     reply.tc1 = mono_ns(now);
     reply.ts1 = m.ts1;
     reply.target_system = config_.identity.payload_system;
-    send(reply, link::Priority::command);
+    send(reply, UplinkClass::rest);
     return;
   }
   const std::int64_t sent = m.ts1, at = mono_ns(now);
@@ -298,7 +320,7 @@ CommandId GroundStation::command(std::uint16_t mav_cmd, std::array<float, 7> p, 
                                  std::optional<double> timeout_s) {
   const auto c = protocol::make_command_long(config_.identity.payload_system, target_component, mav_cmd, p);
   const CommandId id = commands_.submit(c, clock_.now(), deadline(timeout_s));
-  for (const auto& due : commands_.due(clock_.now())) send(due, link::Priority::command);
+  for (const auto& due : commands_.due(clock_.now())) send(due, command_class(due.command));
   return id;
 }
 
@@ -334,6 +356,7 @@ expected<void, std::string> GroundStation::upload_template(transfer::TemplateIma
   sc.target_component = config_.identity.camera_component;
   sc.flags = flags;
   sc.placement = placement;
+  sc.chunk_size = budget_.chunk_size();  // one chunk holds the slow line only a fraction of a second
   const auto w = image.width, h = image.height;
   const std::uint16_t transfer_id = next_transfer_id_;
   next_transfer_id_ = static_cast<std::uint16_t>(transfer_id == 0xFFFF ? 1 : transfer_id + 1);  // 0 is no transfer
@@ -357,7 +380,7 @@ void GroundStation::request_parameters() {
   msg::ParamRequestList r;
   r.target_system = config_.identity.payload_system;
   r.target_component = config_.identity.camera_component;
-  send(r, link::Priority::command);
+  send(r, UplinkClass::rest);
 }
 
 void GroundStation::read_parameter(const std::string& name) {
@@ -366,7 +389,7 @@ void GroundStation::read_parameter(const std::string& name) {
   r.target_component = config_.identity.camera_component;
   protocol::wire::set_text(r.param_id, name);
   r.param_index = -1;
-  send(r, link::Priority::command);
+  send(r, UplinkClass::rest);
 }
 
 void GroundStation::set_parameter(const std::string& name, float value) {

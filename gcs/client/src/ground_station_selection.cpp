@@ -82,7 +82,7 @@ std::uint16_t GroundStation::select(std::uint32_t frame_id, PixelRect box, int f
     }
   }
   selections_[id] = std::move(pending);
-  send(s, link::Priority::command);
+  send(s, UplinkClass::selection);
   event("selection " + std::to_string(id) + " sent: frame " + std::to_string(frame_id) + " box " +
         std::to_string(box.x) + "," + std::to_string(box.y) + " " + std::to_string(box.w) + "x" + std::to_string(box.h));
   return id;
@@ -105,7 +105,7 @@ void GroundStation::resend_selections(MonoTime now) {
       }
       s.last_sent = now;
       ++s.attempts;
-      send(s.message, link::Priority::command);
+      send(s.message, UplinkClass::selection);
     }
     ++it;
   }

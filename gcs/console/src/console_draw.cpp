@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "screen.hpp"
+#include "skytrack/gcs/client/uplink_budget.hpp"
 
 namespace skytrack::gcs {
 
@@ -179,6 +180,10 @@ void Screen::draw_status(const DrawInput& in, int top, int left, int width, int 
   for (const auto& text : rx_signing_lines(l)) line(text, text.find("UNSIGNED") != std::string::npos);
   line(" tx " + std::to_string(l.tx_frames) + " dropped " + std::to_string(l.tx_dropped) + " setpoints " +
        std::to_string(in.setpoints_sent));
+  if (l.uplink_budget_bps > 0) {
+    line(" uplink " + fmt("{:.0f}", l.uplink_budget_bps) + " bit/s used by class:");
+    line("  " + share_line(l.uplink_budget_bps, l.uplink_class_bps));
+  }
   const auto& t = v.tracker;
   line("TRACKER " + t.state, true);
   line(" mode " + t.mode + "  template " + t.template_source);

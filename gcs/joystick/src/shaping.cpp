@@ -41,6 +41,10 @@ FieldErrors JoystickConfig::validate() const {
   if (!(stream_rate_hz >= 1.0 && stream_rate_hz <= 100.0)) {
     out.push_back({"stream_rate_hz", fmt::format("{} not in [1, 100]", stream_rate_hz)});
   }
+  if (keepalive_ms < 20 || keepalive_ms > 60000) {
+    out.push_back({"keepalive_ms", fmt::format("{} not in [20, 60000]", keepalive_ms)});
+  }
+  if (!(min_change >= 0.0 && min_change <= 0.5)) out.push_back({"min_change", fmt::format("{} not in [0, 0.5]", min_change)});
   for (const auto& [button, action] : buttons) {
     if (button < 0 || button > 63) out.push_back({"buttons", fmt::format("button {} not in [0, 63]", button)});
   }

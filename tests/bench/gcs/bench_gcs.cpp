@@ -81,11 +81,12 @@ void BM_SetpointStream(benchmark::State& state) {
   SystemClock clock;
   for (auto _ : state) {
     auto loop = link::EventLoop::create(clock);
-    SetpointStreamer streamer{20.0};
+    SetpointStreamer streamer{StreamPolicy{}};  // at most 20 Hz, the stick always moving
     std::vector<MonoTime> sent;
     const auto start = clock.now();
     auto timer = (*loop)->call_every(std::chrono::milliseconds{10}, [&] {
-      if (streamer.update(ManualRates{0.3, -0.2}, clock.now())) sent.push_back(clock.now());
+      const double t = seconds_between(start, clock.now());
+      if (streamer.update(ManualRates{0.3 + 0.2 * std::sin(t * 7.0), -0.2}, clock.now())) sent.push_back(clock.now());
       if (clock.now() - start > std::chrono::seconds{2}) (*loop)->stop();
     });
     (*loop)->run();

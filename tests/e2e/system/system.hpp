@@ -116,6 +116,7 @@ struct SystemOptions {
   std::vector<std::string> downlink_flags;
   std::uint32_t seed = 1;
   std::string extra_yaml;                 // appended to the payload config
+  double payload_uplink_bps = 0;          // the payload's links.uplink_bps for its answers (0 = its default)
   std::string gimbal_yaml = "{ backend: sim }";  // the payload config's gimbal section
   std::string camera_uri;                 // "" = the sim (world_yaml); else e.g. "crop:images:DIR/img"
   bool start_payload = true;              // false: the test calls start_payload() (after binding its ground side)
@@ -160,6 +161,7 @@ class System {
         << "links:\n"
         << "  downlink: \"udp:127.0.0.1:" << payload_down_target << "\"\n"
         << "  uplink: \"udpin:127.0.0.1:" << payload_up_ << "\"\n"
+        << (options_.payload_uplink_bps > 0 ? "  uplink_bps: " + std::to_string(options_.payload_uplink_bps) + "\n" : "")
         << "signing: { required: " << (options_.signing_required ? "true" : "false") << ", key_file: \""
         << key_path_.string() << "\", state_file: \"" << (dir_ / "payload.signing").string() << "\" }\n"
         << "stats: { print_interval_s: 0 }\n";

@@ -47,7 +47,7 @@ TEST_F(VirtualJoystick, StickDeflectionStreamsShapedRatesAndReleaseSendsZero) {
   cfg.yaw = {0, 0.1, 0.0, false};
   cfg.pitch = {1, 0.1, 0.0, true};
   StickInterpreter in{cfg};
-  SetpointStreamer streamer{cfg.stream_rate_hz};  // 20 Hz
+  SetpointStreamer streamer{StreamPolicy{50ms, 300ms, 0.01}};  // at most 20 Hz, unchanged every 300 ms
 
   for (int i = 0; i < 10; ++i) tick(in, streamer);
   ASSERT_TRUE(reader_->poll().connected);
@@ -55,9 +55,9 @@ TEST_F(VirtualJoystick, StickDeflectionStreamsShapedRatesAndReleaseSendsZero) {
 
   // Half right, a quarter forward (negative y on a stick).
   pad_.set_axes(16384, -8192);
-  for (int i = 0; i < 100; ++i) tick(in, streamer);  // 1 s
-  ASSERT_GE(sent_.size(), 19u);
-  EXPECT_LE(sent_.size(), 21u);
+  for (int i = 0; i < 100; ++i) tick(in, streamer);  // 1 s held: the first one and the keepalives
+  ASSERT_GE(sent_.size(), 3u);
+  EXPECT_LE(sent_.size(), 5u);
   const double x = 16384.0 / 32767.0, y = 8192.0 / 32767.0;
   EXPECT_NEAR(sent_.back().yaw, (x - 0.1) / 0.9, 1e-6);
   EXPECT_NEAR(sent_.back().pitch, (y - 0.1) / 0.9, 1e-6);
@@ -72,7 +72,7 @@ TEST_F(VirtualJoystick, StickDeflectionStreamsShapedRatesAndReleaseSendsZero) {
 
 TEST_F(VirtualJoystick, UnplugWhileDeflectedSendsZeroAndReplugIsFound) {
   StickInterpreter in{JoystickConfig{}};
-  SetpointStreamer streamer{20.0};
+  SetpointStreamer streamer{StreamPolicy{}};
   pad_.set_axes(32767, 0);
   for (int i = 0; i < 20; ++i) tick(in, streamer);
   ASSERT_FALSE(sent_.empty());
@@ -93,7 +93,7 @@ TEST_F(VirtualJoystick, UnplugWhileDeflectedSendsZeroAndReplugIsFound) {
 
 TEST_F(VirtualJoystick, ButtonsBecomeActions) {
   StickInterpreter in{JoystickConfig{}};
-  SetpointStreamer streamer{20.0};
+  SetpointStreamer streamer{StreamPolicy{}};
   tick(in, streamer);
   pad_.set_button(0, true);
   tick(in, streamer);

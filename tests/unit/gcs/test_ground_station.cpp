@@ -132,12 +132,13 @@ TEST_F(Station, SelectionNamesItsFrameAndIsResentUntilAnswered) {
   EXPECT_TRUE(o->describe().starts_with("UNKNOWN_FRAME")) << o->describe();
 }
 
-TEST_F(Station, ManualRatesStreamAndStopWithOneZero) {
+TEST_F(Station, ManualRatesAreKeptAliveAndStopWithOneZero) {
   gs.set_manual_rates({0.25, -0.5});
   run_for(1000ms);
   auto sp = sent<msg::GimbalManagerSetManualControl>();
-  EXPECT_GE(sp.size(), 19u);
-  EXPECT_LE(sp.size(), 21u);
+  // A held stick: the first setpoint, then one per joystick.keepalive_ms (300), not a 20 Hz stream.
+  EXPECT_GE(sp.size(), 3u);
+  EXPECT_LE(sp.size(), 5u);
   EXPECT_FLOAT_EQ(sp.back().pitch_rate, 0.25f);
   EXPECT_FLOAT_EQ(sp.back().yaw_rate, -0.5f);
   EXPECT_TRUE(std::isnan(sp.back().pitch));

@@ -106,7 +106,8 @@ std::string DirectionCounters::to_string() const {
        " corrupted=" + std::to_string(corrupted) + " inserted=" + std::to_string(inserted) +
        " lost_bytes=" + std::to_string(lost_bytes) + " damaged_frames=" + std::to_string(damaged_frames) +
        " queued_units=" + std::to_string(queued_units) +
-       " queued_bytes=" + std::to_string(queued_bytes) + " queue_high_water_bytes=" + std::to_string(queue_high_water_bytes);
+       " queued_bytes=" + std::to_string(queued_bytes) + " queue_high_water_bytes=" + std::to_string(queue_high_water_bytes) +
+       " line_wait_max_ms=" + std::to_string(line_wait_max_us / 1000);
   return s;
 }
 
@@ -225,6 +226,8 @@ void Direction::schedule(Chunk chunk, MonoTime now) {
   const std::size_t n = chunk.bytes.size();
   if (counters_.queued_bytes + n > config_.queue_limit_bytes) return drop(chunk, DropReason::queue_full);
   const MonoTime tx_start = std::max(now, link_free_at_);
+  const auto waited_us = std::chrono::duration_cast<std::chrono::microseconds>(tx_start - now).count();
+  counters_.line_wait_max_us = std::max(counters_.line_wait_max_us, static_cast<std::uint64_t>(waited_us));
   MonoTime tx_end = tx_start;
   if (config_.rate_bps > 0.0) {
     const double seconds = static_cast<double>(n) * config_.bits_per_byte / config_.rate_bps;

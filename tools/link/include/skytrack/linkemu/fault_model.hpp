@@ -121,7 +121,8 @@ struct DirectionCounters {
   std::uint64_t damaged_frames = 0;  // framing bytes: frames with a byte lost, changed or added
   std::uint64_t queued_units = 0;  // inside the link now
   std::uint64_t queued_bytes = 0;
-  std::uint64_t queue_high_water_bytes = 0;
+  std::uint64_t queue_high_water_bytes = 0;  // includes the unit on the line and those in their latency
+  std::uint64_t line_wait_max_us = 0;  // longest a unit waited for the line (rate_bps) before its first bit
 
   [[nodiscard]] std::uint64_t dropped_total() const;
   // "bytes_in=... frames_in=... delivered_bytes=... dropped_outage=... ... queued_bytes=..."

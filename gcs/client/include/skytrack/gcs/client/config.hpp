@@ -5,11 +5,13 @@
 //              gimbal_component: 154}
 //   links:    {downlink: "udpin:0.0.0.0:14550", uplink: "udp:127.0.0.1:14555",
 //              uplink_bits_per_second: 57600}
+//   uplink_budget: {bits_per_byte: 10, max_queue_s: 0.5,
+//                   shares: {selection: 0.3, joystick: 0.4, rest: 0.25}}   (uplink_budget.hpp)
 //   signing:  {key_file: "", sign_uplink: true, downlink_require_signed: true, state_file: ""}
 //   commands: {ack_timeout_ms: 1000, default_timeout_s: 10}
 //   discovery_interval_ms: 1000
 //   session:  {root: sessions, write_frames: true, write_overlays: true}
-//   joystick: {enabled: true, device: "", stream_rate_hz: 20,
+//   joystick: {enabled: true, device: "", stream_rate_hz: 20, keepalive_ms: 300, min_change: 0.01,
 //              yaw: {axis: 0, deadband: 0.05, expo: 0.0, invert: false},
 //              pitch: {axis: 1, deadband: 0.05, expo: 0.0, invert: true},
 //              buttons: {0: track, 1: stop, 2: centre, 3: select}}
@@ -39,6 +41,16 @@ struct LinkSection {
   std::string downlink = "udpin:0.0.0.0:14550";  // telemetry and sampled frames arrive here
   std::string uplink = "udp:127.0.0.1:14555";    // commands, setpoints, templates (or serial:DEV:BAUD)
   double uplink_bits_per_second = 57600.0;        // the pass-through's budget; our sender never exceeds it
+};
+
+// How the uplink's bit rate is divided (uplink_budget.hpp): safety commands first, then these shares.
+struct UplinkBudgetSection {
+  int bits_per_byte = 10;        // the pass-through is a UART on the aircraft (8N1), whatever carries it there
+  double max_queue_s = 0.5;      // our sender never holds more than this much of the rate, nor cuts a template
+                                 // chunk whose frame holds the line longer
+  double selection_share = 0.3;  // selections and template chunks
+  double joystick_share = 0.4;   // manual-control setpoints (their rate is capped by it)
+  double rest_share = 0.25;      // heartbeats, time sync, discovery, parameters, other commands
 };
 
 struct SigningSection {
@@ -82,6 +94,7 @@ struct ConsoleSection {
 struct GcsConfig {
   Identity identity;
   LinkSection links;
+  UplinkBudgetSection uplink_budget;
   SigningSection signing;
   CommandSection commands;
   int discovery_interval_ms = 1000;

@@ -5,9 +5,11 @@
 //   - HEARTBEAT (type GCS) at 1 Hz;
 //   - discovery: REQUEST_MESSAGE(CAMERA_INFORMATION) to the camera every discovery_interval until the
 //     payload answers, forever (a payload that starts late is still found);
-//   - TIMESYNC requests at 1 Hz, RTT from the echo; answers the payload's own TIMESYNC requests;
+//   - TIMESYNC requests at 1 Hz (slower below 9600 bit/s), RTT from the echo; answers the payload's requests;
 //   - COMMAND_LONG retries (CommandQueue), selection resends until SKYTRACK_SELECTION_RESULT;
-//   - manual-control setpoints from the streamer (GIMBAL_MANAGER_SET_MANUAL_CONTROL, setpoint priority).
+//   - manual-control setpoints from the streamer (GIMBAL_MANAGER_SET_MANUAL_CONTROL).
+// Each message goes out in its class of the uplink budget (uplink_budget.hpp): safety, selection,
+// joystick or rest.
 #include <deque>
 #include <functional>
 #include <map>
@@ -20,6 +22,7 @@
 #include "skytrack/gcs/client/config.hpp"
 #include "skytrack/gcs/client/payload_view.hpp"
 #include "skytrack/gcs/client/selection_fallback.hpp"
+#include "skytrack/gcs/client/uplink_budget.hpp"
 #include "skytrack/gcs/joystick/streamer.hpp"
 #include "skytrack/protocol/messages.hpp"
 #include "skytrack/shared/rate_limiter.hpp"
@@ -73,12 +76,14 @@ class GroundStation {
   void on_message(const protocol::Message& m, std::uint8_t sysid, std::uint8_t compid);
   // Housekeeping (heartbeats, discovery, retries, setpoints). Call at >= 20 Hz.
   void tick();
-  // Bulk traffic (template chunks), pulled by the link when its limiter has room.
+  // Template chunks (the selection class), pulled by the link when its limiter has room.
   [[nodiscard]] std::optional<protocol::Message> next_bulk();
   [[nodiscard]] MonoTime next_bulk_wakeup() const;
   // Link-side counters the view shows.
   void note_link_counters(std::uint64_t rx_frames, std::uint64_t rx_lost, std::uint64_t rx_bad,
                           std::uint64_t tx_frames, std::uint64_t tx_dropped, bool signing);
+  // Cumulative bytes the uplink sent per class (the limiter's counters): the LINK pane's shares.
+  void note_uplink_sent(const ClassMeter::Counts& sent_bytes);
   // The receive-side signing counters (ReceiveCheck). New refusals become events (the first of each
   // reason, then at 10, 100, 1000, ...), and so does the first unsigned frame accepted with a key.
   void note_rx_signing(bool verified, bool require_signed, const protocol::VerifierStats& stats);
@@ -103,7 +108,7 @@ class GroundStation {
   [[nodiscard]] expected<void, std::string> upload_template(transfer::TemplateImage image, std::uint8_t flags = 1,
                                                             std::optional<transfer::Placement> placement = {});
 
-  // Joystick / keyboard rates, normalised; streamed by the fixed-rate streamer.
+  // Joystick / keyboard rates, normalised; sent on change within the joystick's share (SetpointStreamer).
   void set_manual_rates(const ManualRates& rates) { rates_ = rates; }
 
   void request_parameters();
@@ -112,6 +117,7 @@ class GroundStation {
   [[nodiscard]] std::optional<ParamSetOutcome> parameter_set_outcome(const std::string& name) const;
 
   [[nodiscard]] const PayloadView& view() const { return view_; }
+  [[nodiscard]] const UplinkBudget& budget() const { return budget_; }
   [[nodiscard]] bool payload_seen() const;
   [[nodiscard]] const std::optional<ReceivedFrame>& latest_frame() const { return latest_frame_; }
   [[nodiscard]] const std::deque<TrackSample>& samples() const { return samples_; }
@@ -119,7 +125,7 @@ class GroundStation {
   void event(const std::string& text);
 
  private:
-  void send(const protocol::Message& m, link::Priority p);
+  void send(const protocol::Message& m, UplinkClass c);
   void handle(const protocol::msg::Heartbeat& m, std::uint8_t sysid, std::uint8_t compid);
   void handle(const protocol::msg::SkytrackTrackerStatus& m);
   void handle(const protocol::msg::GimbalDeviceAttitudeStatus& m);
@@ -135,6 +141,8 @@ class GroundStation {
                                                            const SelectionSource& source);
   void fallback_progress();
   void resend_selections(MonoTime now);
+  void resend_params(MonoTime now);
+  void send_setpoint(MonoTime now);  // from the streamer, when one is due
   [[nodiscard]] MonoTime deadline(std::optional<double> timeout_s) const;
 
   GcsConfig config_;
@@ -145,9 +153,13 @@ class GroundStation {
   std::function<void(const TrackerView&)> on_tracker_;
 
   PayloadView view_;
+  UplinkBudget budget_;  // before commands_ and streamer_, which it sizes
   CommandQueue commands_;
   std::map<CommandId, std::string> command_names_;
+  ClassMeter class_meter_;
   SetpointStreamer streamer_;
+  std::chrono::nanoseconds timesync_period_;
+  std::chrono::nanoseconds discovery_period_;
   ManualRates rates_;
   std::uint64_t setpoints_sent_ = 0;
 

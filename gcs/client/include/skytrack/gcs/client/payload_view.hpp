@@ -1,6 +1,7 @@
 #pragma once
 // Everything the ground station knows about the payload, as plain values: what the console draws,
 // what the mission runner checks, what goes into telemetry.csv. Filled by GroundStation only.
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -51,6 +52,8 @@ struct LinkView {
   std::uint32_t payload_rx_lost = 0;
   std::uint64_t tx_frames = 0;
   std::uint64_t tx_dropped = 0;
+  double uplink_budget_bps = 0;                   // the pass-through's rate we keep to
+  std::array<double, 4> uplink_class_bps{};       // what safety, selection, joystick, rest sent (last 5 s)
 };
 
 struct UploadView {

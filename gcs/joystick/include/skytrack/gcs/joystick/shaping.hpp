@@ -35,7 +35,10 @@ struct JoystickConfig {
   std::string device;        // substring of the SDL joystick name; empty = the first one found
   AxisShaping yaw{0, 0.05, 0.0, false};
   AxisShaping pitch{1, 0.05, 0.0, true};   // sticks give +y downwards; pitch up = positive
-  double stream_rate_hz = 20.0;            // setpoint rate while the stick is off centre
+  double stream_rate_hz = 20.0;            // the highest setpoint rate (the uplink budget may cap it lower)
+  int keepalive_ms = 300;                  // an unchanged stick is resent this often: keep it under the
+                                           // payload's watchdogs.setpoint_timeout_ms (500 by default)
+  double min_change = 0.01;                // a smaller change of the rates waits for the keepalive
   std::map<int, ButtonAction> buttons{{0, ButtonAction::track}, {1, ButtonAction::stop},
                                       {2, ButtonAction::centre}, {3, ButtonAction::select}};
   // Every bad field, by its path in the joystick section, e.g. {"pitch.deadband", "1.2 not in [0, 0.9]"}.
