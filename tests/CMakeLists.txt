@@ -17,7 +17,7 @@ else()
     loopback/camera loopback/gcs loopback/gimbal loopback/link loopback/payload loopback/startup
     loopback/transfer loopback/video
     conformance/protocol conformance/ecosystem e2e/system eval/tracking
-    bench/gcs bench/gimbal bench/link bench/protocol bench/sim bench/tracking bench/transfer)
+    bench/gcs bench/gimbal bench/link bench/protocol bench/sim bench/tracking bench/transfer bench/uplink)
 endif()
 foreach(area IN LISTS areas)
   add_subdirectory(${area})
