@@ -96,8 +96,11 @@ std::optional<SelectionOutcome> GroundStation::selection_outcome(std::uint16_t r
 void GroundStation::resend_selections(MonoTime now) {
   for (auto it = selections_.begin(); it != selections_.end();) {
     auto& s = it->second;
-    if (now - s.last_sent >= std::chrono::milliseconds{config_.commands.ack_timeout_ms}) {
-      if (s.attempts * config_.commands.ack_timeout_ms >= std::chrono::milliseconds{kSelectionGiveUp}.count()) {
+    // The slow line's round trip counts (the budget's ack timeout): a selection resent while its answer is
+    // on the way is applied twice, and the tracker restarts on the second.
+    const auto wait = budget_.ack_timeout(std::chrono::milliseconds{config_.commands.ack_timeout_ms});
+    if (now - s.last_sent >= wait) {
+      if (s.attempts * wait >= kSelectionGiveUp) {
         event("selection " + std::to_string(it->first) + ": no answer, given up");
         selection_results_[it->first] = SelectionOutcome{};
         it = selections_.erase(it);

@@ -78,9 +78,18 @@ double upload_s(OperatorStation& op, const transfer::TemplateImage& t) {
 double select_to_lock_s(System& sys, OperatorStation& op) {
   auto& gs = op.gs();
   const auto since = op.now();
+  // A frame on which the car is wholly in view (the default world's car drives out of it at times).
+  const auto car_in_view = [&](std::uint32_t id) {
+    const auto truth = sys.truth();
+    const auto it = truth.find(id);
+    const auto& v = gs.view().tracker;
+    return it != truth.end() && it->second.visible && !it->second.occluded && it->second.box_x >= 0 &&
+           it->second.box_y >= 0 && it->second.box_x + it->second.box_w <= v.frame_w &&
+           it->second.box_y + it->second.box_h <= v.frame_h;
+  };
   if (!op.run_until([&] { return gs.latest_frame() && gs.latest_frame()->received >= since &&
-                                 gs.view().tracker.frame_w > 0 && sys.truth().contains(gs.latest_frame()->header.frame_id); },
-                    20s)) {
+                                 gs.view().tracker.frame_w > 0 && car_in_view(gs.latest_frame()->header.frame_id); },
+                    60s)) {
     return NAN;
   }
   const gcs::ReceivedFrame frame = *gs.latest_frame();
