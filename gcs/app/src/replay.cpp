@@ -1,5 +1,6 @@
 // replay SESSION.tlog: the recorded frames are fed through the same GroundStation logic, on a clock
 // that follows the log's timestamps, so the CSV and the re-rendered frames match what the console saw.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -40,7 +41,10 @@ int replay(const ReplayOptions& o) {
   FakeClock clock;
   GcsConfig config;
   GroundStation gs{config, clock};
-  std::uint64_t first_us = 0, now_us = 0, rows = 0, images = 0;
+  // The log's span is the sum of its forward steps: a wall clock stepped back (NTP, a hand-set clock)
+  // leaves a record older than the one before it, which moves the replay clock not at all and is counted.
+  // A clock stepped forward shows as a gap, named when over a minute (the link may also have been silent).
+  std::uint64_t now_us = 0, span_us = 0, steps_back = 0, largest_gap_us = 0, rows = 0, images = 0;
   std::map<std::string, std::uint64_t> counts;
   if (!o.summary) *csv << TelemetryRow::csv_header();
   gs.set_on_tracker([&](const TrackerView&) {
@@ -59,16 +63,23 @@ int replay(const ReplayOptions& o) {
     cv::imwrite((*o.frames / name).string(), img);
   });
   while (auto rec = reader->next()) {
-    if (first_us == 0) first_us = rec->unix_us;
-    if (rec->unix_us > now_us && now_us != 0) clock.advance(std::chrono::microseconds{rec->unix_us - now_us});
+    if (now_us != 0 && rec->unix_us > now_us) {
+      span_us += rec->unix_us - now_us;
+      largest_gap_us = std::max(largest_gap_us, rec->unix_us - now_us);
+      clock.advance(std::chrono::microseconds{rec->unix_us - now_us});
+    } else if (rec->unix_us < now_us) {
+      ++steps_back;
+    }
     now_us = rec->unix_us;
     const auto* info = protocol::find_message(rec->frame.msgid);
     ++counts[info != nullptr ? std::string{info->name} : std::to_string(rec->frame.msgid)];
     if (auto m = rec->frame.decode()) gs.on_message(*m, rec->frame.sysid, rec->frame.compid);
   }
   const auto& st = reader->stats();
-  std::cerr << "replay: " << st.records << " records over " << (now_us - first_us) / 1e6 << " s, " << rows
+  std::cerr << "replay: " << st.records << " records over " << span_us / 1e6 << " s, " << rows
             << " tracker status rows, " << images << " frames";
+  if (steps_back > 0) std::cerr << " (the log's clock stepped back " << steps_back << " time(s))";
+  if (largest_gap_us > 60'000'000) std::cerr << " (a gap of " << largest_gap_us / 1e6 << " s without records)";
   if (st.skipped_bytes > 0 || st.truncated_tail) std::cerr << " (skipped " << st.skipped_bytes << " damaged bytes)";
   std::cerr << "\n";
   if (o.summary) {

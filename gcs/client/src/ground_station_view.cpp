@@ -60,13 +60,31 @@ void GroundStation::handle(const msg::ParamValue& m) {
   e.index = m.param_index;
   view_.param_count = m.param_count;
   if (param_resend_.erase(name) > 0) {
-    param_results_[name] = ParamSetOutcome{true, m.param_value};
+    param_results_[name] = ParamSetOutcome{true, m.param_value, {}};
     event("PARAM " + name + " = " + std::to_string(m.param_value));
   }
   uplink_heard();
 }
 
+// "param refused: NAME: REASON" (the payload's make_event(EventKind::param_refused)) ends a pending
+// PARAM_SET of NAME with the reason.
+void GroundStation::param_refused(std::string_view text) {
+  static constexpr std::string_view kPrefix = "param refused: ";
+  if (!text.starts_with(kPrefix)) return;
+  text.remove_prefix(kPrefix.size());
+  const auto colon = text.find(": ");
+  if (colon == std::string_view::npos) return;
+  const std::string name{text.substr(0, colon)};
+  if (param_resend_.erase(name) == 0) return;  // not ours, or already answered
+  ParamSetOutcome o;
+  o.refused = std::string{text.substr(colon + 2)};
+  if (auto it = view_.params.find(name); it != view_.params.end()) o.value = it->second.value;
+  param_results_[name] = o;
+  uplink_heard();
+}
+
 void GroundStation::handle(const msg::Statustext& m) {
+  param_refused(protocol::wire::text(m.text));
   static constexpr const char* kSeverity[] = {"EMERG", "ALERT", "CRIT", "ERROR", "WARN", "NOTICE", "INFO", "DEBUG"};
   // The payload says the same thing on both links; one line is enough.
   std::string text = std::string{kSeverity[std::min<int>(m.severity, 7)]} + ": " + std::string{protocol::wire::text(m.text)};

@@ -163,6 +163,7 @@ StepResult MissionRunner::run_step(const SetParam& s) {
   station_.spin_until([&] { return gs.parameter_set_outcome(s.name).has_value(); }, seconds(s.timeout_s));
   const auto o = gs.parameter_set_outcome(s.name);
   if (!o) return fail("no PARAM_VALUE for " + s.name + " within " + fmt_s(s.timeout_s));
+  if (!o->refused.empty()) return fail("payload refused " + s.name + ": " + o->refused);
   if (std::abs(o->value - static_cast<float>(s.value)) > 1e-6 * std::max(1.0, std::abs(s.value))) {
     return fail("payload kept " + s.name + " = " + std::to_string(o->value) + " (refused " + std::to_string(s.value) + ")");
   }

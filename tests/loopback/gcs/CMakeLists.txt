@@ -10,8 +10,8 @@ target_link_libraries(gcs_payload_peer PRIVATE skytrack::protocol skytrack::tran
 skytrack_warnings(gcs_payload_peer)
 
 skytrack_test(NAME loopback_gcs_mission SOURCES test_mission_run.cpp
-              LIBS skytrack::testsupport LABELS loopback TIMEOUT 200)
-add_dependencies(loopback_gcs_mission gcs_payload_peer skytrack-gcs)
+              LIBS skytrack::testsupport skytrack::protocol LABELS loopback TIMEOUT 200)
+add_dependencies(loopback_gcs_mission gcs_payload_peer skytrack-gcs skytrack-payload)
 skytrack_test(NAME loopback_gcs_console SOURCES test_console_tmux.cpp
               LIBS skytrack::testsupport LABELS loopback TIMEOUT 200)
 add_dependencies(loopback_gcs_console gcs_payload_peer skytrack-gcs)

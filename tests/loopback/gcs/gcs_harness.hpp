@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -71,6 +73,86 @@ class PeerHarness {
   skytrack::test::TempDir dir_{"skytrack-gcs-loopback"};
   std::uint16_t down_, up_;
   std::unique_ptr<skytrack::test::Process> peer_;
+};
+
+// The real skytrack-payload (simulated camera and gimbal) on free UDP ports, signing with a key of its
+// own folder, and the skytrack-gcs command line pointed at it with the same key — what the ground
+// station's tests run against unless they need a payload that misbehaves (PeerHarness).
+//   start_delay: the payload starts that much later (in a thread of the harness), like a late aircraft.
+//   deaf_uplink: the ground station's uplink goes to a port nobody reads, so the payload's heartbeats
+//                arrive and nothing the ground sends does.
+struct PayloadOptions {
+  bool start = true;  // false: nothing answers on the ports
+  std::chrono::milliseconds start_delay{0};
+  bool deaf_uplink = false;
+};
+
+class PayloadHarness {
+ public:
+  explicit PayloadHarness(PayloadOptions o = {}) : options_{std::move(o)}, down_{skytrack::test::free_udp_port()},
+                                                   up_{skytrack::test::free_udp_port()} {
+    const auto gcs = skytrack::test::program("skytrack-gcs").string();
+    const auto kg = skytrack::test::run({gcs, "keygen", "--out", key().string()}, std::chrono::seconds{30});
+    EXPECT_EQ(kg.exit_code, 0) << kg.err;
+    std::ofstream{dir_ / "payload.yaml"} << "camera: { uri: \"sim:\" }\n"
+                                         << "gimbal: { backend: sim }\n"
+                                         << "links:\n"
+                                         << "  downlink: \"udp:127.0.0.1:" << down_ << "\"\n"
+                                         << "  uplink: \"udpin:127.0.0.1:" << up_ << "\"\n"
+                                         << "signing: { key_file: \"" << key().string() << "\", state_file: \""
+                                         << (dir_ / "payload.signing").string() << "\" }\n"
+                                         << "stats: { print_interval_s: 0 }\n";
+    if (!options_.start) return;
+    if (options_.start_delay.count() == 0) {
+      start();
+    } else {
+      starter_ = std::jthread{[this](std::stop_token stop) {
+        const auto at = std::chrono::steady_clock::now() + options_.start_delay;
+        while (!stop.stop_requested() && std::chrono::steady_clock::now() < at) {
+          std::this_thread::sleep_for(std::chrono::milliseconds{20});
+        }
+        if (!stop.stop_requested()) start();
+      }};
+    }
+  }
+  ~PayloadHarness() {
+    starter_ = {};  // joins: no start after this
+    const std::scoped_lock lock{mutex_};
+    if (payload_ && payload_->running()) payload_->stop();
+  }
+  PayloadHarness(const PayloadHarness&) = delete;
+  PayloadHarness& operator=(const PayloadHarness&) = delete;
+
+  [[nodiscard]] const skytrack::test::TempDir& dir() const { return dir_; }
+  [[nodiscard]] std::filesystem::path key() const { return dir_ / "skytrack.key"; }
+  // What the payload logged (its events: "event: template accepted", refusals, ...).
+  [[nodiscard]] std::string payload_log() const {
+    const std::scoped_lock lock{mutex_};
+    return payload_ ? payload_->stderr_text() : std::string{};
+  }
+  [[nodiscard]] std::vector<std::string> gcs_args() const {
+    const auto uplink = options_.deaf_uplink ? skytrack::test::free_udp_port() : up_;
+    return {skytrack::test::program("skytrack-gcs").string(), "--config",
+            (skytrack::test::source_dir() / "config" / "gcs.yaml").string(), "--downlink",
+            "udpin:127.0.0.1:" + std::to_string(down_), "--uplink", "udp:127.0.0.1:" + std::to_string(uplink),
+            "--key", key().string(), "--session", (dir_ / "session").string()};
+  }
+
+ private:
+  void start() {
+    const std::scoped_lock lock{mutex_};
+    payload_ = std::make_unique<skytrack::test::Process>(
+        "payload",
+        std::vector<std::string>{skytrack::test::program("skytrack-payload").string(), "--config",
+                                 (dir_ / "payload.yaml").string()},
+        dir_.path());
+  }
+  skytrack::test::TempDir dir_{"skytrack-gcs-payload"};
+  PayloadOptions options_;
+  std::uint16_t down_, up_;
+  mutable std::mutex mutex_;  // payload_: a delayed start happens on starter_
+  std::unique_ptr<skytrack::test::Process> payload_;
+  std::jthread starter_;
 };
 
 // A 100x30 terminal: tmux on a private socket; keys with send-keys, the screen with capture-pane.

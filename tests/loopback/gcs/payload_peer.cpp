@@ -101,7 +101,7 @@ class Peer {
   int commands_seen_ = 0;
   std::uint32_t rejected_ = 0;
   bool gcs_seen_ = false;
-  std::vector<std::pair<std::string, float>> params_{{"TRK_ZNCC_THRESH", 0.9f}, {"TRK_SIGMA", 0.4f}, {"TRK_ROT_STEP", 10.f}};
+  std::vector<std::pair<std::string, float>> params_{{"TRK_THRESH", 0.9f}, {"TRK_SIGMA", 0.4f}, {"TRK_ROT_STEP", 10.f}};
   Clock::time_point last_hb_{}, last_status_{}, last_frame_{}, last_att_{}, last_stats_{};
 };
 

@@ -213,6 +213,27 @@ TEST_F(Station, ParameterSetIsConfirmedByTheEcho) {
   EXPECT_FLOAT_EQ(gs.view().params.at("TRK_SIGMA").value, 0.5f);
 }
 
+// The payload says "param refused: NAME: REASON" at once; only a pending set of that name ends with it.
+TEST_F(Station, ParameterRefusalEndsThePendingSetWithThePayloadsReason) {
+  gs.set_parameter("TRK_NO_SUCH", 0.5f);
+  run_for(100ms);
+  msg::Statustext t;
+  t.severity = std::to_underlying(protocol::MavSeverity::WARNING);
+  protocol::wire::set_text(t.text, "param refused: TRK_OTHER: unknown parameter");
+  gs.on_message(t, 1, kCamera);
+  EXPECT_FALSE(gs.parameter_set_outcome("TRK_OTHER").has_value()) << "nobody set TRK_OTHER";
+  EXPECT_FALSE(gs.parameter_set_outcome("TRK_NO_SUCH").has_value());
+  protocol::wire::set_text(t.text, "param refused: TRK_NO_SUCH: unknown parameter");
+  gs.on_message(t, 1, kCamera);
+  const auto o = gs.parameter_set_outcome("TRK_NO_SUCH");
+  ASSERT_TRUE(o.has_value());
+  EXPECT_FALSE(o->confirmed);
+  EXPECT_EQ(o->refused, "unknown parameter");
+  const auto before = sent<msg::ParamSet>().size();
+  run_for(3000ms);
+  EXPECT_EQ(sent<msg::ParamSet>().size(), before) << "a refused set is not resent";
+}
+
 TEST_F(Station, EmptyTemplateIsRefusedBeforeSending) {
   transfer::TemplateImage empty;
   auto r = gs.upload_template(empty);

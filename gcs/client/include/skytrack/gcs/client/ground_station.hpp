@@ -60,6 +60,10 @@ struct SelectionOutcome {
 struct ParamSetOutcome {
   bool confirmed = false;  // a PARAM_VALUE for the name came back
   float value = 0;         // what the payload now holds
+  // The payload's reason when it refused the set ("unknown parameter", "value out of range", ...): it says
+  // so in a STATUSTEXT "param refused: NAME: REASON" (MAVLink's parameter protocol has no refusal answer;
+  // PARAM_ERROR is not in common.xml), sent at once, so a misnamed parameter fails without a timeout.
+  std::string refused;
 };
 
 class GroundStation {
@@ -132,6 +136,7 @@ class GroundStation {
   void handle(const protocol::msg::Timesync& m);
   void handle(const protocol::msg::ParamValue& m);
   void handle(const protocol::msg::Statustext& m);
+  void param_refused(std::string_view statustext);
   void handle(const protocol::msg::SkytrackLinkStats& m);
   void handle(const protocol::msg::CameraTrackingImageStatus& m);
   void uplink_heard();
