@@ -29,7 +29,9 @@ if(_payload_have_all)
   find_package(CLI11 REQUIRED)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
   add_library(skytrack_payload_app STATIC src/frame_loop.cpp src/frame_loop_output.cpp src/frame_loop_templates.cpp
-                                         src/telemetry.cpp src/ground_link.cpp src/ground_link_gimbal.cpp src/gimbal_roles.cpp
+                                         src/telemetry.cpp src/ground_link.cpp src/station.cpp src/station_commands.cpp
+                                         src/station_params.cpp src/station_templates.cpp src/station_selections.cpp
+                                         src/station_telemetry.cpp src/station_gimbal.cpp src/gimbal_roles.cpp
                                          src/video_messages.cpp)
   add_library(skytrack::payload_app ALIAS skytrack_payload_app)
   target_include_directories(skytrack_payload_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

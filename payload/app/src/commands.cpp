@@ -1,5 +1,7 @@
 #include <skytrack/payload/commands.hpp>
 
+#include <skytrack/payload/addressing.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -54,19 +56,13 @@ std::span<const MavCmd> CommandTable::handled() {
 
 CommandDecision CommandTable::classify(const CommandLong& c) const {
   CommandDecision d;
+  if (!addressed_to_us(c.target_system, c.target_component, id_, Addressee::camera_or_gimbal)) {
+    d.answer = false;
+    d.reason = for_our_system(c.target_system, id_) ? "for another component" : "for another system";
+    return d;
+  }
   const bool to_camera = c.target_component == id_.camera_component;
   const bool to_gimbal = c.target_component == id_.gimbal_component;
-  const bool broadcast = c.target_component == 0;
-  if (c.target_system != id_.system_id && c.target_system != 0) {
-    d.answer = false;
-    d.reason = "for another system";
-    return d;
-  }
-  if (!to_camera && !to_gimbal && !broadcast) {
-    d.answer = false;
-    d.reason = "for another component";
-    return d;
-  }
   const auto deny = [&d](MavResult r, std::string why) {
     d.result = r;
     d.reason = std::move(why);

@@ -1,7 +1,7 @@
 // The frame loop's template path: a selection cut from a buffered frame, CAMERA_TRACK_RECTANGLE/POINT on
 // the current frame, and a stored or uploaded patch, which may say where it was cut (TemplatePlacement):
 // the ground station's fallback when the selected frame has left the ring. How a selection becomes a
-// template, end to end: gcs GroundStation::select → SKYTRACK_TRACK_SELECTION → GroundLink::on_selection →
+// template, end to end: gcs GroundStation::select → SKYTRACK_TRACK_SELECTION → PayloadStation::on_selection →
 // apply_selection (ring hit: cut here) | UNKNOWN_FRAME → the ground cuts the patch from its own JPEG
 // (gcs selection_fallback) → SKYTRACK_TEMPLATE_BEGIN with frame id + box → finish_template →
 // apply_template → start_placed (Kalman prior at the box, moved by the gimbal since).
@@ -126,7 +126,7 @@ void FrameLoop::adopt(tracking::Tracker fresh, TemplateSource source, cv::Size s
 
 void FrameLoop::apply_template(const TemplateRequest& r, const camera::Frame* current) {
   if (current == nullptr) return;  // (deferred by step() until a frame exists)
-  const cv::Mat& patch = r.patch;  // at the camera's scale (GroundLink scales a placed patch)
+  const cv::Mat& patch = r.patch;  // at the camera's scale (PayloadStation::finish_template scales a placed patch)
   if (auto bad = check_template(patch, current->image.size(), settings_.selection)) {
     emit(StatusDone{make_event(EventKind::template_rejected, to_string(*bad))});
     return;

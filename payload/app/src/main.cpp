@@ -254,7 +254,7 @@ int run(int argc, char** argv) {
   // not add the gimbal rate to it (FrameLoop does the same; here so GMB_FF_RAW reports what is used).
   if (config.tracker.params.use_image_shift) config.control.ff_raw_image = 0.0;
   sp::LoopStats stats;
-  sp::GroundLink* ground = nullptr;
+  sp::PayloadStation* ground = nullptr;  // set once the station exists; frame-loop events before are dropped
   sp::FrameLoopSettings fs;
   fs.tracker = config.tracker.params;
   fs.control = config.control;
@@ -296,24 +296,25 @@ int run(int argc, char** argv) {
     return 0;
   }
   sp::GroundLinkSettings gs;
-  gs.identity = {static_cast<std::uint8_t>(config.system_id), static_cast<std::uint8_t>(config.camera_component),
+  auto& st = gs.station;
+  st.identity = {static_cast<std::uint8_t>(config.system_id), static_cast<std::uint8_t>(config.camera_component),
                  static_cast<std::uint8_t>(config.gimbal_component)};
-  gs.telemetry = config.telemetry;
-  gs.watchdogs = config.watchdogs;
-  gs.signing_required = config.signing.required;
-  gs.uplink_bits_per_second = config.links.uplink_bps;
-  gs.template_store_path = config.mode.template_file;
-  gs.selection = fs.selection;
-  gs.gimbal_role = config.gimbal_role.role;
-  gs.gimbal_manager = {static_cast<std::uint8_t>(config.gimbal_role.manager_system != 0 ? config.gimbal_role.manager_system
+  st.telemetry = config.telemetry;
+  st.watchdogs = config.watchdogs;
+  st.template_store_path = config.mode.template_file;
+  st.selection = fs.selection;
+  st.gimbal_role = config.gimbal_role.role;
+  st.gimbal_manager = {static_cast<std::uint8_t>(config.gimbal_role.manager_system != 0 ? config.gimbal_role.manager_system
                                                                                          : config.system_id),
                        static_cast<std::uint8_t>(config.gimbal_role.manager_component)};
-  gs.video = sp::announce(config.video, info.width_px, info.height_px,
+  st.video = sp::announce(config.video, info.width_px, info.height_px,
                           config.camera.fov_h_deg > 0 ? config.camera.fov_h_deg : info.hfov_deg, "");
-  sp::GroundLink ground_link{gs, loop, uplink->transport(), downlink->transport(), frames, params,
-                             driver.capabilities(), key, signer ? &*signer : nullptr,
-                             downlink_signer ? &*downlink_signer : nullptr, log};
-  ground = &ground_link;
+  gs.signing_required = config.signing.required;
+  gs.uplink_bits_per_second = config.links.uplink_bps;
+  sp::PayloadStation station{gs.station, clock, frames, params, driver.capabilities(), log};
+  sp::GroundLink ground_link{gs, loop, uplink->transport(), downlink->transport(), station, key,
+                             signer ? &*signer : nullptr, downlink_signer ? &*downlink_signer : nullptr};
+  ground = &station;
   // Before start(): the first frame received is checked against what the last run saw.
   std::unique_ptr<skytrack::protocol::ReplayState> replay_state;
   if (key) {

@@ -7,3 +7,8 @@ skytrack_test(NAME unit_payload_gimbal_roles
   SOURCES test_gimbal_roles.cpp test_command_coverage.cpp test_video_messages.cpp
   LIBS skytrack::payload_app skytrack::testsupport
   LABELS unit)
+# The payload station (station.hpp) with no sockets, on a FakeClock, in front of the real frame loop.
+skytrack_test(NAME unit_payload_station
+  SOURCES test_station.cpp
+  LIBS skytrack::payload_app skytrack::testsupport
+  LABELS unit)

@@ -1,11 +1,11 @@
-// GroundLink's gimbal protocol v2 handlers (gimbal_roles.hpp says what each role obeys), kept apart from the
-// link plumbing in ground_link.cpp: setpoints from ground stations and from an autopilot's gimbal manager,
-// control arbitration, and the device's status to its manager.
+// PayloadStation's gimbal protocol v2 handlers (gimbal_roles.hpp says what each role obeys): setpoints from
+// ground stations and from an autopilot's gimbal manager, control arbitration, and the device's status to
+// its manager.
 #include <algorithm>
 #include <cmath>
 
 #include <skytrack/gimbal/params.hpp>
-#include <skytrack/payload/ground_link.hpp>
+#include <skytrack/payload/station.hpp>
 
 namespace skytrack::payload {
 namespace {
@@ -17,22 +17,16 @@ std::optional<double> finite(float v) {
   return static_cast<double>(v);
 }
 
-// Our system (or broadcast), and the gimbal, the camera that carries it, or broadcast.
-bool for_our_gimbal(std::uint8_t system, std::uint8_t component, const Identity& id) {
-  return (system == 0 || system == id.system_id) &&
-         (component == 0 || component == id.camera_component || component == id.gimbal_component);
-}
-
 }  // namespace
 
-bool GroundLink::may_steer(const ReplyTo& from) {
+bool PayloadStation::may_steer(const ReplyTo& from) {
   if (settings_.gimbal_role != GimbalRole::manager) return false;  // only our manager steers a device
   if (arbiter_.allows(Party{from.system, from.component})) return true;
   ++refused_setpoints_;
   return false;
 }
 
-void GroundLink::point(const PointingRequest& r) {
+void PayloadStation::point(const PointingRequest& r) {
   ManualSetpoint sp = r.setpoint;
   if (r.neutral || r.retract) {
     // Neutral: straight ahead; retract: stowed, as far down as the tilt axis goes (the nearest to a stow
@@ -45,12 +39,12 @@ void GroundLink::point(const PointingRequest& r) {
     yaw_refusal_told_ = true;  // once: the manager keeps streaming it
     status_text(make_event(EventKind::param_refused, "yaw in the earth frame: this gimbal has no heading, yaw ignored"));
   }
-  frames_.push(ManualRequest{sp, loop_.now()});
+  frames_.push(ManualRequest{sp, clock_.now()});
 }
 
-void GroundLink::on_manual(const msg::GimbalManagerSetManualControl& m, const ReplyTo& from) {
+void PayloadStation::on_manual(const msg::GimbalManagerSetManualControl& m, const ReplyTo& from) {
   const auto& id = settings_.identity;
-  if (!for_our_gimbal(m.target_system, m.target_component, id)) return;
+  if (!addressed_to_us(m.target_system, m.target_component, id, Addressee::camera_or_gimbal)) return;
   if (!names_our_device(m.gimbal_device_id, id.gimbal_component) || !may_steer(from)) return;
   static const std::string rate_param = [] {
     for (const auto& spec : gimbal::control_param_table()) {
@@ -71,12 +65,12 @@ void GroundLink::on_manual(const msg::GimbalManagerSetManualControl& m, const Re
   if (auto y = finite(m.yaw)) sp.yaw_rad = angle(*y, pan);
   if (auto r = finite(m.pitch_rate)) sp.pitch_rate_rads = std::clamp(*r, -1.0, 1.0) * full_rate;
   if (auto r = finite(m.yaw_rate)) sp.yaw_rate_rads = std::clamp(*r, -1.0, 1.0) * full_rate;
-  frames_.push(ManualRequest{sp, loop_.now()});
+  frames_.push(ManualRequest{sp, clock_.now()});
 }
 
-void GroundLink::on_pitchyaw(const msg::GimbalManagerSetPitchyaw& m, const ReplyTo& from) {
+void PayloadStation::on_pitchyaw(const msg::GimbalManagerSetPitchyaw& m, const ReplyTo& from) {
   const auto& id = settings_.identity;
-  if (!for_our_gimbal(m.target_system, m.target_component, id)) return;
+  if (!addressed_to_us(m.target_system, m.target_component, id, Addressee::camera_or_gimbal)) return;
   if (!names_our_device(m.gimbal_device_id, id.gimbal_component) || !may_steer(from)) return;
   ManualSetpoint sp;
   if (auto p = finite(m.pitch)) sp.pitch_rad = *p;
@@ -90,14 +84,14 @@ void GroundLink::on_pitchyaw(const msg::GimbalManagerSetPitchyaw& m, const Reply
   point(req);
 }
 
-void GroundLink::on_manager_set_attitude(const msg::GimbalManagerSetAttitude& m, const ReplyTo& from) {
+void PayloadStation::on_manager_set_attitude(const msg::GimbalManagerSetAttitude& m, const ReplyTo& from) {
   const auto& id = settings_.identity;
-  if (!for_our_gimbal(m.target_system, m.target_component, id)) return;
+  if (!addressed_to_us(m.target_system, m.target_component, id, Addressee::camera_or_gimbal)) return;
   if (!names_our_device(m.gimbal_device_id, id.gimbal_component) || !may_steer(from)) return;
   point(pointing_from(m));
 }
 
-void GroundLink::on_device_set_attitude(const msg::GimbalDeviceSetAttitude& m, const ReplyTo& from) {
+void PayloadStation::on_device_set_attitude(const msg::GimbalDeviceSetAttitude& m, const ReplyTo& from) {
   if (settings_.gimbal_role != GimbalRole::device) return;  // as our own manager, nobody sets the device directly
   if (!device_filter_.accepts(m, Party{from.system, from.component})) {
     ++refused_setpoints_;
@@ -107,7 +101,7 @@ void GroundLink::on_device_set_attitude(const msg::GimbalDeviceSetAttitude& m, c
   point(pointing_from(m));
 }
 
-MavResult GroundLink::configure_control(const CommandLong& c, const ReplyTo& from) {
+MavResult PayloadStation::configure_control(const CommandLong& c, const ReplyTo& from) {
   const auto a = arbiter_.configure({c.param[0], c.param[1], c.param[2], c.param[3]}, Party{from.system, from.component});
   if (a.result != MavResult::accepted) {
     log_->info("DO_GIMBAL_MANAGER_CONFIGURE from {}/{}: {}", from.system, from.component, a.reason);
@@ -121,7 +115,7 @@ MavResult GroundLink::configure_control(const CommandLong& c, const ReplyTo& fro
 
 // Device role: the manager needs our attitude where it is (the autopilot sits on the pass-through), at the
 // attitude rate, after answers and before bulk.
-void GroundLink::device_status_to_manager() {
+void PayloadStation::device_status_to_manager() {
   const auto snap = frames_.snapshot();
   auto m = make_attitude_status(snap, time_boot_ms(), device_id_in_device_messages(settings_.gimbal_role));
   m.target_system = settings_.gimbal_manager.system;
