@@ -14,7 +14,7 @@ skytrack_test(NAME loopback_gcs_mission SOURCES test_mission_run.cpp
 add_dependencies(loopback_gcs_mission gcs_payload_peer skytrack-gcs skytrack-payload)
 skytrack_test(NAME loopback_gcs_console SOURCES test_console_tmux.cpp
               LIBS skytrack::testsupport LABELS loopback TIMEOUT 200)
-add_dependencies(loopback_gcs_console gcs_payload_peer skytrack-gcs)
+add_dependencies(loopback_gcs_console skytrack-payload skytrack-gcs)
 skytrack_test(NAME loopback_gcs_view SOURCES test_console_view.cpp
               LIBS skytrack::testsupport LABELS loopback TIMEOUT 200)
 add_dependencies(loopback_gcs_view gcs_payload_peer skytrack-gcs)
@@ -23,7 +23,7 @@ skytrack_test(NAME loopback_gcs_signing SOURCES test_downlink_signing.cpp
 add_dependencies(loopback_gcs_signing gcs_payload_peer skytrack-gcs)
 skytrack_test(NAME loopback_gcs_sixel SOURCES test_console_sixel.cpp
               LIBS skytrack::testsupport util LABELS loopback TIMEOUT 200)
-add_dependencies(loopback_gcs_sixel gcs_payload_peer skytrack-gcs)
+add_dependencies(loopback_gcs_sixel skytrack-payload skytrack-gcs)
 skytrack_test(NAME loopback_gcs_xterm SOURCES test_console_xterm.cpp
               LIBS skytrack::testsupport opencv_imgcodecs LABELS loopback TIMEOUT 200)
 add_dependencies(loopback_gcs_xterm gcs_payload_peer skytrack-gcs)

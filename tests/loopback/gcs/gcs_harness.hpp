@@ -1,7 +1,8 @@
 #pragma once
-// What the ground station's loopback tests share: the scripted payload peer on free UDP ports, the
-// skytrack-gcs command line pointed at it, reading the peer's log of what it received, and a tmux
-// terminal to run the console in.
+// What the ground station's loopback tests share: the real skytrack-payload on free UDP ports
+// (PayloadHarness), the scripted payload peer for a payload that misbehaves (PeerHarness: drops commands,
+// does not sign its downlink; its log says what it received), the skytrack-gcs command line pointed at
+// either, and a tmux terminal to run the console in.
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -1,5 +1,5 @@
 // The console on a pseudo-terminal this test holds the other end of — 100x30 cells of 10x20 pixels, as
-// a terminal reports them — against the scripted payload: every byte it writes is read here, and the
+// a terminal reports them — against the real payload: every byte it writes is read here, and the
 // test answers the device-attributes query the way a terminal would (or stays silent, like one that
 // does not know it). What is checked: in sixel mode each frame goes out as one well-formed sixel image
 // at the frame pane's corner (cursor saved, moved, restored), sized to the pane, and only when the
@@ -129,14 +129,14 @@ std::vector<std::string> terminal_env(std::vector<std::string> extra = {}) {
   return env;
 }
 
-std::vector<std::string> console(const PeerHarness& h, const std::string& graphics) {
+std::vector<std::string> console(const PayloadHarness& h, const std::string& graphics) {
   auto argv = h.gcs_args();
   argv.insert(argv.end(), {"console", "--no-joystick", "--graphics", graphics});
   return argv;
 }
 
 TEST(ConsoleSixel, EachNewFrameIsOneWellFormedSixelImageAtThePaneSizedToIt) {
-  PeerHarness h;
+  PayloadHarness h;
   PtyTerminal t{console(h, "sixel"), terminal_env()};
   ASSERT_TRUE(t.pump_until([&] { return sixels_in(t.output()).size() >= 3; }, 30s))
       << "no sixel images; events:\n" << slurp(h.dir() / "session" / "events.log");
@@ -144,7 +144,7 @@ TEST(ConsoleSixel, EachNewFrameIsOneWellFormedSixelImageAtThePaneSizedToIt) {
   t.type("q");
   ASSERT_TRUE(t.wait_exit(20s));
   const auto images = sixels_in(t.output());
-  // The peer's frames are 320x240 (4:3); the pane is 61x21 cells of 10x20 px (610x420 px): 56x21 cells.
+  // The payload's frames are 320x240 (4:3, the sim's 640x480 sampled at frame_max_width 320); the pane is 61x21 cells of 10x20 px (610x420 px): 56x21 cells.
   for (const auto& s : images) {
     EXPECT_EQ(s.cursor_move, "\x1b[2;1H") << "not at the frame pane's top left corner (row 2, column 1)";
     EXPECT_EQ(s.width, 560);
@@ -159,7 +159,7 @@ TEST(ConsoleSixel, EachNewFrameIsOneWellFormedSixelImageAtThePaneSizedToIt) {
 }
 
 TEST(ConsoleSixel, SymbolsModeWritesNoSixelSequence) {
-  PeerHarness h;
+  PayloadHarness h;
   PtyTerminal t{console(h, "symbols"), terminal_env()};
   ASSERT_TRUE(t.pump_until([&] { return jpegs_in(h.dir() / "session" / "frames") >= 3; }, 30s));
   t.pump(1s);
@@ -171,7 +171,7 @@ TEST(ConsoleSixel, SymbolsModeWritesNoSixelSequence) {
 }
 
 TEST(ConsoleSixel, AutoUsesSixelsWhenTheTerminalListsThemInItsDeviceAttributes) {
-  PeerHarness h;
+  PayloadHarness h;
   PtyTerminal t{console(h, "auto"), terminal_env()};
   t.da1_answer = "\x1b[?63;1;2;4;6;9;15;22c";  // what xterm -ti vt340 answers
   ASSERT_TRUE(t.pump_until([&] { return !sixels_in(t.output()).empty(); }, 30s))
@@ -184,7 +184,7 @@ TEST(ConsoleSixel, AutoUsesSixelsWhenTheTerminalListsThemInItsDeviceAttributes) 
 }
 
 TEST(ConsoleSixel, AutoStaysWithSymbolsWhenTheTerminalDoesNotAnswer) {
-  PeerHarness h;
+  PayloadHarness h;
   PtyTerminal t{console(h, "auto"), terminal_env()};
   ASSERT_TRUE(t.pump_until([&] { return jpegs_in(h.dir() / "session" / "frames") >= 2; }, 30s));
   t.type("q");
@@ -196,7 +196,7 @@ TEST(ConsoleSixel, AutoStaysWithSymbolsWhenTheTerminalDoesNotAnswer) {
 }
 
 TEST(ConsoleSixel, AutoTakesSixelsFromLibchafasTerminalDatabaseWithoutAsking) {
-  PeerHarness h;
+  PayloadHarness h;
   PtyTerminal t{console(h, "auto"), terminal_env({"TERM_PROGRAM=WezTerm"})};
   ASSERT_TRUE(t.pump_until([&] { return !sixels_in(t.output()).empty(); }, 30s))
       << "events:\n" << slurp(h.dir() / "session" / "events.log");

@@ -1,5 +1,7 @@
 // The console in a real terminal: tmux on a private socket at 100x30, keys sent with send-keys, the
-// screen read with capture-pane (polled, never a fixed sleep), against the scripted payload peer.
+// screen read with capture-pane (polled, never a fixed sleep), against the real skytrack-payload (its
+// simulated camera and gimbal): what the payload did is read from its log and from what the console shows.
+#include <cmath>
 #include <regex>
 
 #include "gcs_harness.hpp"
@@ -15,8 +17,22 @@ std::optional<std::uint32_t> shown_frame(const std::string& screen) {
   return static_cast<std::uint32_t>(std::stoul(m[1]));
 }
 
+// Polls `text()` until `re` matches; the match, or nullopt.
+template <class Text>
+std::optional<std::smatch> wait_match(Text text, const std::regex& re, std::chrono::milliseconds timeout,
+                                      std::string& last) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  do {
+    last = text();
+    std::smatch m;
+    if (std::regex_search(last, m, re)) return m;
+    std::this_thread::sleep_for(100ms);
+  } while (std::chrono::steady_clock::now() < end);
+  return std::nullopt;
+}
+
 TEST(Console, ShowsLiveStatusFromThePayload) {
-  PeerHarness h;
+  PayloadHarness h;
   auto argv = h.gcs_args();
   argv.insert(argv.end(), {"console", "--no-joystick"});
   Tmux t{argv};
@@ -24,13 +40,14 @@ TEST(Console, ShowsLiveStatusFromThePayload) {
   ASSERT_TRUE(t.wait_for("uplink UP", 30s)) << t.screen();
   EXPECT_TRUE(t.wait_for("TRACKER IDLE", 10s)) << t.screen();
   EXPECT_TRUE(t.wait_for(" 320x240", 10s)) << t.screen();
-  EXPECT_TRUE(t.wait_for("25.0 fps", 10s)) << t.screen();
+  std::string screen;
+  EXPECT_TRUE(wait_match([&] { return t.screen(); }, std::regex{R"([1-9][0-9]*\.[0-9] fps)"}, 10s, screen)) << screen;
   EXPECT_TRUE(t.wait_for("rtt ", 10s)) << t.screen();
   t.keys({"q"});
 }
 
 TEST(Console, KeyboardSelectionNamesTheShownFrame) {
-  PeerHarness h;
+  PayloadHarness h;
   auto argv = h.gcs_args();
   argv.insert(argv.end(), {"console", "--no-joystick"});
   Tmux t{argv};
@@ -41,25 +58,27 @@ TEST(Console, KeyboardSelectionNamesTheShownFrame) {
   ASSERT_TRUE(t.wait_for("select: arrows", 10s)) << t.screen();
   const auto after = shown_frame(t.screen());
   t.keys({"Right", "Right", "L", "Enter"});  // x + 4 + 4 + 16
-  ASSERT_TRUE(h.wait_for_log("SELECTION", 20s)) << h.peer_log();
-  static const std::regex re{R"(SELECTION request=\d+ frame=(\d+) x=(\d+) y=(\d+) w=(\d+) h=(\d+) fw=320 fh=240)"};
-  std::smatch m;
-  const std::string log = h.peer_log();
-  ASSERT_TRUE(std::regex_search(log, m, re)) << log;
+  // The payload logs each selection as it arrived: the frame, and the box in camera pixels (the sim's
+  // 640x480; the console drew on the 320x240 frame it was sent, so every coordinate doubles).
+  static const std::regex re{R"(selection \d+ from 255/190: frame (\d+), box (\d+),(\d+) (\d+)x(\d+) in 640x480)"};
+  std::string log;
+  const auto found = wait_match([&] { return h.payload_log(); }, re, 20s, log);
+  ASSERT_TRUE(found.has_value()) << log;
+  const auto& m = *found;
   const auto frame = static_cast<std::uint32_t>(std::stoul(m[1]));
   ASSERT_TRUE(before && after);
   EXPECT_GE(frame, *before);
   EXPECT_LE(frame, *after);
-  EXPECT_EQ(std::stoi(m[2]), 160 - 24 + 24);
-  EXPECT_EQ(std::stoi(m[3]), 120 - 24);
-  EXPECT_EQ(std::stoi(m[4]), 48);
+  EXPECT_EQ(std::stoi(m[2]), 2 * (160 - 24 + 24));
+  EXPECT_EQ(std::stoi(m[3]), 2 * (120 - 24));
+  EXPECT_EQ(std::stoi(m[4]), 2 * 48);
   EXPECT_TRUE(t.wait_for("ACCEPTED", 20s)) << t.screen();
   EXPECT_TRUE(t.wait_for("TRACKER TRACKING", 20s)) << t.screen();
   t.keys({"q"});
 }
 
 TEST(Console, TemplateUploadShowsProgressAndCompletes) {
-  PeerHarness h;
+  PayloadHarness h;
   auto argv = h.gcs_args();
   argv.insert(argv.end(), {"console", "--no-joystick"});
   Tmux t{argv};
@@ -72,24 +91,39 @@ TEST(Console, TemplateUploadShowsProgressAndCompletes) {
   EXPECT_TRUE(t.wait_for("UPLOAD", 20s)) << t.screen();
   EXPECT_TRUE(t.wait_for("UPLOAD complete 4/4", 30s)) << t.screen();
   EXPECT_TRUE(t.wait_for("[####################]", 5s)) << t.screen();
-  EXPECT_TRUE(h.wait_for_log("TEMPLATE 36x22 bytes=792", 5s)) << h.peer_log();
+  std::string log;
+  EXPECT_TRUE(wait_match([&] { return h.payload_log(); }, std::regex{R"(event: template accepted: 36x22 \(upload\))"}, 10s,
+                         log))
+      << log;
   t.keys({"q"});
 }
 
+// An arrow key turns the payload's gimbal (its attitude comes back as GIMBAL_DEVICE_ATTITUDE_STATUS), and
+// it stops when the key is let go; a parameter typed in is set on the payload and shown as echoed.
 TEST(Console, ArrowKeysStreamManualRatesAndStop) {
-  PeerHarness h;
+  PayloadHarness h;
   auto argv = h.gcs_args();
   argv.insert(argv.end(), {"console", "--no-joystick"});
   Tmux t{argv};
   ASSERT_TRUE(t.wait_for("uplink UP", 30s)) << t.screen();
+  std::string screen;
+  const std::regex at_rest{R"(rate p -?0\.0 y -?0\.0 deg/s)"};
+  ASSERT_TRUE(wait_match([&] { return t.screen(); }, at_rest, 10s, screen)) << screen;
+  const std::regex yaw{R"(yaw (-?[0-9]+\.[0-9]) deg)"};
+  const auto still = wait_match([&] { return t.screen(); }, yaw, 5s, screen);
+  ASSERT_TRUE(still.has_value()) << screen;
+  const double yaw_before = std::stod((*still)[1].str());
   t.keys({"Right"});
-  ASSERT_TRUE(h.wait_for_log("MANUAL pitch_rate=0.000000 yaw_rate=0.500000", 10s)) << h.peer_log();
-  EXPECT_TRUE(h.wait_for_log("MANUAL pitch_rate=0.000000 yaw_rate=0.000000", 10s)) << h.peer_log();
+  EXPECT_TRUE(wait_match([&] { return t.screen(); }, std::regex{R"(rate p -?0\.0 y [1-9][0-9]*\.[0-9] deg/s)"}, 10s, screen))
+      << "the gimbal did not turn right: " << screen;
+  EXPECT_TRUE(wait_match([&] { return t.screen(); }, at_rest, 10s, screen)) << "and did not stop: " << screen;
+  const auto moved = wait_match([&] { return t.screen(); }, yaw, 5s, screen);
+  ASSERT_TRUE(moved.has_value()) << screen;
+  EXPECT_GT(std::abs(std::stod((*moved)[1].str()) - yaw_before), 1.0) << screen;
   t.keys({"p"});
-  t.keys({"-l", "TRK_SIGMA=0.5"});
+  t.keys({"-l", "TRK_KF_SIGMA=0.5"});
   t.keys({"Enter"});
-  EXPECT_TRUE(h.wait_for_log("PARAM_SET TRK_SIGMA=0.500000", 10s)) << h.peer_log();
-  EXPECT_TRUE(t.wait_for("TRK_SIGMA = 0.5", 10s)) << t.screen();
+  EXPECT_TRUE(t.wait_for("TRK_KF_SIGMA = 0.5", 10s)) << t.screen();
   t.keys({"q"});
 }
 

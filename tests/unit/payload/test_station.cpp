@@ -129,13 +129,17 @@ TEST(Addressing, OurSystemOrBroadcastAndTheComponentsTheMessageIsFor) {
   EXPECT_FALSE(addressed_to_us(1, 1, id, Addressee::camera_or_gimbal)) << "the autopilot's";
 }
 
-TEST_F(Station, AnUnknownParameterIsRefusedAtOnceOnBothLinksByName) {
+msg::ParamSet param_set(std::uint8_t target_component, const std::string& name, float value) {
   msg::ParamSet ps;
   ps.target_system = 1;
-  ps.target_component = 100;
-  protocol::wire::set_text(ps.param_id, "TRK_ZNCC_THRESH");
-  ps.param_value = 0.9f;
-  station->on_message(ps, kFromUplink);
+  ps.target_component = target_component;
+  protocol::wire::set_text(ps.param_id, name);
+  ps.param_value = value;
+  return ps;
+}
+
+TEST_F(Station, AnUnknownParameterIsRefusedAtOnceOnBothLinksByName) {
+  station->on_message(param_set(100, "TRK_ZNCC_THRESH", 0.9f), kFromUplink);
   EXPECT_TRUE(sent_of<msg::ParamValue>().empty()) << "there is no value to echo";
   const auto up = status_texts(LinkId::uplink);
   ASSERT_EQ(up.size(), 1u);
@@ -144,12 +148,7 @@ TEST_F(Station, AnUnknownParameterIsRefusedAtOnceOnBothLinksByName) {
 }
 
 TEST_F(Station, AParameterSetIsEchoedOnItsLinkAndTheDownlink) {
-  msg::ParamSet ps;
-  ps.target_system = 1;
-  ps.target_component = 0;
-  protocol::wire::set_text(ps.param_id, "TRK_THRESH");
-  ps.param_value = 0.8f;
-  station->on_message(ps, kFromUplink);
+  station->on_message(param_set(0, "TRK_THRESH", 0.8f), kFromUplink);
   const auto v = sent_of<msg::ParamValue>();
   ASSERT_EQ(v.size(), 2u);
   EXPECT_EQ(v[0].first, LinkId::uplink);
