@@ -72,4 +72,10 @@ bool KalmanFilter::shift(const Eigen::Vector2d& delta) {
   return true;
 }
 
+void KalmanFilter::stop() {
+  x_(2) = x_(3) = 0.0;
+  P_.block<2, 4>(2, 0).setZero();
+  P_.block<4, 2>(0, 2).setZero();
+}
+
 }  // namespace skytrack::tracking::detail

@@ -69,6 +69,15 @@ Params Params::defaults() {
   p.pyramid_min_template_px = 5;
   p.redetect_candidates = 5;
   p.redetect_ratio = 0.92;
+  p.stop_when_lost = true;
+  p.appearance = AppearanceModel::CorrelationFilter;
+  p.gate_chi2 = 0.0;  // the filter's weak peaks: followed by their score, wherever the window holds them
+  // Chosen by leave-one-sequence-out cross-validation over the 13 sequences of ../shared/data (README,
+  // "The tracker"): the grid scale_filter_scales {17, 33} x cf_learning_rate {0.01, 0.02} x colour_merge
+  // {0.3, 0.5}; 33 scales and colour 0.3 are DSST's and Staple's own values, the rate is twice Staple's.
+  p.scale_filter_scales = 33;
+  p.cf_learning_rate = 0.02;
+  p.colour_merge = 0.3;
   return p;
 }
 
@@ -133,7 +142,37 @@ FieldErrors Params::validate() const {
   if (!finite(redetect_ratio) || redetect_ratio <= 0.0 || redetect_ratio > 1.5)
     bad("redetect_ratio", "must be in (0, 1.5]");
   if (pyramid_levels > 0 && !warp_window) bad("pyramid_levels", "needs warp_window (coarse-to-fine refines by warping)");
+  validate_appearance(out);
   return out;
+}
+
+void Params::validate_appearance(FieldErrors& out) const {
+  auto bad = [&out](const char* field, const char* why) { out.push_back({field, why}); };
+  auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+  if (appearance != AppearanceModel::Zncc && appearance != AppearanceModel::CorrelationFilter)
+    bad("appearance", "unknown model");
+  if (!in(cf_padding, 0.0, 10.0)) bad("cf_padding", "must be in [0, 10]");
+  if (!in(cf_template_area_px, 256.0, 1e6)) bad("cf_template_area_px", "must be in [256, 1e6]");
+  if (cf_cell_px < 1 || cf_cell_px > 16) bad("cf_cell_px", "must be in [1, 16]");
+  else if (cf_template_area_px < 64.0 * cf_cell_px * cf_cell_px)
+    bad("cf_template_area_px", "must hold at least 8x8 cells of cf_cell_px");
+  if (!in(cf_lambda, 1e-9, 1e3)) bad("cf_lambda", "must be in [1e-9, 1e3]");
+  if (!in(cf_output_sigma_factor, 1e-3, 1.0)) bad("cf_output_sigma_factor", "must be in [0.001, 1]");
+  if (!in(cf_learning_rate, 0.0, 1.0)) bad("cf_learning_rate", "must be in [0, 1]");
+  if (!in(colour_merge, 0.0, 1.0)) bad("colour_merge", "must be in [0, 1]");
+  if (colour_bins < 2 || colour_bins > 256 || (colour_bins & (colour_bins - 1)) != 0)
+    bad("colour_bins", "must be a power of two in [2, 256]");
+  if (!in(colour_learning_rate, 0.0, 1.0)) bad("colour_learning_rate", "must be in [0, 1]");
+  if (!in(colour_inner_padding, 0.0, 1.0)) bad("colour_inner_padding", "must be in [0, 1]");
+  if (scale_filter_scales < 0 || scale_filter_scales > 65 || (scale_filter_scales > 0 && scale_filter_scales % 2 == 0))
+    bad("scale_filter_scales", "must be 0 (off) or odd, up to 65");
+  if (!in(scale_filter_step, 1.001, 1.5)) bad("scale_filter_step", "must be in [1.001, 1.5]");
+  if (!in(scale_filter_learning_rate, 0.0, 1.0)) bad("scale_filter_learning_rate", "must be in [0, 1]");
+  if (!in(scale_filter_max_area_px, 64.0, 1e5)) bad("scale_filter_max_area_px", "must be in [64, 1e5]");
+  if (!in(confident_peak_ratio, 0.0, 2.0)) bad("confident_peak_ratio", "must be in [0, 2]");
+  if (!in(confident_apce_ratio, 0.0, 2.0)) bad("confident_apce_ratio", "must be in [0, 2]");
+  if (!in(weak_peak_ratio, 0.0, 2.0)) bad("weak_peak_ratio", "must be in [0, 2]");
+  if (max_search_tiles < 1 || max_search_tiles > 49) bad("max_search_tiles", "must be in [1, 49]");
 }
 
 }  // namespace skytrack::tracking

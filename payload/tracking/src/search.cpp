@@ -187,12 +187,14 @@ Detection TrackerImpl::search_window_warp(cv::Point2d centre, double margin_mode
   return best;
 }
 
-Detection TrackerImpl::redetect_whole_frame() {
+Detection TrackerImpl::redetect_whole_frame(std::vector<Detection>* refined) {
+  if (refined != nullptr) refined->clear();
   if (!params.warp_window || params.pyramid_levels == 0) {
     const bool was = whole_frame_next_;
     whole_frame_next_ = true;  // search_window_bank: all rotations
     Detection d = search_window_bank(cv::Rect(0, 0, grey_.cols, grey_.rows));
     whole_frame_next_ = was;
+    if (refined != nullptr && d.score > -2.0) refined->push_back(d);
     return d;
   }
   // Coarse level j: the bank halved j times, no side under pyramid_min_template_px.
@@ -252,6 +254,7 @@ Detection TrackerImpl::redetect_whole_frame() {
     const cv::Point2d at_frame = up_levels({c.at.x / gx, c.at.y / gy}, L);
     const Detection d = search_window_warp(at_frame, static_cast<double>(1 << j) + 2.0, c.angle_deg, 0.5 * step,
                                            std::max(0.5 * step, 1.0));
+    if (refined != nullptr) refined->push_back(d);
     if (d.score > best.score) best = d;
   }
   best.found = best.score > -2.0 && accept(best, params.redetect_ratio);

@@ -145,13 +145,15 @@ skytrack::expected<void, TrackError> TrackerImpl::init(const cv::Mat& frame, con
   kf_.reset({centre.x, centre.y});
   history_ = ScoreHistory(params.score_history);
   angle_deg_ = 0.0;
-  misses_ = 0;
+  missed_frames_ = 0.0;
   weak_run_ = 0;
   pending_shift_ = {};
   scale_hint_ = 0.0;
   t_prev_s_ = t_s;
   state = TrackState::Acquiring;
   whole_frame_next_ = false;
+  appearance_ = Appearance{};
+  if (params.appearance == AppearanceModel::CorrelationFilter) init_appearance(frame, centre);
   initialised_ = true;
   return {};
 }
@@ -188,13 +190,14 @@ skytrack::expected<void, TrackError> TrackerImpl::init_from_template(const cv::M
   history_ = ScoreHistory(params.score_history);
   scale_ = 1.0;
   angle_deg_ = 0.0;
-  misses_ = 0;
+  missed_frames_ = 0.0;
   weak_run_ = 0;
   pending_shift_ = {};
   scale_hint_ = 0.0;
   t_prev_s_ = t_s;
   state = TrackState::Acquiring;
   whole_frame_next_ = true;
+  appearance_ = Appearance{};  // learnt on the first frame the template is found in
   initialised_ = true;
   return {};
 }
@@ -216,43 +219,29 @@ void TrackerImpl::add_image_shift(cv::Point2d shift_px) {
   if (std::isfinite(shift_px.x) && std::isfinite(shift_px.y)) pending_shift_ += shift_px;
 }
 
-skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& frame, double t_s) {
-  const auto started = std::chrono::steady_clock::now();
-  if (!initialised_) return skytrack::unexpected(TrackError::NotInitialised);
-  if (auto ok = check_frame(frame, false); !ok) return skytrack::unexpected(ok.error());
-  if (!std::isfinite(t_s)) return skytrack::unexpected(TrackError::NonFiniteInput);
-  if (t_s <= t_prev_s_) return skytrack::unexpected(TrackError::TimeNotIncreasing);
-  if (frame_type_ < 0) {  // first frame after init_from_template
-    if (box_size_.width > frame.cols || box_size_.height > frame.rows)
-      return skytrack::unexpected(TrackError::TemplateLargerThanFrame);
-    frame_size_ = frame.size();
-    frame_type_ = frame.type();
-  }
-  to_grey(frame);
-  kf_.predict((t_s - t_prev_s_) / params.kalman_time_unit_s);
-  t_prev_s_ = t_s;
-  if (params.use_image_shift && (pending_shift_.x != 0.0 || pending_shift_.y != 0.0))
-    kf_.shift({pending_shift_.x, pending_shift_.y});
-  pending_shift_ = {};
-  if (params.use_scale_hint && scale_hint_ > 0.0) scale_ = std::clamp(scale_hint_, params.scale_min, params.scale_max);
-  scale_hint_ = 0.0;
-
-  TrackResult r;
-  const cv::Rect frame_rect(0, 0, frame.cols, frame.rows);
-  const cv::Point2d predicted(kf_.x()(0), kf_.x()(1));
+TrackerImpl::SearchWindow TrackerImpl::search_window() {
+  SearchWindow w;
+  const cv::Rect frame_rect(0, 0, grey_.cols, grey_.rows);
+  w.predicted = {kf_.x()(0), kf_.x()(1)};
   const cv::Size2d target = target_size_px();
   const double side = std::max(target.width, target.height);
   const double sd = std::sqrt(std::max(kf_.P()(0, 0), kf_.P()(1, 1)));
-  const double margin = std::clamp(params.window_sigmas * sd,
-                                   std::max(params.window_min_margin_px, params.window_min_margin_rel * side),
-                                   params.window_max_margin_rel * side);
-  const cv::Rect window(static_cast<int>(std::floor(predicted.x - 0.5 * target.width - margin)),
-                        static_cast<int>(std::floor(predicted.y - 0.5 * target.height - margin)),
-                        static_cast<int>(std::ceil(target.width + 2.0 * margin)),
-                        static_cast<int>(std::ceil(target.height + 2.0 * margin)));
+  w.margin = std::clamp(params.window_sigmas * sd, std::max(params.window_min_margin_px, params.window_min_margin_rel * side),
+                        params.window_max_margin_rel * side);
+  w.window = cv::Rect(static_cast<int>(std::floor(w.predicted.x - 0.5 * target.width - w.margin)),
+                      static_cast<int>(std::floor(w.predicted.y - 0.5 * target.height - w.margin)),
+                      static_cast<int>(std::ceil(target.width + 2.0 * w.margin)),
+                      static_cast<int>(std::ceil(target.height + 2.0 * w.margin)));
   // LOST when the window would cover the whole frame (the paper), or after lost_after_misses misses.
-  if (state != TrackState::Lost && !whole_frame_next_ && (window & frame_rect) == frame_rect) state = TrackState::Lost;
+  if (state != TrackState::Lost && !whole_frame_next_ && (w.window & frame_rect) == frame_rect) state = TrackState::Lost;
+  return w;
+}
 
+void TrackerImpl::update_zncc(const SearchWindow& w, TrackResult& r) {
+  const cv::Rect frame_rect(0, 0, grey_.cols, grey_.rows);
+  const cv::Point2d predicted = w.predicted;
+  const double margin = w.margin;
+  const cv::Rect window = w.window;
   detail::Detection d;
   detail::Detection near;  // the best peak close to the prediction (warp search with consistent_ratio)
   const bool whole_frame = whole_frame_next_ || state == TrackState::Lost;
@@ -261,7 +250,7 @@ skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& f
     r.search_window = frame_rect;
   } else if (params.warp_window) {
     const double k = k_frame_per_model(scale_);
-    const double frame_side = std::max(frame.cols, frame.rows);  // bounds the window (and its buffer)
+    const double frame_side = std::max(grey_.cols, grey_.rows);  // bounds the window (and its buffer)
     // Where a weak peak would still be consistent with the prediction: d² ≤ consistent_chi2 along the
     // larger axis of the innovation covariance S = P + R.
     const double s_max = std::max(kf_.P()(0, 0), kf_.P()(1, 1)) + params.measurement_var_px2;
@@ -299,7 +288,7 @@ skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& f
 
   if (d.found) {
     whole_frame_next_ = false;
-    misses_ = 0;
+    missed_frames_ = 0.0;
     weak_run_ = weak ? weak_run_ + 1 : 0;
     state = TrackState::Tracking;
     if (!weak) {
@@ -310,10 +299,10 @@ skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& f
     scale_ = std::exp((1.0 - params.scale_learning_rate) * std::log(scale_) +
                       params.scale_learning_rate * std::log(d.scale));
   } else {
-    ++misses_;  // weak_run_ goes on: only a strong detection ends a run of weak ones
+    missed_frames_ += frame_periods_;  // weak_run_ goes on: only a strong detection ends a run of weak ones
     if (state == TrackState::Tracking) state = TrackState::Coasting;
     if ((state == TrackState::Coasting || state == TrackState::Acquiring) && !whole_frame_next_ &&
-        misses_ >= params.lost_after_misses)
+        missed_frames_ >= params.lost_after_misses)
       state = TrackState::Lost;
   }
 
@@ -326,6 +315,42 @@ skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& f
   r.position = {kf_.x()(0), kf_.x()(1)};
   const cv::Size2d size = target_size_px();
   r.box = cv::Rect2d(r.position.x - 0.5 * size.width, r.position.y - 0.5 * size.height, size.width, size.height);
+}
+
+skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& frame, double t_s) {
+  const auto started = std::chrono::steady_clock::now();
+  if (!initialised_) return skytrack::unexpected(TrackError::NotInitialised);
+  if (auto ok = check_frame(frame, false); !ok) return skytrack::unexpected(ok.error());
+  if (!std::isfinite(t_s)) return skytrack::unexpected(TrackError::NonFiniteInput);
+  if (t_s <= t_prev_s_) return skytrack::unexpected(TrackError::TimeNotIncreasing);
+  if (frame_type_ < 0) {  // first frame after init_from_template
+    if (box_size_.width > frame.cols || box_size_.height > frame.rows)
+      return skytrack::unexpected(TrackError::TemplateLargerThanFrame);
+    frame_size_ = frame.size();
+    frame_type_ = frame.type();
+  }
+  to_grey(frame);
+  frame_periods_ = (t_s - t_prev_s_) / params.kalman_time_unit_s;
+  kf_.predict(frame_periods_);
+  t_prev_s_ = t_s;
+  if (params.use_image_shift && (pending_shift_.x != 0.0 || pending_shift_.y != 0.0))
+    kf_.shift({pending_shift_.x, pending_shift_.y});
+  pending_shift_ = {};
+  if (params.use_scale_hint && scale_hint_ > 0.0) scale_ = std::clamp(scale_hint_, params.scale_min, params.scale_max);
+  scale_hint_ = 0.0;
+
+  TrackResult r;
+  const bool was_lost = state == TrackState::Lost;
+  const SearchWindow w = search_window();
+  if (cf_active()) {
+    update_cf(frame, w, r);
+  } else {
+    update_zncc(w, r);
+    if (params.appearance == AppearanceModel::CorrelationFilter && r.found) init_appearance(frame, r.position);
+  }
+  if (params.stop_when_lost && state == TrackState::Lost && !was_lost) {
+    kf_.stop();
+  }
   r.kalman = {kf_.x(), kf_.P()};
   r.process_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   return r;

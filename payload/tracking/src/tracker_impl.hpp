@@ -1,5 +1,6 @@
 #pragma once
 // The tracker's implementation (private): state, buffers, and the search steps.
+#include <skytrack/tracking/detail/appearance.hpp>
 #include <skytrack/tracking/detail/kalman.hpp>
 #include <skytrack/tracking/detail/matching.hpp>
 #include <skytrack/tracking/tracker.hpp>
@@ -7,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include <array>
+#include <optional>
 #include <vector>
 
 namespace skytrack::tracking::detail {
@@ -28,6 +30,7 @@ class ScoreHistory {
   void push(double score);
   void clear() { count_ = 0; next_ = 0; }
   [[nodiscard]] bool empty() const { return count_ == 0; }
+  [[nodiscard]] bool full() const { return count_ == static_cast<int>(values_.size()); }
   [[nodiscard]] double median() const;
 
  private:
@@ -53,6 +56,35 @@ class TrackerImpl {
   TrackState state = TrackState::Acquiring;
 
  private:
+  struct SearchWindow {
+    cv::Point2d predicted;  // the Kalman prediction (frame px)
+    double margin = 0.0;    // window_sigmas·σ, bounded (frame px)
+    cv::Rect window;        // the target box grown by the margin (may reach past the frame)
+  };
+  SearchWindow search_window();  // also: LOST when the window covers the frame (the paper)
+  void update_zncc(const SearchWindow& w, TrackResult& r);  // the paper's path (and the CF's first lock)
+
+  // The correlation-filter path (tracker_cf.cpp).
+  [[nodiscard]] bool cf_active() const {
+    return params.appearance == AppearanceModel::CorrelationFilter && appearance_.ready();
+  }
+  void init_appearance(const cv::Mat& frame, cv::Point2d centre);
+  void update_cf(const cv::Mat& frame, const SearchWindow& w, TrackResult& r);
+  // The best peak of the patches (beside the one at `centre`) that cover the window; nullopt when one
+  // patch covers it, or (with `wide`) when it needs more than max_search_tiles of them.
+  [[nodiscard]] std::optional<Located> cf_search_tiles(const cv::Mat& frame, const SearchWindow& w,
+                                                       cv::Point2d centre, bool& wide);
+  [[nodiscard]] bool warming_up() const;  // no confident frame since init: no medians yet
+  void finish_cf(TrackResult& r) const;
+  // Re-detection: the best filter response at the last position and the ZNCC whole-frame candidates;
+  // only candidates inside `within` count.
+  [[nodiscard]] std::optional<Located> cf_redetect(const cv::Mat& frame, const cv::Rect& within);
+  [[nodiscard]] bool confident(const Located& l) const;
+  [[nodiscard]] bool weak(const Located& l) const;  // not confident, but followed (Params::weak_peak_ratio)
+  enum class Acceptance { Confident, Weak, Redetected };  // Redetected restarts the Kalman filter there
+  void cf_accept(const cv::Mat& frame, const Located& l, Acceptance how, TrackResult& r);
+  [[nodiscard]] double per_period(double rate) const;  // a learning rate per period, over this update's dt
+
   skytrack::expected<void, TrackError> check_frame(const cv::Mat& frame, bool at_init) const;
   void to_grey(const cv::Mat& frame);
   skytrack::expected<void, TrackError> set_template(const cv::Mat& model_template);
@@ -65,7 +97,8 @@ class TrackerImpl {
   Detection search_window_warp(cv::Point2d centre, double margin_model_px, double angle_centre_deg,
                                double angle_span_deg, double angle_step_deg, Detection* near = nullptr,
                                double near_radius_model_px = 0.0);   // warp the window
-  Detection redetect_whole_frame();
+  // `refined` (optional): every refined candidate, best first.
+  Detection redetect_whole_frame(std::vector<Detection>* refined = nullptr);
   bool accept(const Detection& d, double ratio) const;
   bool accept_weak(const Detection& d) const;  // Params::consistent_ratio: weak, but where it was expected
   void maybe_update_template(const Detection& d);
@@ -102,7 +135,8 @@ class TrackerImpl {
   double scale_ = 1.0;
   double scale_hint_ = 0.0;      // > 0 when a hint is pending
   cv::Point2d pending_shift_;
-  int misses_ = 0;
+  double missed_frames_ = 0.0;   // time since the last detection, in frame periods (kalman_time_unit_s)
+  double frame_periods_ = 1.0;   // this update's dt in frame periods (a dropped frame makes it 2)
   int weak_run_ = 0;             // consecutive weak acceptances (Params::consistent_max_run)
   ScoreHistory history_;
 
@@ -116,6 +150,12 @@ class TrackerImpl {
   cv::Mat coarse_frame_buf_;
   cv::Mat coarse_result_buf_;
   cv::Mat candidate_buf_;
+
+  Appearance appearance_;        // Params::appearance == CorrelationFilter, once initialised on a frame
+  ScoreHistory peak_history_{20};  // response peaks / APCE of the recent confident frames
+  ScoreHistory apce_history_{20};
+  cv::Point2d last_position_;    // of the last accepted detection
+  std::vector<Detection> candidates_;
 };
 
 }  // namespace skytrack::tracking::detail

@@ -1,7 +1,11 @@
 // Tracker costs, single thread. Run twice to compare allocators:
 //   bench_tracking                 glibc defaults (matchTemplate's big buffers go back to the kernel per call)
 //   bench_tracking --malloc=tuned  M_MMAP_THRESHOLD 32 MiB, M_TRIM_THRESHOLD 1 GiB (they stay)
+#include <skytrack/tracking/detail/appearance.hpp>
+#include <skytrack/tracking/detail/dcf.hpp>
+#include <skytrack/tracking/detail/fhog.hpp>
 #include <skytrack/tracking/detail/matching.hpp>
+#include <skytrack/tracking/detail/scale_filter.hpp>
 #include <skytrack/tracking/tracker.hpp>
 
 #include <benchmark/benchmark.h>
@@ -122,9 +126,9 @@ BENCHMARK(BM_Redetect36_Pyramid)->Unit(benchmark::kMillisecond);
 void BM_Redetect36_DefaultPreset(benchmark::State& state) { run_redetect(state, Params::defaults()); }
 BENCHMARK(BM_Redetect36_DefaultPreset)->Unit(benchmark::kMillisecond);
 
-// update() per frame while tracking a 40x40 object moving 1.5 px a frame over 640x480 ground.
-void run_tracking(benchmark::State& state, const Params& params) {
-  const cv::Mat base = ground({640, 480}, 4);
+// update() per frame while tracking a 40x40 object moving 1.5 px a frame over ground of `size`.
+void run_tracking(benchmark::State& state, const Params& params, cv::Size size = {640, 480}) {
+  const cv::Mat base = ground(size, 4);
   const cv::Mat object = ground({40, 40}, 5);
   constexpr int kFrames = 120;
   std::vector<cv::Mat> frames;
@@ -156,8 +160,78 @@ void run_tracking(benchmark::State& state, const Params& params) {
 
 void BM_UpdateTracking_Paper(benchmark::State& state) { run_tracking(state, Params::paper()); }
 BENCHMARK(BM_UpdateTracking_Paper)->Unit(benchmark::kMillisecond);
-void BM_UpdateTracking_Default(benchmark::State& state) { run_tracking(state, Params::defaults()); }
-BENCHMARK(BM_UpdateTracking_Default)->Unit(benchmark::kMillisecond);
+void BM_UpdateTracking_Default(benchmark::State& state) {
+  run_tracking(state, Params::defaults(), {static_cast<int>(state.range(0)), static_cast<int>(state.range(1))});
+}
+BENCHMARK(BM_UpdateTracking_Default)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond);
+
+// The default preset's pieces at its working sizes: a 150x150-area patch (40x36 cells of 4 px), 32
+// channels (31 FHOG + grey), DSST's 33 scale samples of at most 512 px.
+void BM_Fhog(benchmark::State& state) {
+  const cv::Mat patch = ground({160, 144}, 7);
+  skytrack::tracking::detail::Fhog fhog;
+  skytrack::tracking::detail::FeatureMaps out;
+  for (auto _ : state) {
+    fhog.compute(patch, 4, out);
+    benchmark::DoNotOptimize(out.front().data);
+  }
+}
+BENCHMARK(BM_Fhog)->Unit(benchmark::kMicrosecond);
+
+skytrack::tracking::detail::FeatureMaps random_features(cv::Size grid, std::uint32_t seed) {
+  cv::RNG rng(seed);
+  skytrack::tracking::detail::FeatureMaps x(32);
+  for (cv::Mat& m : x) {
+    m.create(grid, CV_32F);
+    rng.fill(m, cv::RNG::UNIFORM, 0.0, 1.0);
+  }
+  return x;
+}
+
+void BM_FilterTrain(benchmark::State& state) {
+  skytrack::tracking::detail::CorrelationFilter f;
+  f.configure({40, 36}, 1.2, 1e-3);
+  const auto x = random_features({40, 36}, 8);
+  f.train(x, 1.0);
+  for (auto _ : state) f.train(x, 0.01);
+}
+BENCHMARK(BM_FilterTrain)->Unit(benchmark::kMicrosecond);
+
+void BM_FilterRespond(benchmark::State& state) {
+  skytrack::tracking::detail::CorrelationFilter f;
+  f.configure({40, 36}, 1.2, 1e-3);
+  f.train(random_features({40, 36}, 8), 1.0);
+  const auto z = random_features({40, 36}, 9);
+  cv::Mat response;
+  for (auto _ : state) {
+    f.respond(z, response);
+    benchmark::DoNotOptimize(response.data);
+  }
+}
+BENCHMARK(BM_FilterRespond)->Unit(benchmark::kMicrosecond);
+
+void BM_ScaleEstimate(benchmark::State& state) {
+  const cv::Mat frame = ground({640, 480}, 10);
+  skytrack::tracking::detail::ScaleFilter s;
+  skytrack::tracking::detail::ScaleFilterConfig c;
+  c.scales = static_cast<int>(state.range(0));
+  s.configure(c, {80, 60});
+  s.train(frame, {320, 240}, 1.0, 1.0);
+  for (auto _ : state) benchmark::DoNotOptimize(s.estimate(frame, {321, 240}, 1.0));
+}
+BENCHMARK(BM_ScaleEstimate)->Arg(17)->Arg(33)->Unit(benchmark::kMicrosecond);
+
+void BM_AppearanceLocate(benchmark::State& state) {
+  cv::Mat frame;
+  cv::cvtColor(ground({1280, 720}, 11), frame, cv::COLOR_GRAY2BGR);
+  cv::Mat grey;
+  cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+  const double side = static_cast<double>(state.range(0));
+  skytrack::tracking::detail::Appearance a;
+  a.init(frame, grey, {640, 360}, {side, side}, 1.0, {});
+  for (auto _ : state) benchmark::DoNotOptimize(a.locate(frame, {642, 361}, 1.0).response.peak);
+}
+BENCHMARK(BM_AppearanceLocate)->Arg(12)->Arg(50)->Arg(300)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

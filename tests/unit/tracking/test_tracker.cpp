@@ -39,6 +39,11 @@ TEST(Params, PaperPresetIsThePaper) {
   EXPECT_FALSE(p.warp_window);
   EXPECT_EQ(p.pyramid_levels, 0);
   EXPECT_DOUBLE_EQ(p.template_inner_fraction, 1.0);
+  EXPECT_EQ(p.appearance, AppearanceModel::Zncc);  // none of the correlation filter
+  EXPECT_FALSE(p.stop_when_lost);                  // its Kalman filter keeps predicting when lost
+  EXPECT_EQ(p.lost_after_misses, 1000000);         // LOST only when the window outgrows the frame
+  EXPECT_DOUBLE_EQ(p.gate_chi2, 0.0);
+  EXPECT_DOUBLE_EQ(p.consistent_ratio, 0.0);
 }
 
 TEST(Params, ValidateNamesTheBadField) {
@@ -159,6 +164,43 @@ void run_state_machine(const Params& params, const char* name) {
 
 TEST(TrackerStates, PaperPreset) { run_state_machine(Params::paper(), "paper"); }
 TEST(TrackerStates, DefaultPreset) { run_state_machine(Params::defaults(), "defaults"); }
+TEST(TrackerStates, DefaultZnccTemplate) {
+  Params p = Params::defaults();
+  p.appearance = AppearanceModel::Zncc;
+  run_state_machine(p, "defaults, ZNCC template");
+}
+
+// The correlation filter's re-detection verifies the ZNCC template's whole-frame candidates: without
+// them (Params::redetect_candidates_zncc) it looks only where the target was last seen, and a target
+// that re-appears far from there stays lost.
+TEST(TrackerStates, CorrelationFilterReAcquiresFarAwayOnlyThroughTheZnccCandidates) {
+  for (const bool candidates : {true, false}) {
+    SCOPED_TRACE(candidates);
+    Params p = Params::defaults();
+    ASSERT_EQ(p.appearance, AppearanceModel::CorrelationFilter);
+    p.redetect_candidates_zncc = candidates;
+    SyntheticScene scene(2, {320, 240}, 24);
+    Tracker t(p);
+    const cv::Point2d home(80, 70);
+    ASSERT_TRUE(t.init(scene.render({home}), scene.box_at(home), 0.0).has_value());
+    double ts = 0.0;
+    TrackResult r;
+    for (int i = 0; i < 5; ++i) r = t.update(scene.render({home}), ts += kFrameS).value_or(TrackResult{});
+    EXPECT_EQ(r.state, TrackState::Tracking);
+    for (int i = 0; i < 200 && r.state != TrackState::Lost; ++i)
+      r = t.update(scene.render({home, 0.0, true}), ts += kFrameS).value_or(TrackResult{});
+    ASSERT_EQ(r.state, TrackState::Lost);
+    const cv::Point2d away(240, 170);
+    for (int i = 0; i < 3; ++i) r = t.update(scene.render({away}), ts += kFrameS).value_or(TrackResult{});
+    if (candidates) {
+      EXPECT_EQ(r.state, TrackState::Tracking);
+      EXPECT_NEAR(r.position.x, away.x, 2.0);
+      EXPECT_NEAR(r.position.y, away.y, 2.0);
+    } else {
+      EXPECT_EQ(r.state, TrackState::Lost);
+    }
+  }
+}
 
 TEST(TrackerStored, StoredTemplateIsFoundByWholeFrameSearch) {
   SyntheticScene scene(3, {320, 240}, 32);
@@ -214,12 +256,20 @@ TEST(TrackerHints, ImageShiftMovesThePrediction) {
 
 TEST(TrackerHints, ScaleHintSetsTheBoxSize) {
   SyntheticScene scene(5, {320, 240}, 32);
-  Tracker t(Params::defaults());
-  ASSERT_TRUE(t.init(scene.render({{160, 120}}), scene.box_at({160, 120}), 0.0).has_value());
-  t.set_scale_hint(1.2);
-  const auto r = t.update(scene.render({{160, 120}}), kFrameS);
-  ASSERT_TRUE(r.has_value());
-  EXPECT_GT(r->scale, 1.05);  // the hint, then the scale search pulls it back toward 1 at its learning rate
+  const auto scale_after = [&](const Params& p, double hint) {
+    Tracker t(p);
+    EXPECT_TRUE(t.init(scene.render({{160, 120}}), scene.box_at({160, 120}), 0.0).has_value());
+    if (hint > 0.0) t.set_scale_hint(hint);
+    const auto r = t.update(scene.render({{160, 120}}), kFrameS);
+    EXPECT_TRUE(r.has_value());
+    return r ? r->scale : 0.0;
+  };
+  Params zncc = Params::defaults();
+  zncc.appearance = AppearanceModel::Zncc;
+  EXPECT_GT(scale_after(zncc, 1.2), 1.05);  // the hint, then the scale search pulls it back toward 1 at its learning rate
+  // The correlation filter's scale filter measures the change from the hinted scale (the target did not
+  // grow, so it measures most of the way back), but it starts from the hint.
+  EXPECT_GT(scale_after(Params::defaults(), 1.2), scale_after(Params::defaults(), 0.0) + 0.01);
 }
 
 }  // namespace
@@ -262,6 +312,7 @@ std::vector<TrackResult> run_degraded(const Params& params, const Degraded& bad,
 
 TEST(TrackerWeak, ALowPeakAtThePredictionIsAcceptedAsWeakAtMostConsistentMaxRunTimes) {
   Params p = Params::defaults();
+  p.appearance = AppearanceModel::Zncc;  // consistent_ratio is the ZNCC template's rule
   ASSERT_GT(p.consistent_ratio, 0.0);
   const Degraded bad{20, 26, 0.45};
   const auto with = run_degraded(p, bad);

@@ -1,8 +1,8 @@
 // Our tracker behind EvalTracker, as named presets: "paper" (Params::paper(), the paper exactly),
 // "skytrack" (Params::defaults()), and one ablation per addition, "skytrack-no-<addition>": the
-// defaults with that one switch group put back to the paper's value, so the eval shows what each
-// addition buys. An ablation is listed only when it differs from the
-// defaults. Any of them takes Params fields by name after a colon: "skytrack:kalman_sigma=4:lost_after_misses=20"
+// defaults with that one switch group turned off (put back to the paper's value where the paper has
+// one), so the eval shows what each addition buys. An ablation is listed only when it differs from the
+// defaults. Any of them takes Params fields by name after a colon: "skytrack:cf_padding=2:kalman_sigma=4"
 // (what --cross-validate's grid runs).
 #include <skytrack/tracking/tracker.hpp>
 
@@ -39,7 +39,9 @@ class SkytrackTracker final : public EvalTracker {
       return skytrack::unexpected(
           TrackerFailure{TrackerError::UpdateFailed, name_ + ": " + std::string{tracking::to_string(result.error())}});
     }
-    if (!result->found) return std::optional<cv::Rect2d>{};
+    // The box while tracking or coasting (the estimate the gimbal follows); none when the tracker says
+    // the target is lost, or has not found a stored template yet.
+    if (!result->found && result->state != tracking::TrackState::Coasting) return std::optional<cv::Rect2d>{};
     return std::optional<cv::Rect2d>{result->box};
   }
 
@@ -65,59 +67,31 @@ struct Ablation {
 
 std::vector<Ablation> ablations() {
   return {
-      {"no-relative", "absolute ZNCC threshold instead of the relative decision rule and peak sharpness",
-       [](Params& p, const Params& q) {
-         bool c = take(p.relative_decision, q.relative_decision);
-         c = take(p.min_peak_sharpness, q.min_peak_sharpness) || c;
-         return take(p.match_threshold, q.match_threshold) || c;
+      {"no-cf", "the ZNCC template (with the additions below) instead of the correlation filter",
+       [](Params& p, const Params& q) { return take(p.appearance, q.appearance); }},
+      {"no-colour", "the FHOG filter alone (no colour-histogram likelihood)",
+       [](Params& p, const Params&) { return take(p.colour_merge, 0.0); }},
+      {"no-scale-filter", "no DSST scale filter (the box keeps its first size)",
+       [](Params& p, const Params&) { return take(p.scale_filter_scales, 0); }},
+      {"no-confidence", "every frame is confident: the model learns from every frame, nothing is a miss",
+       [](Params& p, const Params&) {
+         bool c = take(p.confident_peak_ratio, 0.0);
+         return take(p.confident_apce_ratio, 0.0) || c;
        }},
-      {"no-bestpeak", "the paper's centroid of all matches instead of the best peak",
-       [](Params& p, const Params& q) { return take(p.detection, q.detection); }},
-      {"no-subpixel", "integer peak position",
-       [](Params& p, const Params& q) { return take(p.subpixel_peak, q.subpixel_peak); }},
-      {"no-resample", "template matched at frame resolution",
-       [](Params& p, const Params& q) { return take(p.model_area_px, q.model_area_px); }},
-      {"no-context", "rotated copies with zero-filled corners, no window warping",
-       [](Params& p, const Params& q) {
-         bool c = take(p.rotation_copy_mode, q.rotation_copy_mode);
-         return take(p.warp_window, q.warp_window) || c;
-       }},
-      {"no-prune", "all rotations searched every frame",
-       [](Params& p, const Params& q) {
-         bool c = take(p.track_rotation_span_deg, q.track_rotation_span_deg);
-         return take(p.track_rotation_step_deg, q.track_rotation_step_deg) || c;
-       }},
-      {"no-scale", "no scale bank",
-       [](Params& p, const Params& q) {
-         bool c = take(p.scale_count, q.scale_count);
-         return take(p.scale_learning_rate, q.scale_learning_rate) || c;
-       }},
-      {"no-inner", "template is the whole box (no inner fraction)",
-       [](Params& p, const Params& q) { return take(p.template_inner_fraction, q.template_inner_fraction); }},
-      {"no-update", "fixed template (no guarded update)",
-       [](Params& p, const Params& q) { return take(p.template_update_rate, q.template_update_rate); }},
-      {"no-anchor", "no original-template anchor (neither in the score map nor as an update check)",
-       [](Params& p, const Params& q) {
-         bool c = take(p.anchor_min_zncc, q.anchor_min_zncc);
-         return take(p.anchor_weight, q.anchor_weight) || c;
-       }},
-      {"no-blocks", "one ZNCC over the whole template instead of the mean over its 2x2 blocks",
-       [](Params& p, const Params& q) { return take(p.zncc_blocks, q.zncc_blocks); }},
-      {"no-weak", "no weak peak accepted at the prediction (consistent_ratio)",
-       [](Params& p, const Params& q) { return take(p.consistent_ratio, q.consistent_ratio); }},
-      {"no-gate", "every detection corrects the Kalman filter (no outlier gate)",
-       [](Params& p, const Params& q) {
-         bool c = take(p.gate_chi2, q.gate_chi2);
-         return take(p.gate_bypass_ratio, q.gate_bypass_ratio) || c;
-       }},
+      {"no-kalman-centre", "the filter searches around the last position, not the Kalman prediction",
+       [](Params& p, const Params&) { return take(p.kalman_search_centre, false); }},
+      {"no-weak", "a peak that is not confident never corrects the Kalman filter (always a miss)",
+       [](Params& p, const Params&) { return take(p.weak_peak_ratio, 2.0); }},
+      {"no-redetect-zncc", "re-detection tries only the last position (no ZNCC whole-frame candidates)",
+       [](Params& p, const Params&) { return take(p.redetect_candidates_zncc, false); }},
+      {"no-lost-state", "never gives up the Kalman window for a whole-frame search",
+       [](Params& p, const Params& q) { return take(p.lost_after_misses, q.lost_after_misses); }},
       {"no-window-bounds", "search window sized from the covariance alone",
        [](Params& p, const Params& q) {
          bool c = take(p.window_min_margin_px, q.window_min_margin_px);
          c = take(p.window_min_margin_rel, q.window_min_margin_rel) || c;
          return take(p.window_max_margin_rel, q.window_max_margin_rel) || c;
        }},
-      {"no-lost-state", "never gives up the Kalman window for a whole-frame search",
-       [](Params& p, const Params& q) { return take(p.lost_after_misses, q.lost_after_misses); }},
       {"no-pyramid", "whole-frame re-detection by brute force at full resolution",
        [](Params& p, const Params& q) { return take(p.pyramid_levels, q.pyramid_levels); }},
   };
@@ -147,7 +121,7 @@ std::vector<Preset> presets() {
   return out;
 }
 
-// The Params fields a tracker name may set ("skytrack:kalman_sigma=4"), by their names.
+// The Params fields a tracker name may set ("skytrack:cf_padding=2"), by their names.
 using Field = std::variant<double Params::*, int Params::*, bool Params::*>;
 const std::vector<std::pair<std::string_view, Field>>& fields() {
   static const std::vector<std::pair<std::string_view, Field>> all{
@@ -164,6 +138,26 @@ const std::vector<std::pair<std::string_view, Field>>& fields() {
       {"pyramid_levels", &Params::pyramid_levels},
       {"redetect_candidates", &Params::redetect_candidates},
       {"model_area_px", &Params::model_area_px},
+      {"cf_padding", &Params::cf_padding},
+      {"cf_template_area_px", &Params::cf_template_area_px},
+      {"cf_cell_px", &Params::cf_cell_px},
+      {"cf_lambda", &Params::cf_lambda},
+      {"cf_output_sigma_factor", &Params::cf_output_sigma_factor},
+      {"cf_learning_rate", &Params::cf_learning_rate},
+      {"colour_merge", &Params::colour_merge},
+      {"colour_bins", &Params::colour_bins},
+      {"colour_learning_rate", &Params::colour_learning_rate},
+      {"colour_inner_padding", &Params::colour_inner_padding},
+      {"scale_filter_scales", &Params::scale_filter_scales},
+      {"scale_filter_step", &Params::scale_filter_step},
+      {"scale_filter_learning_rate", &Params::scale_filter_learning_rate},
+      {"scale_filter_max_area_px", &Params::scale_filter_max_area_px},
+      {"confident_peak_ratio", &Params::confident_peak_ratio},
+      {"confident_apce_ratio", &Params::confident_apce_ratio},
+      {"weak_peak_ratio", &Params::weak_peak_ratio},
+      {"kalman_search_centre", &Params::kalman_search_centre},
+      {"max_search_tiles", &Params::max_search_tiles},
+      {"redetect_candidates_zncc", &Params::redetect_candidates_zncc},
   };
   return all;
 }

@@ -62,6 +62,14 @@ enum class DetectionRule {
   BestPeak,                // the best peak, accepted by the relative rule below (Params::relative_*)
 };
 
+// What finds the target in each frame while tracking.
+enum class AppearanceModel {
+  Zncc,               // the paper: ZNCC of the grey template (and its rotated copies), eq. 1–3
+  CorrelationFilter,  // a correlation filter on FHOG + grey with a colour-histogram likelihood and a DSST scale
+                      // filter (Staple/DSST, detail/appearance.hpp); the ZNCC template proposes candidates for
+                      // the whole-frame re-detection, which the filter verifies
+};
+
 struct Params {
   // --- Detection: ZNCC (eq. 1, cv::matchTemplate TM_CCOEFF_NORMED) ---
   DetectionRule detection = DetectionRule::CentroidAboveThreshold;
@@ -129,7 +137,14 @@ struct Params {
   double window_max_margin_rel = 1e9; // upper bound in units of the target's larger side
 
   // --- State machine ---
-  int lost_after_misses = 1000000;    // COASTING → LOST after this many misses (paper: when window > frame)
+  int lost_after_misses = 1000000;    // COASTING → LOST after missing the target for this many frame periods
+                                      // (kalman_time_unit_s each: a dropped frame counts; paper: when the
+                                      // window outgrows the frame)
+  bool stop_when_lost = false;        // on LOST the Kalman velocity is zeroed (KalmanFilter::stop): the estimate
+                                      // stays where the target was last seen, moved only by add_image_shift(),
+                                      // instead of running on at a velocity nothing confirms — a gimbal that
+                                      // follows the estimate holds there, where the target is likeliest to
+                                      // reappear (the paper's filter just keeps predicting)
 
   // --- Whole-frame re-detection (start of init_from_template, and LOST) ---
   int pyramid_levels = 0;             // 0 = brute force at full resolution (paper); n = halve n times first
@@ -140,9 +155,44 @@ struct Params {
   // --- Ego-motion: add_image_shift() moves the prediction (and a template hint) ---
   bool use_image_shift = true;
 
+  // --- Appearance model (beyond the paper); literature defaults: Staple (Bertinetto et al. 2016), DSST
+  //     (Danelljan et al. 2014), LMCF (Wang et al. 2017) ---
+  AppearanceModel appearance = AppearanceModel::Zncc;
+  double cf_padding = 1.0;                  // context: patch = box + this·(w + h)/2 per dimension (Staple 1)
+  double cf_template_area_px = 150.0 * 150.0;  // the patch is resampled to about this area (Staple 150²)
+  int cf_cell_px = 4;                       // FHOG cell (4 in KCF, DSST, Staple)
+  double cf_lambda = 1e-3;                  // filter regulariser λ (Staple 1e-3)
+  double cf_output_sigma_factor = 1.0 / 16.0;  // Gaussian label σ = √(w·h)·this (Staple, DSST 1/16)
+  double cf_learning_rate = 0.01;           // filter update rate η per frame period (Staple 0.01), compounded
+                                            // over the periods a frame stands for (also the two below)
+  double colour_merge = 0.3;                // response = (1 − m)·filter + m·colour (Staple 0.3; 0 = no colour)
+  int colour_bins = 32;                     // histogram bins per channel (Staple 32)
+  double colour_learning_rate = 0.04;       // colour histograms' update rate (Staple 0.04)
+  double colour_inner_padding = 0.2;        // object histogram: the box shrunk by this·(w + h)/2 (Staple 0.2)
+  int scale_filter_scales = 33;             // scale samples (DSST 33; 0 = no scale filter)
+  double scale_filter_step = 1.02;          // DSST a
+  double scale_filter_learning_rate = 0.025;  // DSST η
+  double scale_filter_max_area_px = 512.0;  // DSST's scale sample size bound
+  // Confidence (LMCF's rule): a frame is confident when its response peak ≥ confident_peak_ratio × and its
+  // APCE ≥ confident_apce_ratio × their medians over the last score_history confident frames. Only
+  // confident frames update the model. A peak that is not confident but ≥ weak_peak_ratio × the median
+  // (and, with gate_chi2 > 0, within that Mahalanobis d² of the prediction) still corrects the Kalman
+  // filter (COASTING, following it); below, the frame is a miss (COASTING on the prediction alone).
+  double confident_peak_ratio = 0.7;        // LMCF β1
+  double confident_apce_ratio = 0.45;       // LMCF β2
+  double weak_peak_ratio = 0.5;
+  bool kalman_search_centre = true;         // search around the Kalman prediction (false: the last position)
+  int max_search_tiles = 9;                 // a window wider than one patch is covered by up to this many
+                                            // patches; wider still, it is searched like a re-detection
+  bool redetect_candidates_zncc = true;     // re-detection: the ZNCC whole-frame peaks as candidates (besides
+                                            // the last position), each verified by the filter
+
   static Params paper();     // the paper, exactly
   static Params defaults();  // what works on real footage (tracker-anchors.md)
   [[nodiscard]] FieldErrors validate() const;  // every bad field (empty = valid)
+
+ private:
+  void validate_appearance(FieldErrors& out) const;
 };
 
 struct KalmanSnapshot {

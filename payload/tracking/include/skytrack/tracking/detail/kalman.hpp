@@ -41,6 +41,9 @@ class KalmanFilter {
   KalmanUpdate update(const Eigen::Vector2d& z, double gate_chi2 = 0.0);
   // Shift the state's position (ego-motion); refuses non-finite input.
   bool shift(const Eigen::Vector2d& delta);
+  // Velocity 0 and certain (its covariance rows zeroed): predictions stay at the position, whose
+  // covariance still grows by Q. For a target that is lost, whose last velocity nothing confirms.
+  void stop();
 
   [[nodiscard]] static Eigen::Matrix4d transition(double dt);           // A, eq. 7
   [[nodiscard]] static Eigen::Matrix4d process_noise(double dt, double sigma);  // Q, eq. 8–10
