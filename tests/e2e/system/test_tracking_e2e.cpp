@@ -200,6 +200,13 @@ TEST(EndToEnd, LinkOutageTheTrackerKeepsTheTargetCentredAndTelemetryReturns) {
   EXPECT_NE(log.find("event: link back", lost), std::string::npos) << log;
 }
 
+// Half the sensor's frames are dropped (seeded): which frames a real-time payload sees depends on the
+// machine's load (the pacer skips what a slow reader missed), and this is where that once decided the
+// outcome. With the tracker's decisions counted in frames and its estimate running on at the last
+// velocity when LOST, a false match during the occlusion sent the estimate — and the gimbal following
+// it — away from the target, out of view for good ("never re-detected", 1 fresh-clone run in 4). With
+// drop_probability 0.5 the old tracker failed this test every time; misses counted in frame periods and
+// the estimate held when LOST (Params::stop_when_lost) make it pass whatever frames arrive.
 TEST(EndToEnd, OcclusionAndVibrationTheTrackerCoastsLosesAndReDetects) {
   SystemOptions o;
   o.seed = 604;
@@ -207,6 +214,7 @@ TEST(EndToEnd, OcclusionAndVibrationTheTrackerCoastsLosesAndReDetects) {
   o.uplink_through_link = false;
   o.world_yaml =
       "effects:\n"
+      "  drop_probability: 0.5\n"
       "  occluders:\n    - {window: {start_s: 14, duration_s: 2}, radius_m: 6}\n"
       "  vibration:\n    bursts: [{start_s: 16, duration_s: 1.0}]\n";
   System sys{o};
@@ -218,9 +226,15 @@ TEST(EndToEnd, OcclusionAndVibrationTheTrackerCoastsLosesAndReDetects) {
   const auto truth = sys.truth();
   bool missed = false;
   double hidden_end = -1, reacquired = -1;
+  std::ostringstream trace;  // what the payload said, around the occlusion, for a failure's message
   for (const auto& s : all) {
     auto it = truth.find(s.frame_id);
     if (it == truth.end()) continue;
+    if (it->second.time_s > 0.0 && it->second.time_s < 22.0)
+      trace << "t=" << it->second.time_s << " state=" << int{s.state} << " at " << s.x << "," << s.y << " truth "
+            << it->second.x << "," << it->second.y << (it->second.visible ? "" : " out-of-view")
+            << (it->second.occluded ? " occluded" : "") << " v=" << s.velocity_x << "," << s.velocity_y
+            << " fps=" << s.fps << "\n";
     if (it->second.occluded) {
       hidden_end = it->second.time_s;
       if (s.state == kStateCoasting || s.state == kStateLost) missed = true;
@@ -232,7 +246,7 @@ TEST(EndToEnd, OcclusionAndVibrationTheTrackerCoastsLosesAndReDetects) {
   std::cout << "occlusion: hidden until t=" << hidden_end << " s, re-acquired at t=" << reacquired
             << " s: re-acquire time " << reacquired - hidden_end << " s (simulated)\n";
   ASSERT_GT(hidden_end, 0) << "the occluder never covered the target";
-  EXPECT_TRUE(missed) << "the tracker never coasted or lost the hidden target";
-  ASSERT_GT(reacquired, 0) << "never re-detected";
+  EXPECT_TRUE(missed) << "the tracker never coasted or lost the hidden target:\n" << trace.str();
+  ASSERT_GT(reacquired, 0) << "never re-detected:\n" << trace.str();
   EXPECT_LT(reacquired - hidden_end, 5.0);
 }
