@@ -1,4 +1,4 @@
 # The default preset against precision floors on ../shared/data (skipped when absent). Runs the real
 # skytrack-eval program, so it is built first.
-skytrack_test(NAME eval_tracking SOURCES test_precision_floors.cpp LIBS skytrack::testsupport LABELS eval TIMEOUT 900)
+skytrack_test(NAME eval_tracking SOURCES test_precision_floors.cpp LIBS skytrack::testsupport LABELS eval TIMEOUT 300)
 add_dependencies(eval_tracking skytrack-eval)
