@@ -60,6 +60,13 @@ TEST(Params, ValidateNamesTheBadField) {
   p = Params::paper();
   p.pyramid_levels = 2;  // needs warp_window
   EXPECT_TRUE(only(p, "pyramid_levels")) << skytrack::to_string(p.validate());
+  // The appearance model's fields: each bad one named, all of them at once.
+  p = Params::defaults();
+  p.colour_bins = 24;          // not a power of two
+  EXPECT_TRUE(only(p, "colour_bins")) << skytrack::to_string(p.validate());
+  p.scale_filter_scales = 32;  // even: no sample at the current scale
+  p.cf_learning_rate = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(p.validate().size(), 3u) << skytrack::to_string(p.validate());
 }
 
 TEST(TrackerInput, EveryBadInputIsAClearError) {
