@@ -160,13 +160,17 @@ void GroundStation::tick() {
   view_.link.images_dropped = reassembler_.stats().dropped_incomplete;
 
   const bool down = payload_seen();
-  // Answers come at least every time sync period (slower below 9600 bit/s): silence is news after it.
-  const auto uplink_timeout = std::max<std::chrono::nanoseconds>(kLinkTimeout, timesync_period_ + 1s);
+  // Answers come at least every time sync period (slower below 9600 bit/s): silence is news once one
+  // exchange may have been lost on the way (two periods and a round trip; 3 s at 9600 bit/s and above).
+  const auto uplink_timeout = std::max<std::chrono::nanoseconds>(kLinkTimeout, 2 * timesync_period_ + 1s);
   const bool up = last_uplink_heard_ && now - *last_uplink_heard_ < uplink_timeout;
   view_.link.downlink_up = down;
   view_.link.uplink_up = up;
   if (down != downlink_was_up_) event(down ? "downlink up (payload heartbeats)" : "downlink down (no heartbeat for 3 s)");
-  if (up != uplink_was_up_) event(up ? "uplink up (payload answers)" : "uplink down (no answer for 3 s)");
+  if (up != uplink_was_up_) {
+    const auto s = std::chrono::duration_cast<std::chrono::seconds>(uplink_timeout).count();
+    event(up ? "uplink up (payload answers)" : "uplink down (no answer for " + std::to_string(s) + " s)");
+  }
   downlink_was_up_ = down;
   uplink_was_up_ = up;
 
