@@ -179,6 +179,22 @@ TEST(PayloadConfig, VideoSectionIsReadAndChecked) {
   EXPECT_NE(text.find("v.yaml:3: video.fps"), std::string::npos) << text;
 }
 
+TEST(PayloadConfig, GimbalRoleIsReadAndChecked) {
+  const auto ok = parse_config("gimbal:\n  role: device\n  manager: { system: 1, component: 1 }\n");
+  ASSERT_TRUE(ok.has_value()) << text_of(ok.error());
+  EXPECT_EQ(ok->gimbal_role.role, GimbalRole::device);
+  EXPECT_EQ(ok->gimbal_role.manager_component, 1);
+  const auto bad = parse_config("gimbal:\n  role: boss\n  manager: { component: 154, sytem: 1 }\n", "r.yaml");
+  ASSERT_FALSE(bad.has_value());
+  const auto text = text_of(bad.error());
+  EXPECT_NE(text.find("r.yaml:2: gimbal.role: must be one of manager, device, got 'boss'"), std::string::npos) << text;
+  EXPECT_NE(text.find("r.yaml:3: gimbal.manager.sytem: unknown key"), std::string::npos) << text;
+  const auto itself = parse_config("gimbal:\n  role: device\n  manager: { component: 154 }\n", "s.yaml");
+  ASSERT_FALSE(itself.has_value());
+  EXPECT_NE(text_of(itself.error()).find("s.yaml:3: gimbal.manager.component: is the gimbal itself"), std::string::npos)
+      << text_of(itself.error());
+}
+
 TEST(PayloadConfig, SyntaxErrorAndMissingFileAreNamed) {
   const auto bad = parse_config("camera: [unclosed\n", "broken.yaml");
   ASSERT_FALSE(bad.has_value());
