@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -19,14 +20,17 @@ std::string kind_of(mode_t mode) {
 
 }  // namespace
 
-expected<std::string, FileError> read_file(const std::filesystem::path& path, std::size_t max_bytes) {
+namespace {
+
+// Both readers: `whole` refuses a file over max_bytes, otherwise the first max_bytes are returned.
+expected<std::string, FileError> read_bytes(const std::filesystem::path& path, std::size_t max_bytes, bool whole) {
   const std::string name = path.string();
   struct stat st {};
   if (::stat(name.c_str(), &st) != 0) {
     return unexpected(FileError{name, errno == ENOENT ? "no such file" : std::strerror(errno)});
   }
   if (!S_ISREG(st.st_mode)) return unexpected(FileError{name, kind_of(st.st_mode)});
-  if (static_cast<std::size_t>(st.st_size) > max_bytes) {
+  if (whole && static_cast<std::size_t>(st.st_size) > max_bytes) {
     return unexpected(FileError{name, "is " + std::to_string(st.st_size) + " bytes, more than the limit of " +
                                           std::to_string(max_bytes)});
   }
@@ -35,8 +39,8 @@ expected<std::string, FileError> read_file(const std::filesystem::path& path, st
   if (fd < 0) return unexpected(FileError{name, std::strerror(errno)});
   std::string text;
   char buf[16384];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
+  while (text.size() < max_bytes || whole) {
+    const ssize_t n = ::read(fd, buf, std::min(sizeof buf, max_bytes + 1 - text.size()));
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) {
       const int err = errno;
@@ -44,14 +48,25 @@ expected<std::string, FileError> read_file(const std::filesystem::path& path, st
       return unexpected(FileError{name, std::strerror(err)});
     }
     if (n == 0) break;
-    if (text.size() + static_cast<std::size_t>(n) > max_bytes) {
+    if (whole && text.size() + static_cast<std::size_t>(n) > max_bytes) {
       ::close(fd);
       return unexpected(FileError{name, "grew past the limit of " + std::to_string(max_bytes) + " bytes"});
     }
     text.append(buf, static_cast<std::size_t>(n));
   }
   ::close(fd);
+  if (text.size() > max_bytes) text.resize(max_bytes);
   return text;
+}
+
+}  // namespace
+
+expected<std::string, FileError> read_file(const std::filesystem::path& path, std::size_t max_bytes) {
+  return read_bytes(path, max_bytes, true);
+}
+
+expected<std::string, FileError> read_file_head(const std::filesystem::path& path, std::size_t max_bytes) {
+  return read_bytes(path, max_bytes, false);
 }
 
 std::string why_not_writable(const std::filesystem::path& path) {

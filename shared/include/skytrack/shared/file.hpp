@@ -27,6 +27,11 @@ inline constexpr std::size_t kMaxTextFileBytes = std::size_t{1} << 20;
 [[nodiscard]] expected<std::string, FileError> read_file(const std::filesystem::path& path,
                                                         std::size_t max_bytes = kMaxTextFileBytes);
 
+// The first `max_bytes` of a regular file (all of it when shorter), refused like read_file but never for
+// its size: for reading a header (image dimensions) without reading the image.
+[[nodiscard]] expected<std::string, FileError> read_file_head(const std::filesystem::path& path,
+                                                             std::size_t max_bytes);
+
 // Why `path` cannot be created or replaced as a regular file (its folder missing or not writable, the
 // path a directory, the file not writable), or an empty string when it can. For start-up checks of
 // files written later (a signing state saved at exit must not fail silently then).
