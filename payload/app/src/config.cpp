@@ -3,9 +3,11 @@
 #include <cmath>
 #include <sstream>
 
+#include <skytrack/camera/uri.hpp>
 #include <skytrack/gimbal/params.hpp>
 #include <skytrack/payload/tunables.hpp>
 #include <skytrack/shared/endpoint.hpp>
+#include <skytrack/shared/stats_interval.hpp>
 
 namespace skytrack::payload {
 namespace {
@@ -219,7 +221,13 @@ void validate_identity_camera_mode(const PayloadConfig& c, FieldErrors& p) {
   check_range(p, "camera_component", c.camera_component, 1, 254);
   check_range(p, "gimbal_component", c.gimbal_component, 1, 254);
   if (c.camera_component == c.gimbal_component) p.push_back({"gimbal_component", "must differ from camera_component"});
-  if (c.camera.uri.empty()) p.push_back({"camera.uri", "must not be empty"});
+  if (c.camera.uri.empty()) {
+    p.push_back({"camera.uri", "must not be empty"});
+  } else if (auto uri = camera::parse_camera_uri(c.camera.uri); !uri) {
+    p.push_back({"camera.uri", uri.error().detail});
+  } else if (auto options = camera::apply_query(*uri, c.camera.uri, {}); !options) {
+    p.push_back({"camera.uri", options.error().detail});  // e.g. a crop: window over the size limit
+  }
   if (c.camera.fov_h_deg != 0.0) check_range(p, "camera.fov_h_deg", c.camera.fov_h_deg, 1, 170);
   check_range(p, "camera.capture_timeout_ms", c.camera.capture_timeout_ms, 10, 60000);
   if (c.mode.autostart && c.mode.template_file.empty()) {
@@ -250,7 +258,7 @@ void validate_links_and_rates(const PayloadConfig& c, FieldErrors& p) {
   check_range(p, "frame_buffer.max_mib", c.frame_buffer.max_mib, 1, 65536);
   check_range(p, "frame_buffer.max_target_speed_px_s", c.frame_buffer.max_target_speed_px_s, 0, 10000);
   check_range(p, "frame_buffer.min_window_px", c.frame_buffer.min_window_px, 0, 4096);
-  check_range(p, "stats.print_interval_s", c.stats.print_interval_s, 0, 3600);
+  check_stats_interval(p, "stats.print_interval_s", c.stats.print_interval_s, 3600);
 }
 
 void validate_gimbal_role(const PayloadConfig& c, FieldErrors& p) {

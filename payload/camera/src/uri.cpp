@@ -1,6 +1,8 @@
 #include <charconv>
 #include <set>
 #include <skytrack/camera/uri.hpp>
+#include <skytrack/sim/config.hpp>
+#include <string>
 
 namespace skytrack::camera {
 namespace {
@@ -184,12 +186,12 @@ expected<CameraOptions, CameraError> apply_query(const CameraUri& parsed, std::s
       if (!parse_number(value, o.fps) || !(o.fps > 0 && o.fps <= 1000))
         return bad("must be a number in (0, 1000]");
     } else if (key == "width") {
-      if (!parse_number(value, o.crop_width_px) || o.crop_width_px < 16 || o.crop_width_px > 8192) {
-        return bad("must be an integer in [16, 8192]");
+      if (!parse_number(value, o.crop_width_px) || o.crop_width_px < 16 || o.crop_width_px > sim::kMaxSimCameraSidePx) {
+        return bad("must be an integer in [16, " + std::to_string(sim::kMaxSimCameraSidePx) + "]");
       }
     } else if (key == "height") {
-      if (!parse_number(value, o.crop_height_px) || o.crop_height_px < 16 || o.crop_height_px > 8192) {
-        return bad("must be an integer in [16, 8192]");
+      if (!parse_number(value, o.crop_height_px) || o.crop_height_px < 16 || o.crop_height_px > sim::kMaxSimCameraSidePx) {
+        return bad("must be an integer in [16, " + std::to_string(sim::kMaxSimCameraSidePx) + "]");
       }
     } else if (key == "source_hfov_deg") {
       if (!parse_number(value, o.crop_source_hfov_deg) ||
@@ -201,6 +203,12 @@ expected<CameraOptions, CameraError> apply_query(const CameraUri& parsed, std::s
       if (!parse_number(value, seed)) return bad("must be a non-negative integer");
       o.sim_seed = seed;
     }
+  }
+  // The same bound as a sim camera's: every frame the ring keeps is this size.
+  if (static_cast<long long>(o.crop_width_px) * o.crop_height_px > sim::kMaxSimCameraPixels) {
+    return unexpected(err(CameraErrc::bad_uri, uri,
+                          "width x height = " + std::to_string(static_cast<long long>(o.crop_width_px) * o.crop_height_px) +
+                              " pixels, more than the limit of " + std::to_string(sim::kMaxSimCameraPixels)));
   }
   return o;
 }

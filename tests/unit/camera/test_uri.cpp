@@ -80,6 +80,27 @@ TEST(CameraUri, MalformedUrisAreRefusedWithTheCause) {
   }
 }
 
+TEST(CameraUri, CropDimensionsAreBoundedLikeASimCamera) {
+  // Every kept frame is the crop window's size: 8192 x 8192 is 192 MiB a frame.
+  for (const char* uri : {"crop:images:/d?width=8192", "crop:images:/d?height=4097"}) {
+    const auto u = parse_camera_uri(uri);
+    ASSERT_TRUE(u) << u.error().message();
+    const auto o = apply_query(*u, uri, CameraOptions{});
+    ASSERT_FALSE(o) << uri << " was accepted";
+    EXPECT_NE(o.error().detail.find("must be an integer in [16, 4096]"), std::string::npos) << o.error().message();
+  }
+  const char* square = "crop:images:/d?width=4096&height=4096";
+  const auto u = parse_camera_uri(square);
+  ASSERT_TRUE(u) << u.error().message();
+  const auto o = apply_query(*u, square, CameraOptions{});
+  ASSERT_FALSE(o);
+  EXPECT_EQ(o.error().detail, "width x height = 16777216 pixels, more than the limit of 12582912");
+  const char* fits = "crop:images:/d?width=4096&height=3072";
+  const auto f = parse_camera_uri(fits);
+  ASSERT_TRUE(f) << f.error().message();
+  EXPECT_TRUE(apply_query(*f, fits, CameraOptions{}));
+}
+
 TEST(CameraUri, BadOptionsAreRefusedByName) {
   for (const char* uri :
        {"images:/d?zoom=2", "file:/a.avi?width=100", "sim:?loop=1", "v4l2:/dev/video0?seed=1",

@@ -195,6 +195,36 @@ TEST(PayloadConfig, GimbalRoleIsReadAndChecked) {
       << text_of(itself.error());
 }
 
+TEST(PayloadConfig, CameraUriIsCheckedAndItsDimensionsBounded) {
+  PayloadConfig c;
+  c.camera.uri = "crop:images:/d?width=8192";  // 8192 x 8192 was 192 MiB a frame
+  auto p = c.validate();
+  ASSERT_EQ(p.size(), 1U) << to_string(p);
+  EXPECT_EQ(p[0].field, "camera.uri");
+  EXPECT_EQ(p[0].message, "option width='8192': must be an integer in [16, 4096]");
+  c.camera.uri = "crop:images:/d?width=4096&height=4096";  // each side within, the pixel count not
+  p = c.validate();
+  ASSERT_EQ(p.size(), 1U) << to_string(p);
+  EXPECT_EQ(p[0].message, "width x height = 16777216 pixels, more than the limit of 12582912");
+  c.camera.uri = "crop:images:/d?width=4096&height=3072";
+  EXPECT_TRUE(c.validate().empty()) << to_string(c.validate());
+  c.camera.uri = "webcam:0";
+  EXPECT_TRUE(names(c.validate(), "camera.uri"));
+}
+
+TEST(PayloadConfig, StatsIntervalIsOffOrAtLeastATenthOfASecond) {
+  // 1e-9 s wrote 6 MB/s of counter lines to stderr (issue 11); the same rule as skytrack-link's.
+  const auto bad = parse_config("stats: { print_interval_s: 1e-9 }\n", "s.yaml");
+  ASSERT_FALSE(bad.has_value());
+  EXPECT_EQ(text_of(bad.error()), "s.yaml:1: stats.print_interval_s: must be 0 (off) or in [0.1, 3600] s\n");
+  for (const char* ok : {"0", "0.1", "3600"}) {
+    const auto c = parse_config(std::string{"stats: { print_interval_s: "} + ok + " }\n");
+    EXPECT_TRUE(c.has_value()) << ok << ": " << text_of(c.error());
+  }
+  EXPECT_FALSE(parse_config("stats: { print_interval_s: 0.09 }\n").has_value());
+  EXPECT_FALSE(parse_config("stats: { print_interval_s: -1 }\n").has_value());
+}
+
 TEST(PayloadConfig, SyntaxErrorAndMissingFileAreNamed) {
   const auto bad = parse_config("camera: [unclosed\n", "broken.yaml");
   ASSERT_FALSE(bad.has_value());

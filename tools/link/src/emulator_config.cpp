@@ -1,6 +1,7 @@
 #include "skytrack/linkemu/emulator_config.hpp"
 
 #include "skytrack/shared/endpoint.hpp"
+#include "skytrack/shared/stats_interval.hpp"
 
 namespace skytrack::link::emu {
 namespace {
@@ -70,10 +71,7 @@ FieldErrors EmulatorConfig::validate() const {
     errors.push_back({"b", spec.error().message});
   }
   if (!(frame_timeout_ms > 0.0)) errors.push_back({"frame_timeout_ms", "must be > 0"});
-  // Each print is two lines on stdout: a tiny interval would fill a disk, not inform anyone.
-  if (!(stats_interval_s == 0.0 || (stats_interval_s >= kMinStatsIntervalS && stats_interval_s <= 86400.0))) {
-    errors.push_back({"stats_interval_s", "must be 0 (off) or in [0.1, 86400] s"});
-  }
+  check_stats_interval(errors, "stats_interval_s", stats_interval_s, 86400.0);
   if (return_path == ReturnPath::any && !key_file.empty()) {
     errors.push_back({"key_file", "is used only with return_path: authenticated"});
   }

@@ -27,8 +27,6 @@
 
 namespace skytrack::link::emu {
 
-inline constexpr double kMinStatsIntervalS = 0.1;  // stats_interval_s: 0 (off) or at least this
-
 // Who a udpin side answers, and whose datagrams it relays (issue 11):
 //   authenticated  a sender whose datagram held a frame that verified with key_file (the ground
 //                  station's key), or without a key one with a good checksum; others are dropped, counted
