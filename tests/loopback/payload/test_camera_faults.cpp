@@ -176,7 +176,7 @@ TEST(FrameLoopFaults, AnExceptionStopsTrackingAndIsReportedOnceThenTheLoopGoesOn
   };
   cv::Mat patch(16, 16, CV_8UC3);
   cv::randu(patch, cv::Scalar::all(0), cv::Scalar::all(255));
-  loop.push(TemplateRequest{patch, TemplateSource::stored, true});
+  loop.push(TemplateRequest{patch, TemplateSource::stored, true, std::nullopt});
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(step());
   ASSERT_NE(loop.snapshot().phase, TrackPhase::idle);
 
