@@ -3,5 +3,5 @@
 skytrack_test(NAME loopback_video SOURCES test_video_stream.cpp
               LIBS skytrack::video skytrack::videolink skytrack::testsupport opencv_imgproc LABELS loopback TIMEOUT 120)
 skytrack_test(NAME loopback_payload_video SOURCES test_payload_video.cpp
-              LIBS skytrack::videolink skytrack::protocol skytrack::testsupport opencv_imgcodecs LABELS loopback TIMEOUT 120)
+              LIBS skytrack::videolink skytrack::protocol skytrack::transfer skytrack::testsupport opencv_imgcodecs LABELS loopback TIMEOUT 120)
 add_dependencies(loopback_payload_video skytrack-payload)
