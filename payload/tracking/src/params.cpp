@@ -66,7 +66,11 @@ Params Params::defaults() {
   p.window_max_margin_rel = 1.0;
   p.lost_after_misses = 10;
   p.pyramid_levels = 3;
-  p.pyramid_min_template_px = 5;
+  // A coarse level's template at least 8 px a side: at 5 px (a 26 px template at 1/4) a whole-frame search
+  // ranked a tree above the car it was cut from, turned 80 degrees since (the 4 s late selection of
+  // e2e_operator). The sequences cannot choose it: none of their runs re-detects (lost 0.000 at 5 and 8,
+  // identical figures; `--grid pyramid_min_template_px=5,8 --cross-validate`).
+  p.pyramid_min_template_px = 8;
   p.redetect_candidates = 5;
   p.redetect_ratio = 0.92;
   p.stop_when_lost = true;
@@ -135,6 +139,7 @@ FieldErrors Params::validate() const {
     bad("window_min_margin_rel", "must be >= 0");
   if (!(window_max_margin_rel >= window_min_margin_rel) || window_max_margin_rel <= 0.0)
     bad("window_max_margin_rel", "must be > 0 and >= window_min_margin_rel");
+  if (!finite(fresh_init_periods) || fresh_init_periods < 1.0) bad("fresh_init_periods", "must be >= 1");
   if (lost_after_misses < 1) bad("lost_after_misses", "must be >= 1");
   if (pyramid_levels < 0 || pyramid_levels > 6) bad("pyramid_levels", "must be in [0, 6]");
   if (pyramid_min_template_px < 2) bad("pyramid_min_template_px", "must be >= 2");
@@ -172,7 +177,7 @@ void Params::validate_appearance(FieldErrors& out) const {
   if (!in(confident_peak_ratio, 0.0, 2.0)) bad("confident_peak_ratio", "must be in [0, 2]");
   if (!in(confident_apce_ratio, 0.0, 2.0)) bad("confident_apce_ratio", "must be in [0, 2]");
   if (!in(weak_peak_ratio, 0.0, 2.0)) bad("weak_peak_ratio", "must be in [0, 2]");
-  if (max_search_tiles < 1 || max_search_tiles > 49) bad("max_search_tiles", "must be in [1, 49]");
+    if (max_search_tiles < 1 || max_search_tiles > 49) bad("max_search_tiles", "must be in [1, 49]");
 }
 
 }  // namespace skytrack::tracking

@@ -152,6 +152,7 @@ skytrack::expected<void, TrackError> TrackerImpl::init(const cv::Mat& frame, con
   t_prev_s_ = t_s;
   state = TrackState::Acquiring;
   whole_frame_next_ = false;
+  first_update_ = true;
   appearance_ = Appearance{};
   if (params.appearance == AppearanceModel::CorrelationFilter) init_appearance(frame, centre);
   initialised_ = true;
@@ -197,6 +198,7 @@ skytrack::expected<void, TrackError> TrackerImpl::init_from_template(const cv::M
   t_prev_s_ = t_s;
   state = TrackState::Acquiring;
   whole_frame_next_ = true;
+  first_update_ = false;
   appearance_ = Appearance{};  // learnt on the first frame the template is found in
   initialised_ = true;
   return {};
@@ -208,6 +210,7 @@ skytrack::expected<void, TrackError> TrackerImpl::init_from_template(const cv::M
   if (auto ok = init_from_template(patch, t_s); !ok) return ok;
   kf_.reset({centre_px.x, centre_px.y});
   whole_frame_next_ = false;
+  first_update_ = true;  // placed where it was cut, maybe seconds ago
   return {};
 }
 
@@ -219,15 +222,16 @@ void TrackerImpl::add_image_shift(cv::Point2d shift_px) {
   if (std::isfinite(shift_px.x) && std::isfinite(shift_px.y)) pending_shift_ += shift_px;
 }
 
-TrackerImpl::SearchWindow TrackerImpl::search_window() {
+TrackerImpl::SearchWindow TrackerImpl::search_window(bool capped) {
   SearchWindow w;
   const cv::Rect frame_rect(0, 0, grey_.cols, grey_.rows);
   w.predicted = {kf_.x()(0), kf_.x()(1)};
   const cv::Size2d target = target_size_px();
   const double side = std::max(target.width, target.height);
   const double sd = std::sqrt(std::max(kf_.P()(0, 0), kf_.P()(1, 1)));
-  w.margin = std::clamp(params.window_sigmas * sd, std::max(params.window_min_margin_px, params.window_min_margin_rel * side),
-                        params.window_max_margin_rel * side);
+  const double floor_px = std::max(params.window_min_margin_px, params.window_min_margin_rel * side);
+  const double cap_px = capped ? params.window_max_margin_rel * side : static_cast<double>(std::max(grey_.cols, grey_.rows));
+  w.margin = std::clamp(params.window_sigmas * sd, floor_px, std::max(floor_px, cap_px));
   w.window = cv::Rect(static_cast<int>(std::floor(w.predicted.x - 0.5 * target.width - w.margin)),
                       static_cast<int>(std::floor(w.predicted.y - 0.5 * target.height - w.margin)),
                       static_cast<int>(std::ceil(target.width + 2.0 * w.margin)),
@@ -341,7 +345,12 @@ skytrack::expected<TrackResult, TrackError> TrackerImpl::update(const cv::Mat& f
 
   TrackResult r;
   const bool was_lost = state == TrackState::Lost;
-  const SearchWindow w = search_window();
+  // An init frame long before this one (Params::fresh_init_periods): the filter learnt there would take
+  // whatever now lies at the old place for the target (its first answer has no history to refuse it).
+  const bool stale_init = first_update_ && frame_periods_ > params.fresh_init_periods;
+  first_update_ = false;
+  if (stale_init) appearance_ = Appearance{};
+  const SearchWindow w = search_window(!stale_init);
   if (cf_active()) {
     update_cf(frame, w, r);
   } else {

@@ -61,7 +61,9 @@ class TrackerImpl {
     double margin = 0.0;    // window_sigmas·σ, bounded (frame px)
     cv::Rect window;        // the target box grown by the margin (may reach past the frame)
   };
-  SearchWindow search_window();  // also: LOST when the window covers the frame (the paper)
+  // Also: LOST when the window covers the frame (the paper). `capped`: the margin at most
+  // window_max_margin_rel of the target's side (false: the covariance alone, bounded by the frame).
+  SearchWindow search_window(bool capped);
   void update_zncc(const SearchWindow& w, TrackResult& r);  // the paper's path (and the CF's first lock)
 
   // The correlation-filter path (tracker_cf.cpp).
@@ -114,6 +116,7 @@ class TrackerImpl {
   KalmanFilter kf_;
   bool initialised_ = false;
   bool whole_frame_next_ = false;
+  bool first_update_ = false;  // init() was the last call: Params::fresh_init_periods decides the next one
   cv::Size frame_size_;
   int frame_type_ = -1;
   double t_prev_s_ = 0.0;

@@ -209,6 +209,27 @@ TEST(TrackerStates, CorrelationFilterReAcquiresFarAwayOnlyThroughTheZnccCandidat
   }
 }
 
+// A selection cut from a frame the payload buffered seconds ago: the filter learnt there has no history
+// to refuse its first answer, so trusted, it would lock on whatever now lies where the target was. The
+// ZNCC bank acquires instead, and the target is found where it went.
+TEST(TrackerStates, AnInitFrameSecondsOldIsAcquiredByTheBankNotTakenAtTheOldPlace) {
+  SyntheticScene scene(5, {320, 240}, 24);
+  const cv::Point2d then_at(80, 70);
+  const cv::Point2d now_at(150, 120);
+  Tracker t(Params::defaults());
+  ASSERT_TRUE(t.init(scene.render({then_at}), scene.box_at(then_at), 0.0).has_value());
+  double ts = 4.0;
+  TrackResult r;
+  for (int i = 0; i < 30; ++i, ts += kFrameS) {
+    r = t.update(scene.render({now_at}), ts).value_or(TrackResult{});
+    EXPECT_FALSE(r.found && std::hypot(r.position.x - then_at.x, r.position.y - then_at.y) < 20.0)
+        << "frame " << i << ": took the old place for the target";
+  }
+  EXPECT_EQ(r.state, TrackState::Tracking);
+  EXPECT_NEAR(r.position.x, now_at.x, 2.0);
+  EXPECT_NEAR(r.position.y, now_at.y, 2.0);
+}
+
 TEST(TrackerStored, StoredTemplateIsFoundByWholeFrameSearch) {
   SyntheticScene scene(3, {320, 240}, 32);
   const cv::Point2d at(200, 90);

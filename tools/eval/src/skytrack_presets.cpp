@@ -136,6 +136,7 @@ const std::vector<std::pair<std::string_view, Field>>& fields() {
       {"lost_after_misses", &Params::lost_after_misses},
       {"score_history", &Params::score_history},
       {"pyramid_levels", &Params::pyramid_levels},
+      {"pyramid_min_template_px", &Params::pyramid_min_template_px},
       {"redetect_candidates", &Params::redetect_candidates},
       {"model_area_px", &Params::model_area_px},
       {"cf_padding", &Params::cf_padding},
@@ -157,6 +158,7 @@ const std::vector<std::pair<std::string_view, Field>>& fields() {
       {"weak_peak_ratio", &Params::weak_peak_ratio},
       {"kalman_search_centre", &Params::kalman_search_centre},
       {"max_search_tiles", &Params::max_search_tiles},
+      {"fresh_init_periods", &Params::fresh_init_periods},
       {"redetect_candidates_zncc", &Params::redetect_candidates_zncc},
   };
   return all;

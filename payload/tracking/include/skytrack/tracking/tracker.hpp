@@ -137,6 +137,13 @@ struct Params {
   double window_max_margin_rel = 1e9; // upper bound in units of the target's larger side
 
   // --- State machine ---
+  // The first update after init() comes within this many frame periods of the init frame when the two are
+  // a sequence's neighbours (10 fps is 3). Later than that (a selection cut from a frame buffered seconds
+  // ago), the target may be anywhere its covariance allows: that first search is the whole covariance
+  // window (no window_max_margin_rel cap; LOST, so a whole-frame search, when it covers the frame), and the
+  // correlation filter learnt on the old frame is dropped, so the ZNCC bank acquires and the filter learns
+  // again where the target is found (as for a stored patch).
+  double fresh_init_periods = 6.0;
   int lost_after_misses = 1000000;    // COASTING → LOST after missing the target for this many frame periods
                                       // (kalman_time_unit_s each: a dropped frame counts; paper: when the
                                       // window outgrows the frame)
