@@ -71,6 +71,14 @@ std::optional<StatusGap> longest_status_gap(const MavPeer& peer, std::size_t fro
   return gap;
 }
 
+std::optional<msg::SkytrackTrackerStatus> latest_status(const MavPeer& peer, std::size_t from) {
+  const auto& r = peer.received();
+  for (std::size_t i = r.size(); i > from; --i) {
+    if (const auto s = r[i - 1].frame.as<msg::SkytrackTrackerStatus>(); s && r[i - 1].on_downlink) return s;
+  }
+  return std::nullopt;
+}
+
 // Waits for one sampled frame to arrive whole on the downlink; returns its header.
 std::optional<transfer::FrameHeader> receive_frame(MavPeer& peer, std::chrono::seconds timeout) {
   transfer::FrameReassembler r;
@@ -161,13 +169,20 @@ TEST(EndToEnd, LinkOutageTheTrackerKeepsTheTargetCentredAndTelemetryReturns) {
   ASSERT_TRUE(peer.wait_message<msg::SkytrackTrackerStatus>(30s, [](const auto& s) { return s.state == kStateTracking; }));
   // The ground station keeps sending its 1 Hz heartbeat; during the outage none arrives, so the payload
   // counts the ground station gone (joystick rates zeroed) and goes on tracking by itself.
+  // The link's clock starts before the payload does, so how long the loop must run to outlast the outage
+  // depends on start-up: it runs until telemetry comes back after a silence, and a few heartbeats more,
+  // so the payload hears the ground station again.
   const auto from = peer.mark();
   const auto start = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - start < 30s) {
+  std::optional<msg::SkytrackTrackerStatus> back;  // the latest status once the silence has ended
+  for (int after = 0; std::chrono::steady_clock::now() - start < 60s && after < 3;) {
     peer.send(gcs_heartbeat());
     peer.idle(1s);
+    if (const auto gap = longest_status_gap(peer, from); gap && gap->silence > 15s) {
+      back = latest_status(peer, from);
+      ++after;
+    }
   }
-  const auto back = peer.wait_message<msg::SkytrackTrackerStatus>(20s, {}, peer.mark());
   ASSERT_TRUE(back) << "no telemetry after the link came back";
   EXPECT_EQ(back->state, kStateTracking);
 
