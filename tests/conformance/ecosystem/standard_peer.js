@@ -4,10 +4,11 @@
 //   node standard_peer.js manager UP_PORT DOWN_PORT PITCH_DEG YAW_DEG SECONDS
 //       an autopilot's gimbal manager (ArduPilot AP_Mount / PX4 gimbal style, system 1 component 1): asks for
 //       GIMBAL_DEVICE_INFORMATION and streams GIMBAL_DEVICE_SET_ATTITUDE at 10 Hz to component 154
-//   node standard_peer.js camera UP_PORT DOWN_PORT X0 Y0 X1 Y1 SECONDS
+//   node standard_peer.js camera UP_PORT DOWN_PORT RECT_FILE SECONDS
 //       a ground station's camera client (QGroundControl style, system 255 component 190): REQUEST_MESSAGE
 //       CAMERA_INFORMATION, CAMERA_TRACK_RECTANGLE as COMMAND_LONG, later CAMERA_TRACK_POINT as COMMAND_INT,
-//       then CAMERA_STOP_TRACKING
+//       then CAMERA_STOP_TRACKING. The rectangle (X0 Y0 X1 Y1, normalised) is read from RECT_FILE when it is
+//       sent: the box an operator draws on the video now, not when this process started
 //
 // Every message it receives that matters to the test is printed as one JSON line on stdout (with the time in
 // seconds since start and the link it came on); the C++ test decides pass or fail.
@@ -129,7 +130,7 @@ function manager(upPort, downPort, pitchDeg, yawDeg, seconds) {
   });
 }
 
-function camera(upPort, downPort, rect, seconds) {
+function camera(upPort, downPort, rectFile, seconds) {
   const C = mav.common;
   let phase = 'discover';
   peer(255, 190, upPort, downPort, (m, h, link) => {
@@ -148,10 +149,15 @@ function camera(upPort, downPort, rect, seconds) {
     send(commandLong(1, 100, C.MavCmd.REQUEST_MESSAGE, [C.CameraInformation.MSG_ID]));
     setTimeout(() => send(commandLong(1, 100, C.MavCmd.REQUEST_MESSAGE, [C.CameraInformation.MSG_ID])), 300);
     // rectangle (COMMAND_LONG) → stop → point (COMMAND_INT) → stop, a quarter of the time each.
-    const [x0, y0, x1, y1] = rect;
     const quarter = seconds * 1000 / 4;
     const stop = name => () => { phase = name; send(commandLong(1, 100, C.MavCmd.CAMERA_STOP_TRACKING, [0])); };
-    setTimeout(() => { phase = 'rectangle'; send(commandLong(1, 100, C.MavCmd.CAMERA_TRACK_RECTANGLE, [x0, y0, x1, y1, 0])); }, 500);
+    setTimeout(() => {
+      const rect = require('fs').readFileSync(rectFile, 'utf8').trim().split(/\s+/).map(Number);
+      if (rect.length !== 4 || rect.some(v => !Number.isFinite(v))) throw new Error(`${rectFile}: want X0 Y0 X1 Y1`);
+      phase = 'rectangle';
+      print({ msg: 'RECTANGLE_SENT', rect });
+      send(commandLong(1, 100, C.MavCmd.CAMERA_TRACK_RECTANGLE, [...rect, 0]));
+    }, 500);
     setTimeout(stop('stopped_once'), quarter);
     setTimeout(() => {
       // The image centre, where the tracked car was brought before the stop, as COMMAND_INT (x, y: params 5, 6).
@@ -165,8 +171,8 @@ function camera(upPort, downPort, rect, seconds) {
 
 const [role, ...a] = process.argv.slice(2);
 if (role === 'manager' && a.length === 5) manager(+a[0], +a[1], +a[2], +a[3], +a[4]);
-else if (role === 'camera' && a.length === 7) camera(+a[0], +a[1], [+a[2], +a[3], +a[4], +a[5]], +a[6]);
+else if (role === 'camera' && a.length === 4) camera(+a[0], +a[1], a[2], +a[3]);
 else {
-  process.stderr.write('usage: standard_peer.js manager UP DOWN PITCH_DEG YAW_DEG SECONDS | camera UP DOWN X0 Y0 X1 Y1 SECONDS\n');
+  process.stderr.write('usage: standard_peer.js manager UP DOWN PITCH_DEG YAW_DEG SECONDS | camera UP DOWN RECT_FILE SECONDS\n');
   process.exit(2);
 }

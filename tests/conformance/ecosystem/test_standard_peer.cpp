@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -88,22 +89,37 @@ TEST(StandardPeer, CameraCommandsStartAndStopTracking) {
   const auto peer = node_peer();
   if (!peer) GTEST_SKIP() << "skipped: node or tests/conformance/node_modules missing (tools/setup-debian.sh)";
   System sys{standard_peer_options("{ backend: sim }")};
-  // Where the sim's car is now (its ground truth), as the normalised box an operator would draw on the video.
-  std::optional<Truth> now;
-  for (int i = 0; i < 200 && !now; ++i) {
-    std::this_thread::sleep_for(100ms);
+  // Where the sim's car is now (its ground truth), as the normalised box an operator would draw on the
+  // video: written to a file every 50 ms, and read by the peer when it sends the rectangle (node's start-up
+  // takes up to a second on a loaded machine, and the car does not wait).
+  const auto rect_file = sys.dir() / "rectangle.txt";
+  const auto write_box = [&] {
     const auto truth = sys.truth();
-    if (truth.size() > 20 && truth.rbegin()->second.visible) now = truth.rbegin()->second;
+    if (truth.size() <= 20 || !truth.rbegin()->second.visible) return false;
+    const Truth& now = truth.rbegin()->second;
+    const double w = 640, h = 480, pad = 4;  // the default sim camera
+    std::ofstream out(rect_file.string() + ".new");
+    out << (now.box_x - pad) / w << " " << (now.box_y - pad) / h << " " << (now.box_x + now.box_w + pad) / w << " "
+        << (now.box_y + now.box_h + pad) / h << "\n";
+    out.close();
+    std::filesystem::rename(rect_file.string() + ".new", rect_file);
+    return true;
+  };
+  bool seen = false;
+  for (int i = 0; i < 200 && !seen; ++i) {
+    std::this_thread::sleep_for(100ms);
+    seen = write_box();
   }
-  ASSERT_TRUE(now.has_value()) << sys.payload().stderr_text();
-  const double w = 640, h = 480;  // the default sim camera
-  const double pad = 4;
-  const std::vector<double> rect{(now->box_x - pad) / w, (now->box_y - pad) / h, (now->box_x + now->box_w + pad) / w,
-                                 (now->box_y + now->box_h + pad) / h};
+  ASSERT_TRUE(seen) << sys.payload().stderr_text();
+  std::jthread follow{[&](std::stop_token stop) {
+    while (!stop.stop_requested()) {
+      std::this_thread::sleep_for(50ms);
+      (void)write_box();
+    }
+  }};
   std::vector<std::string> argv{peer->node.string(), peer->script.string(), "camera",
-                                std::to_string(sys.payload_uplink_port()), std::to_string(sys.ground_down_port())};
-  for (const double v : rect) argv.push_back(std::to_string(v));
-  argv.push_back("10");
+                                std::to_string(sys.payload_uplink_port()), std::to_string(sys.ground_down_port()),
+                                rect_file.string(), "10"};
   const auto r = run(argv, 30s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto got = lines_of(r.out);
