@@ -42,6 +42,9 @@ Bytes jpeg(std::uint32_t w, std::uint32_t h, std::uint8_t sof = 0xC0) {
 
 Bytes text(const std::string& s) { return Bytes(s.begin(), s.end()); }
 
+// The refusal, or "accepted" (so a check that stopped refusing fails the comparison instead of crashing).
+std::string refusal(const expected<ImageSize, std::string>& r) { return r ? std::string{"accepted"} : r.error(); }
+
 TEST(ImageHeader, PngSizeFromIhdr) {
   const auto s = read_image_size(png(16000, 12000));
   ASSERT_TRUE(s) << s.error();
@@ -91,23 +94,23 @@ TEST(ImageHeader, GarbageIsRefusedWithTheReason) {
   EXPECT_EQ(s.error(), "not a PNG, JPEG or Netpbm (PGM/PPM) image");
   Bytes bad_chunk = png(10, 10);
   bad_chunk[12] = 'X';  // first chunk not IHDR
-  EXPECT_EQ(read_image_size(bad_chunk).error(), "PNG header: the first chunk is not a 13-byte IHDR");
-  EXPECT_EQ(read_image_size(png(0, 10)).error(), "PNG header: zero width or height");
-  EXPECT_EQ(read_image_size(png(0x80000000U, 1)).error(), "PNG header: width or height over 2^31 - 1");
-  EXPECT_EQ(read_image_size(jpeg(10, 0)).error(), "JPEG header: height 0 (defined later by DNL) is not accepted");
-  EXPECT_EQ(read_image_size(Bytes{0xFF, 0xD8, 0xFF, 0xDA, 0, 2}).error(), "JPEG header: no frame header (SOF) before the scan");
-  EXPECT_EQ(read_image_size(Bytes{0xFF, 0xD8, 0x12, 0x34}).error(), "JPEG header: no marker at byte 2");
-  EXPECT_EQ(read_image_size(Bytes{0xFF, 0xD8, 0xFF, 0xE0, 0, 1}).error(), "JPEG header: segment length 1 at byte 4");
+  EXPECT_EQ(refusal(read_image_size(bad_chunk)), "PNG header: the first chunk is not a 13-byte IHDR");
+  EXPECT_EQ(refusal(read_image_size(png(0, 10))), "PNG header: zero width or height");
+  EXPECT_EQ(refusal(read_image_size(png(0x80000000U, 1))), "PNG header: width or height over 2^31 - 1");
+  EXPECT_EQ(refusal(read_image_size(jpeg(10, 0))), "JPEG header: height 0 (defined later by DNL) is not accepted");
+  EXPECT_EQ(refusal(read_image_size(Bytes{0xFF, 0xD8, 0xFF, 0xDA, 0, 2})), "JPEG header: no frame header (SOF) before the scan");
+  EXPECT_EQ(refusal(read_image_size(Bytes{0xFF, 0xD8, 0x12, 0x34})), "JPEG header: no marker at byte 2");
+  EXPECT_EQ(refusal(read_image_size(Bytes{0xFF, 0xD8, 0xFF, 0xE0, 0, 1})), "JPEG header: segment length 1 at byte 4");
   Bytes dht_only{0xFF, 0xD8, 0xFF, 0xC4, 0, 2, 0xFF, 0xD9};  // C4 is DHT, not a frame header
-  EXPECT_EQ(read_image_size(dht_only).error(), "JPEG header: no frame header (SOF) before the end of image");
-  EXPECT_EQ(read_image_size(text("P5 -3 4 255\n")).error(), "Netpbm header: not a number at byte 3");
-  EXPECT_EQ(read_image_size(text("P5 99999999999 4 255\n")).error(), "Netpbm header: width or height over 2^32 - 1");
+  EXPECT_EQ(refusal(read_image_size(dht_only)), "JPEG header: no frame header (SOF) before the end of image");
+  EXPECT_EQ(refusal(read_image_size(text("P5 -3 4 255\n"))), "Netpbm header: not a number at byte 3");
+  EXPECT_EQ(refusal(read_image_size(text("P5 99999999999 4 255\n"))), "Netpbm header: width or height over 2^32 - 1");
 }
 
 TEST(ImageHeader, OverTheLimitIsRefusedNamingTheLimit) {
   const ImageLimit limit{4096, 4096, 4096U * 3072U};
   EXPECT_TRUE(check_image_size(png(4096, 3072), limit));
-  EXPECT_EQ(check_image_size(png(16000, 16000), limit).error(),
+  EXPECT_EQ(refusal(check_image_size(png(16000, 16000), limit)),
             "16000 x 16000 px (PNG header): more than the limit of 4096 x 4096 px, 12582912 pixels");
   EXPECT_FALSE(check_image_size(jpeg(4097, 10), limit));
   EXPECT_FALSE(check_image_size(jpeg(10, 4097), limit));
@@ -124,8 +127,8 @@ TEST(ImageHeader, FileIsCheckedFromItsFirstBytesAndNamed) {
   ASSERT_FALSE(s);
   EXPECT_EQ(s.error(), (dir / "big.png").string() +
                            ": 16000 x 16000 px (PNG header): more than the limit of 1024 x 1024 px, 1048576 pixels");
-  EXPECT_EQ(check_image_file(dir / "none.png", {1, 1, 1}).error(), (dir / "none.png").string() + ": no such file");
-  EXPECT_EQ(check_image_file(dir.path(), {1, 1, 1}).error(), dir.path().string() + ": is a directory, not a file");
+  EXPECT_EQ(refusal(check_image_file(dir / "none.png", {1, 1, 1})), (dir / "none.png").string() + ": no such file");
+  EXPECT_EQ(refusal(check_image_file(dir.path(), {1, 1, 1})), dir.path().string() + ": is a directory, not a file");
 }
 
 }  // namespace
