@@ -32,7 +32,7 @@ if(_payload_have_all)
                                          src/telemetry.cpp src/ground_link.cpp src/station.cpp src/station_commands.cpp
                                          src/station_params.cpp src/station_templates.cpp src/station_selections.cpp
                                          src/station_telemetry.cpp src/station_gimbal.cpp src/gimbal_roles.cpp
-                                         src/video_messages.cpp)
+                                         src/video_messages.cpp src/stored_template.cpp)
   add_library(skytrack::payload_app ALIAS skytrack_payload_app)
   target_include_directories(skytrack_payload_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(skytrack_payload_app PUBLIC skytrack::payload_core ${_payload_deps} opencv_imgcodecs)

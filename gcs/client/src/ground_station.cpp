@@ -282,6 +282,14 @@ void GroundStation::on_message(const protocol::Message& message, std::uint8_t sy
                  },
                  [&](const msg::SkytrackFrameChunk& m) {
                    if (auto done = reassembler_.on_chunk(m, now)) {
+                     if (auto size = transfer::check_frame_jpeg(done->jpeg); !size) {
+                       // Never decoded; logged on the first and every 100th, a flood must not fill the log.
+                       if (view_.link.images_refused++ % 100 == 0) {
+                         event("frame " + std::to_string(done->header.frame_id) + " refused (" +
+                               std::to_string(view_.link.images_refused) + " so far): " + size.error());
+                       }
+                       return;
+                     }
                      latest_frame_ = ReceivedFrame{done->header, std::move(done->jpeg), now};
                      recent_frames_.push_back(*latest_frame_);
                      recent_frame_bytes_ += latest_frame_->jpeg.size();

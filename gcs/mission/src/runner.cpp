@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 
+#include "skytrack/shared/image_header.hpp"
+
 namespace skytrack::gcs {
 
 namespace {
@@ -20,9 +22,11 @@ StepResult pass(std::string what) { return StepResult{true, std::move(what), 0};
 }  // namespace
 
 expected<transfer::TemplateImage, std::string> load_template_image(const std::filesystem::path& path) {
+  // From the header first: cv::imread would decode a 16000 x 16000 PNG (509 MB) before it could be refused.
+  if (auto size = check_image_file(path, transfer::template_image_limit()); !size) return unexpected(size.error());
   const cv::Mat grey = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
   if (grey.empty()) return unexpected(path.string() + ": not a readable image");
-  if (grey.cols > 65535 || grey.rows > 65535) return unexpected(path.string() + ": too large");
+  if (grey.cols > 65535 || grey.rows > 65535) return unexpected(path.string() + ": too large");  // replaced since
   transfer::TemplateImage t;
   t.width = static_cast<std::uint16_t>(grey.cols);
   t.height = static_cast<std::uint16_t>(grey.rows);

@@ -20,6 +20,7 @@
 #include <skytrack/payload/config.hpp>
 #include <skytrack/payload/frame_loop.hpp>
 #include <skytrack/payload/ground_link.hpp>
+#include <skytrack/payload/stored_template.hpp>
 #include <skytrack/payload/tunables.hpp>
 #include <skytrack/protocol/replay_state.hpp>
 #include <skytrack/shared/endpoint.hpp>
@@ -114,12 +115,9 @@ int run(int argc, char** argv) {
       if (auto err = generate_sim_template(config)) return fail(*err);
       log->info("wrote the sim's target as the stored template {}", config.mode.template_file);
     }
-    if (!std::filesystem::exists(config.mode.template_file)) {
-      return fail("mode.template: " + config.mode.template_file + " does not exist");
-    }
-    stored_template = cv::imread(config.mode.template_file, cv::IMREAD_UNCHANGED);
-    if (stored_template.empty()) return fail("mode.template: " + config.mode.template_file + " is not a readable image");
-    if (stored_template.channels() == 4) cv::cvtColor(stored_template, stored_template, cv::COLOR_BGRA2BGR);
+    auto loaded = sp::load_stored_template(config.mode.template_file);
+    if (!loaded) return fail(loaded.error());
+    stored_template = std::move(*loaded);
   }
 
   // --- signing ---

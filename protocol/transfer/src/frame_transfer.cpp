@@ -8,6 +8,14 @@ namespace {
 constexpr std::size_t kRememberDone = 64;
 }  // namespace
 
+expected<ImageSize, std::string> check_frame_jpeg(std::span<const std::uint8_t> jpeg) {
+  auto size = check_image_size(jpeg, kFrameImageLimit);
+  if (size && size->format != ImageFormat::jpeg) {
+    return unexpected(std::string{to_string(size->format)} + " image, not a JPEG");
+  }
+  return size;
+}
+
 std::vector<msg::SkytrackFrameChunk> chunk_frame(const FrameHeader& header, std::span<const std::uint8_t> jpeg) {
   std::vector<msg::SkytrackFrameChunk> out;
   const std::size_t count = (jpeg.size() + kFrameChunkData - 1) / kFrameChunkData;

@@ -4,7 +4,7 @@ skytrack_test(NAME unit_payload
   LIBS skytrack::payload_core skytrack::testsupport
   LABELS unit)
 skytrack_test(NAME unit_payload_gimbal_roles
-  SOURCES test_gimbal_roles.cpp test_command_coverage.cpp test_video_messages.cpp
+  SOURCES test_gimbal_roles.cpp test_command_coverage.cpp test_video_messages.cpp test_stored_template.cpp
   LIBS skytrack::payload_app skytrack::testsupport
   LABELS unit)
 # The payload station (station.hpp) with no sockets, on a FakeClock, in front of the real frame loop.

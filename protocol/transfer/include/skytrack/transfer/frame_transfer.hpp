@@ -12,6 +12,8 @@
 
 #include "skytrack/protocol/messages.hpp"
 #include "skytrack/shared/clock.hpp"
+#include "skytrack/shared/expected.hpp"
+#include "skytrack/shared/image_header.hpp"
 
 namespace skytrack::transfer {
 
@@ -30,6 +32,15 @@ struct FrameHeader {
 // Splits one encoded frame into chunks, in order. Empty, or more than 65535 chunks → no chunks.
 [[nodiscard]] std::vector<msg::SkytrackFrameChunk> chunk_frame(const FrameHeader& header,
                                                               std::span<const std::uint8_t> jpeg);
+
+// The largest sampled frame a ground station decodes: the payload scales its frames to
+// telemetry.frame_max_width (at most 4096 px), from a camera of at most 4096 x 3072 px.
+inline constexpr ImageLimit kFrameImageLimit{4096, 4096, 4096ULL * 3072ULL};
+
+// A received (or replayed) frame's JPEG size from its SOF header, refused when it is not a JPEG or claims
+// more than kFrameImageLimit: cv::imdecode allocates what the header claims (a 396-byte frame claiming
+// 30000 x 30000 px took 2.65 GB and 15 s).
+[[nodiscard]] expected<ImageSize, std::string> check_frame_jpeg(std::span<const std::uint8_t> jpeg);
 
 struct CompletedFrame {
   FrameHeader header;

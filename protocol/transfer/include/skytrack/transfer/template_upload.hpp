@@ -26,6 +26,7 @@
 #include "skytrack/protocol/messages.hpp"
 #include "skytrack/shared/clock.hpp"
 #include "skytrack/shared/expected.hpp"
+#include "skytrack/shared/image_header.hpp"
 #include "skytrack/shared/validation.hpp"
 
 namespace skytrack::transfer {
@@ -145,6 +146,13 @@ struct ReceiverConfig {
   std::chrono::milliseconds hole_ack_interval{100};  // a chunk arriving past a hole → ACK, at most this often
   std::chrono::milliseconds abandon_after{60000};    // an unfinished transfer idle this long is dropped
 };
+
+// What a template image file may claim in its header before it is decoded (checked with check_image_file):
+// no more than a receiver with the default limits takes, one byte per pixel.
+[[nodiscard]] inline ImageLimit template_image_limit() {
+  const ReceiverConfig r;
+  return ImageLimit{r.max_side_px, r.max_side_px, r.max_bytes};
+}
 
 class TemplateReceiver {
  public:

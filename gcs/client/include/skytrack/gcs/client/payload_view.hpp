@@ -44,6 +44,7 @@ struct LinkView {
   std::optional<double> rtt_ms;      // TIMESYNC round trip
   std::uint64_t rx_frames = 0, rx_lost = 0, rx_bad = 0;   // MAVLink frames on our side
   std::uint64_t images_received = 0, images_dropped = 0;  // sampled JPEG frames
+  std::uint64_t images_refused = 0;  // complete but not decoded: not a JPEG, or its header over kFrameImageLimit
   bool signing = false;              // our uplink is signed
   bool rx_verified = false;          // a key is loaded: what the payload sends is verified (ReceiveCheck)
   bool rx_require_signed = true;     // ... and unsigned frames are refused
