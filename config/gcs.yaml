@@ -61,3 +61,14 @@ console:
                           # as libchafa's terminal database reads it: mlterm, foot, WezTerm, ...; else its
                           # answer to Primary Device Attributes: xterm -ti vt340), libchafa symbols otherwise
                           # and always inside tmux/screen; symbols; sixel (forced)
+video:
+  source: auto            # the console's live video: auto = the stream the payload announces
+                          # (VIDEO_STREAM_INFORMATION; RTP/UDP is received on listen_address at the announced
+                          # port, RTSP is played from the announced URL); off = sampled frames only (a thin
+                          # link); udp:PORT = RTP/H.264 on that port; rtsp://HOST:PORT/PATH = that server.
+                          # Also `console --video SOURCE`. Whatever the source, the sampled frames are shown
+                          # whenever no live picture has arrived for stale_ms.
+  listen_address: "0.0.0.0"
+  stale_ms: 2000
+  max_width_px: 4096      # decoded pictures larger than this are dropped, never shown
+  max_height_px: 4096

@@ -21,7 +21,7 @@ using skytrack::gcs::GcsConfig;
 
 struct Overrides {
   std::string config_file;
-  std::string downlink, uplink, key_file, session_root, session_dir, graphics;
+  std::string downlink, uplink, key_file, session_root, session_dir, graphics, video;
   bool no_sign = false;
   bool accept_unsigned = false;
 };
@@ -44,6 +44,11 @@ skytrack::expected<GcsConfig, std::string> build_config(const Overrides& o) {
     const auto g = skytrack::gcs::console_graphics_from_string(o.graphics);
     if (!g) return skytrack::unexpected("--graphics: unknown mode '" + o.graphics + "' (auto, symbols, sixel)");
     c.console.graphics = *g;
+  }
+  if (!o.video.empty()) {
+    auto source = skytrack::gcs::parse_video_source(o.video);
+    if (!source) return skytrack::unexpected("--video: " + source.error());
+    c.video.source = *source;
   }
   if (!o.session_root.empty()) c.session.root = o.session_root;
   if (const auto bad = c.validate(); !bad.empty()) {
@@ -89,6 +94,9 @@ int run(int argc, char** argv) {
   bool no_joystick = false;
   console->add_flag("--view", console_options.view, "also open an OpenCV window: drag a box with the mouse to select");
   console->add_flag("--no-joystick", no_joystick, "do not read a joystick");
+  console->add_option("--video", o.video,
+                      "live video: auto (the stream the payload announces), off (sampled frames only), udp:PORT, "
+                      "rtsp://HOST:PORT/PATH (config: video.source)");
   console->add_option("--graphics", o.graphics,
                       "frame drawing: auto (sixels where the terminal has them), symbols, sixel (config: console.graphics)");
 

@@ -72,6 +72,21 @@ void read_console(const Node& con, ConsoleSection& c) {
   }
 }
 
+void read_video(const Node& video, VideoSection& v) {
+  if (!video.expect_map()) return;
+  if (std::string source; video.read("source", source)) {
+    if (auto parsed = parse_video_source(source)) {
+      v.source = *parsed;
+    } else {
+      video.error("source", parsed.error());
+    }
+  }
+  video.read("listen_address", v.listen_address);
+  video.read("stale_ms", v.stale_ms);
+  video.read("max_width_px", v.max_width_px);
+  video.read("max_height_px", v.max_height_px);
+}
+
 // Relative paths in the file are relative to the file's folder.
 void read_path_from(const Node& n, std::string_view key, std::string& out, const std::filesystem::path& base) {
   if (n.read(key, out) && !out.empty() && std::filesystem::path{out}.is_relative()) out = (base / out).string();
@@ -117,6 +132,7 @@ void read_config(Node root, const std::filesystem::path& base_dir, GcsConfig& c)
   }
   read_joystick(root.child("joystick"), c.joystick);
   read_console(root.child("console"), c.console);
+  read_video(root.child("video"), c.video);
 }
 
 void check_id(FieldErrors& out, const char* field, std::uint8_t v) {
@@ -176,6 +192,53 @@ std::optional<ConsoleGraphics> console_graphics_from_string(std::string_view s) 
   return std::nullopt;
 }
 
+expected<VideoSource, std::string> parse_video_source(std::string_view t) {
+  VideoSource s;
+  if (t == "auto") return s;
+  if (t == "off") {
+    s.kind = VideoSourceKind::off;
+    return s;
+  }
+  if (t.starts_with("udp:")) {
+    const auto p = t.substr(4);
+    int port = 0;
+    const auto [end, ec] = std::from_chars(p.data(), p.data() + p.size(), port);
+    if (ec != std::errc{} || end != p.data() + p.size() || port < 1 || port > 65535) {
+      return unexpected("video source '" + std::string{t} + "': want udp:PORT with PORT in 1..65535");
+    }
+    s.kind = VideoSourceKind::udp;
+    s.udp_port = port;
+    return s;
+  }
+  if (t.starts_with("rtsp://")) {
+    if (!plausible_rtsp_url(t)) {
+      return unexpected("video source '" + std::string{t} +
+                        "': not a usable rtsp:// URL (at most 159 characters, no spaces, quotes or '!')");
+    }
+    s.kind = VideoSourceKind::rtsp;
+    s.rtsp_url = std::string{t};
+    return s;
+  }
+  return unexpected("video source '" + std::string{t} + "': want auto, off, udp:PORT or rtsp://HOST:PORT/PATH");
+}
+
+std::string to_string(const VideoSource& s) {
+  switch (s.kind) {
+    case VideoSourceKind::automatic: return "auto";
+    case VideoSourceKind::off: return "off";
+    case VideoSourceKind::udp: return "udp:" + std::to_string(s.udp_port);
+    case VideoSourceKind::rtsp: return s.rtsp_url;
+  }
+  return "?";
+}
+
+bool plausible_rtsp_url(std::string_view url) {
+  constexpr std::string_view allowed =
+      "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-._~:/?#[]@&=+%,;";
+  return url.starts_with("rtsp://") && url.size() > 7 && url.size() <= 159 &&
+         url.find_first_not_of(allowed) == std::string_view::npos;
+}
+
 FieldErrors GcsConfig::validate() const {
   FieldErrors out;
   check_id(out, "system_id", identity.system_id);
@@ -194,6 +257,14 @@ FieldErrors GcsConfig::validate() const {
   if (console.select_box_px < 4) out.push_back({"console.select_box_px", "must be >= 4"});
   if (!(console.jog_rate >= 0 && console.jog_rate <= 1)) out.push_back({"console.jog_rate", "not in [0, 1]"});
   if (console.jog_hold_ms < 20) out.push_back({"console.jog_hold_ms", "must be >= 20"});
+  if (video.listen_address.empty() || video.listen_address.find_first_not_of("0123456789.") != std::string::npos) {
+    out.push_back({"video.listen_address", "'" + video.listen_address + "' is not an IPv4 address"});
+  }
+  if (video.stale_ms < 200 || video.stale_ms > 60000) out.push_back({"video.stale_ms", "not in [200, 60000]"});
+  if (video.max_width_px < 16 || video.max_width_px > 16384) out.push_back({"video.max_width_px", "not in [16, 16384]"});
+  if (video.max_height_px < 16 || video.max_height_px > 16384) {
+    out.push_back({"video.max_height_px", "not in [16, 16384]"});
+  }
   append_prefixed(out, "joystick", joystick.validate());
   validate_budget(*this, out);
   return out;

@@ -46,7 +46,7 @@ GroundStation::GroundStation(const GcsConfig& config, const Clock& clock)
       timesync_period_{budget_.rest_period(kTimesyncPeriod)},
       discovery_period_{budget_.rest_period(std::chrono::milliseconds{config.discovery_interval_ms})} {
   const auto start = clock_.now() - 1h;
-  last_heartbeat_sent_ = last_discovery_ = last_timesync_ = start;
+  last_heartbeat_sent_ = last_discovery_ = last_timesync_ = last_video_request_ = start;
   // Transfer ids must differ between ground-station processes: a second one counting from 1 had its
   // upload answered with the first one's COMPLETE and never applied (issue 11). A random start makes a
   // repeat unlikely; the payload also tells transfers with one id apart by their content.
@@ -144,6 +144,7 @@ void GroundStation::tick() {
     c.param1 = static_cast<float>(msg::CameraInformation::ID);
     send(c, UplinkClass::rest);
   }
+  request_video_stream(now);
   if (now - last_timesync_ >= timesync_period_) {
     last_timesync_ = now;
     msg::Timesync ts;
@@ -263,10 +264,9 @@ void GroundStation::on_message(const protocol::Message& message, std::uint8_t sy
                  [&](const msg::SkytrackLinkStats& m) { handle(m); },
                  [&](const msg::CameraTrackingImageStatus& m) { handle(m); },
                  [&](const msg::CameraInformation& m) {
-                   if (!view_.camera_information) event("payload discovered (CAMERA_INFORMATION)");
-                   view_.camera_information = true;
-                   view_.camera_flags = m.flags;
+                   if (compid == config_.identity.camera_component) handle(m);
                  },
+                 [&](const msg::VideoStreamInformation& m) { handle(m, compid); },
                  [&](const msg::CommandAck& m) {
                    uplink_heard();
                    if (auto id = commands_.on_ack(m, compid, now)) {

@@ -53,9 +53,12 @@ std::uint16_t GroundStation::select(std::uint32_t frame_id, PixelRect box, int f
   const std::uint16_t id = next_request_id_++;
   const PixelRect shown_box = box;  // as drawn, for the fallback's cut from the ground's own copy
   const int shown_w = frame_w, shown_h = frame_h;
-  // The box is in the pixels of the frame as shown; sampled frames may be scaled down from the camera's,
-  // whose size the tracker status reports. The payload cuts from its own full-size copy, so scale up.
-  const int cam_w = view_.tracker.frame_w, cam_h = view_.tracker.frame_h;
+  // The box is in the pixels of the frame as shown; sampled frames and the live stream may be scaled down from
+  // the camera's, whose size CAMERA_INFORMATION (or else the tracker status) reports. The payload cuts from its
+  // own full-size copy, so scale up.
+  const bool told = view_.camera_width_px > 0 && view_.camera_height_px > 0;
+  const int cam_w = told ? view_.camera_width_px : view_.tracker.frame_w;
+  const int cam_h = told ? view_.camera_height_px : view_.tracker.frame_h;
   if (cam_w > 0 && cam_h > 0 && frame_w > 0 && frame_h > 0 && (cam_w != frame_w || cam_h != frame_h)) {
     const double sx = static_cast<double>(cam_w) / frame_w, sy = static_cast<double>(cam_h) / frame_h;
     box = PixelRect{static_cast<int>(std::lround(box.x * sx)), static_cast<int>(std::lround(box.y * sy)),

@@ -196,6 +196,7 @@ void Screen::draw_status(const DrawInput& in, int top, int left, int width, int 
   line(" pitch " + fmt("{:.1f}", v.gimbal.pitch_deg) + " yaw " + fmt("{:.1f} deg", v.gimbal.yaw_deg));
   line(" rate p " + fmt("{:.1f}", v.gimbal.pitch_rate_degs) + " y " + fmt("{:.1f} deg/s", v.gimbal.yaw_rate_degs));
   line("PAYLOAD " + fmt("{:.1f} fps", t.fps) + "  latency " + fmt("{:.0f} ms", t.latency_ms), true);
+  line("VIDEO " + in.video, true);
   if (!v.upload.state.empty()) {
     const int bar = 20;
     const int filled = v.upload.chunks_total > 0 ? bar * v.upload.chunks_acked / v.upload.chunks_total : 0;
@@ -240,8 +241,10 @@ void Screen::draw(const DrawInput& in) {
     mvaddstr(2 + pane_rows / 2 - 1, std::max(0, pane_cols / 2 - 9), "waiting for frames");
   }
   if (in.shown) {
-    mvaddnstr(1 + pane_rows, 0, ("frame #" + std::to_string(in.shown->frame_id) + " " + std::to_string(in.shown->width) +
-                                 "x" + std::to_string(in.shown->height) + (have_sixel ? " [sixel]" : ""))
+    const std::string id = in.shown->has_frame_id ? "#" + std::to_string(in.shown->frame_id) : std::string{"(unstamped)"};
+    mvaddnstr(1 + pane_rows, 0, ("frame " + id + " " + std::to_string(in.shown->width) + "x" +
+                                 std::to_string(in.shown->height) + (in.shown->live ? " live" : " sampled") +
+                                 (have_sixel ? " [sixel]" : ""))
                                     .c_str(),
               pane_cols);
   }

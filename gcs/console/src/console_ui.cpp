@@ -5,6 +5,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "screen.hpp"
+#include <fmt/format.h>
+
+#include "skytrack/gcs/client/live_video.hpp"
 #include "skytrack/gcs/console/console.hpp"
 #include "skytrack/gcs/console/terminal_graphics.hpp"
 #include "skytrack/gcs/joystick/sdl_joystick.hpp"
@@ -45,8 +48,14 @@ class Console {
 
  private:
   void apply(const ConsoleAction& a);
+  void select(const action::Select& s);
   void on_button(ButtonAction b);
+  void pick_picture();
+  [[nodiscard]] cv::Mat canvas() const;
+  void refresh_view();
   void refresh_frame();
+  void note_shown();
+  void report_live_video();
   void draw();
 
   Station& station_;
@@ -64,18 +73,28 @@ class Console {
   bool quit_ = false;
   std::string message_;
 
-  // The frame on screen: decoded once per new frame, re-rendered when the overlay or pane changes.
+  // The live stream (unless video.source is off) and its newest picture.
+  std::unique_ptr<LiveVideo> live_;
+  std::optional<LiveFrame> live_frame_;
+  bool live_frame_new_ = false;
+  bool live_frame_noted_ = true;  // its capture → shown latency counted
+
+  // The picture on screen — the newest live one while the stream plays, else the newest sampled frame
+  // (decoded once); it stays while the operator places a selection box on it. `picture_` counts the changes.
   std::optional<ShownFrame> shown_;
   cv::Mat decoded_;
   CellGrid grid_;
   std::uint32_t decoded_id_ = 0;
   bool have_decoded_ = false;
+  bool showing_live_ = false;
+  std::uint64_t picture_ = 0;
+  std::uint64_t view_picture_ = 0;  // the picture the --view window has
 
   // Sixel mode: the image is rendered (and so sent to the terminal) only when what it shows changes —
   // a new frame, the operator's selection box, the pane or cell size. The tracker overlay drawn in is
   // the one of the moment the frame arrived; the status pane has the live numbers.
   struct SixelKey {
-    std::uint32_t frame_id = 0;
+    std::uint64_t picture = 0;
     std::optional<PixelRect> selection;
     int cols = 0, rows = 0;
     CellPixels cell;
@@ -93,7 +112,7 @@ void Console::apply(const ConsoleAction& a) {
                  [&](const action::Centre&) { gs.centre_gimbal(); },
                  [&](const action::TrackCentre&) { gs.track_point(0.5, 0.5, 0.05); },
                  [&](const action::StopTracking&) { gs.stop_tracking(); },
-                 [&](const action::Select& s) { gs.select(s.frame_id, s.box, s.frame_w, s.frame_h); },
+                 [&](const action::Select& s) { select(s); },
                  [&](const action::Upload& u) {
                    auto img = load_template_image(u.path);
                    if (!img) {
@@ -111,6 +130,19 @@ void Console::apply(const ConsoleAction& a) {
              a);
 }
 
+void Console::select(const action::Select& s) {
+  auto& gs = station_.station();
+  if (s.has_frame_id) {
+    gs.select(s.frame_id, s.box, s.frame_w, s.frame_h);
+    return;
+  }
+  // A live picture without the payload's stamp names no frame: the standard command, which the payload
+  // applies to the frame it holds when the command arrives.
+  const double w = std::max(1, s.frame_w), h = std::max(1, s.frame_h);
+  gs.event("selection on an unstamped live picture: sent as CAMERA_TRACK_RECTANGLE (the payload's current frame)");
+  gs.track_rectangle(s.box.x / w, s.box.y / h, (s.box.x + s.box.w) / w, (s.box.y + s.box.h) / h);
+}
+
 void Console::on_button(ButtonAction b) {
   switch (b) {
     case ButtonAction::track: apply(action::TrackCentre{}); break;
@@ -126,36 +158,86 @@ void Console::on_button(ButtonAction b) {
   }
 }
 
-void Console::refresh_frame() {
+void Console::pick_picture() {
+  if (live_) {
+    live_->update(station_.station().view());
+    if (auto f = live_->take()) {
+      live_frame_ = std::move(*f);
+      live_frame_new_ = true;
+    }
+  }
+  if (controller_.mode() == ConsoleMode::select) return;  // the box refers to the picture on screen: keep it
+  if (live_ && live_->playing() && live_frame_) {
+    if (!live_frame_new_ && showing_live_) return;
+    live_frame_new_ = false;
+    const auto& f = *live_frame_;
+    decoded_ = f.image;
+    shown_ = ShownFrame{f.frame_id.value_or(0), f.image.cols, f.image.rows, true, f.frame_id.has_value()};
+    have_decoded_ = showing_live_ = true;
+    live_frame_noted_ = false;
+    ++picture_;
+    return;
+  }
   const auto& latest = station_.station().latest_frame();
-  if (latest && (!have_decoded_ || latest->header.frame_id != decoded_id_)) {
+  if (latest && (!have_decoded_ || showing_live_ || latest->header.frame_id != decoded_id_)) {
     cv::Mat img = cv::imdecode(cv::Mat(1, static_cast<int>(latest->jpeg.size()), CV_8UC1,
                                        const_cast<std::uint8_t*>(latest->jpeg.data())),
                                cv::IMREAD_COLOR);
     decoded_id_ = latest->header.frame_id;
+    showing_live_ = false;
     have_decoded_ = !img.empty();
     if (have_decoded_) {
       decoded_ = img;
       shown_ = ShownFrame{latest->header.frame_id, img.cols, img.rows};
+      ++picture_;
     }
+  } else if (showing_live_) {  // the stream stopped and no sampled frame has come yet
+    showing_live_ = have_decoded_ = false;
+    shown_.reset();
+    ++picture_;
   }
-  if (!have_decoded_) return;
-  const auto [cols, rows] = screen_.frame_pane();
-  const SixelKey key{decoded_id_, controller_.selection_box(), cols, rows, screen_.cell_pixels()};
-  const bool sixel_due = graphics_.sixel && key != sixel_key_;
-  if (graphics_.sixel && !sixel_due && !view_) return;
+}
+
+cv::Mat Console::canvas() const {
   cv::Mat canvas = decoded_.clone();
   FrameOverlay o = overlay_from(station_.station().view().tracker, canvas.cols, canvas.rows);
   o.selection = controller_.selection_box();
   draw_overlay(canvas, o);
+  return canvas;
+}
+
+// The --view window gets every new picture at once (live video at its own rate), the terminal at redraw time.
+void Console::refresh_view() {
+  if (!view_ || !have_decoded_ || view_picture_ == picture_) return;
+  view_picture_ = picture_;
+  view_->show(canvas(), *shown_);
+  note_shown();
+}
+
+void Console::refresh_frame() {
+  if (!have_decoded_) {
+    grid_ = {};
+    sixel_ = {};
+    return;
+  }
+  const auto [cols, rows] = screen_.frame_pane();
+  const SixelKey key{picture_, controller_.selection_box(), cols, rows, screen_.cell_pixels()};
+  const bool sixel_due = graphics_.sixel && key != sixel_key_;
+  if (graphics_.sixel && !sixel_due) return;
+  const cv::Mat c = canvas();
   if (sixel_due) {
-    sixel_ = renderer_.render_sixel(canvas, cols, rows, key.cell);
+    sixel_ = renderer_.render_sixel(c, cols, rows, key.cell);
     sixel_key_ = key;
     ++sixel_generation_;
-  } else if (!graphics_.sixel) {
-    grid_ = renderer_.render(canvas, cols, rows);
+  } else {
+    grid_ = renderer_.render(c, cols, rows);
   }
-  if (view_) view_->show(canvas, *shown_);
+}
+
+void Console::note_shown() {
+  if (!showing_live_ || live_frame_noted_ || !live_frame_) return;
+  live_frame_noted_ = true;
+  live_->note_shown(*live_frame_, station_.clock().wall_now());
 }
 
 void Console::draw() {
@@ -168,11 +250,24 @@ void Console::draw() {
     in.sixel_generation = sixel_generation_;
   }
   in.shown = shown_;
+  in.video = live_ ? live_->status() : std::string{"off: sampled frames"};
   in.joystick = joystick_line(joystick_ != nullptr, stick_, stick_rates_);
   in.session = station_.session().folder().filename().string();
   in.message = message_;
   in.setpoints_sent = station_.station().setpoints_sent();
   screen_.draw(in);
+  if (have_decoded_) note_shown();
+}
+
+// One line for the session's events.log when the console closes: what the live video did, and how long a
+// picture took from the payload's capture to this screen.
+void Console::report_live_video() {
+  const auto st = live_->stats();
+  const auto l = live_->latency();
+  station_.station().event(fmt::format(
+      "live video: {} pictures decoded ({} unstamped, {} too large, {} replaced before the loop took them), "
+      "{} drawn; capture -> drawn median {:.1f} ms, p95 {:.1f} ms, max {:.1f} ms",
+      st.decoded, st.unstamped, st.oversize, st.superseded, l.frames, l.median_ms, l.p95_ms, l.max_ms));
 }
 
 int Console::run() {
@@ -187,6 +282,12 @@ int Console::run() {
     }
   }
   if (options_.view) view_ = std::make_unique<ViewWindow>("skytrack-gcs view");
+  if (config_.video.source.kind != VideoSourceKind::off) {
+    live_ = std::make_unique<LiveVideo>(config_.video, station_.clock(),
+                                        [this](const std::string& text) { station_.station().event(text); });
+  } else {
+    station_.station().event("live video off (video.source: off): sampled frames only");
+  }
   const auto redraw_every = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>{1.0 / std::max(1.0, options_.redraw_hz)});
   MonoTime last_draw{};
@@ -206,7 +307,9 @@ int Console::run() {
     }
     const ManualRates keys = controller_.jog_rates(now);
     station_.station().set_manual_rates(stick_rates_.centred() ? keys : stick_rates_);
+    pick_picture();
     if (view_) {
+      refresh_view();
       if (auto s = view_->poll()) apply(*s);
     }
     if (now - last_draw >= redraw_every) {
@@ -215,6 +318,7 @@ int Console::run() {
       draw();
     }
   }
+  if (live_) report_live_video();
   station_.station().set_manual_rates({});
   station_.spin_until([] { return false; }, std::chrono::milliseconds{100});  // the zero setpoint leaves
   return 0;

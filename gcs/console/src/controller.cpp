@@ -105,7 +105,8 @@ std::vector<ConsoleAction> ConsoleController::on_key(KeyPress k, const std::opti
         box_.reset();
         return out;
       case Key::enter:
-        out.push_back(action::Select{box_frame_.frame_id, b, box_frame_.width, box_frame_.height});
+        out.push_back(action::Select{box_frame_.frame_id, b, box_frame_.width, box_frame_.height,
+                                     box_frame_.has_frame_id});
         mode_ = ConsoleMode::normal;
         box_.reset();
         return out;

@@ -30,6 +30,7 @@ struct DrawInput {
   const SixelImage* sixel = nullptr;  // sixel mode: the image (drawn instead of `frame`)
   std::uint64_t sixel_generation = 0; // changes whenever the image does
   std::optional<ShownFrame> shown;
+  std::string video;      // LiveVideo::status(): "LIVE 320x240 15.0 fps" / "sampled frames: ..."
   std::string joystick;   // "none" / "NAME pitch +0.30 yaw -0.10"
   std::string session;    // the session folder
   std::string message;    // last operator message (bad input, refused action)

@@ -26,7 +26,7 @@ void ViewWindow::on_mouse(int event, int x, int y, int, void* p) {
                        cv::Rect{0, 0, self->frame_.width, self->frame_.height};
     if (r.width >= 4 && r.height >= 4) {
       self->done_ = action::Select{self->frame_.frame_id, PixelRect{r.x, r.y, r.width, r.height}, self->frame_.width,
-                                   self->frame_.height};
+                                   self->frame_.height, self->frame_.has_frame_id};
     }
   }
 }

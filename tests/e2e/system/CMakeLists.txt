@@ -14,6 +14,7 @@ find_package(SDL2 REQUIRED)
 skytrack_test(NAME e2e_operator
   SOURCES test_manual_control_e2e.cpp test_restart_e2e.cpp test_real_footage_e2e.cpp test_selection_e2e.cpp
           test_slow_uplink_e2e.cpp
+          test_live_video_e2e.cpp
   LIBS skytrack::gcs_client skytrack::gcs_joystick skytrack::protocol skytrack::transfer skytrack::testsupport
        SDL2::SDL2 ${OpenCV_LIBS}
   LABELS e2e TIMEOUT 400 SERIAL)

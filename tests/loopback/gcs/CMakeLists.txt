@@ -16,7 +16,7 @@ skytrack_test(NAME loopback_gcs_console SOURCES test_console_tmux.cpp
               LIBS skytrack::testsupport LABELS loopback TIMEOUT 200)
 add_dependencies(loopback_gcs_console skytrack-payload skytrack-gcs)
 skytrack_test(NAME loopback_gcs_view SOURCES test_console_view.cpp
-              LIBS skytrack::testsupport LABELS loopback TIMEOUT 200)
+              LIBS skytrack::testsupport skytrack::video LABELS loopback TIMEOUT 200)
 add_dependencies(loopback_gcs_view gcs_payload_peer skytrack-gcs)
 skytrack_test(NAME loopback_gcs_signing SOURCES test_downlink_signing.cpp
               LIBS skytrack::testsupport skytrack::protocol skytrack::shared LABELS loopback TIMEOUT 200)
@@ -27,3 +27,6 @@ add_dependencies(loopback_gcs_sixel skytrack-payload skytrack-gcs)
 skytrack_test(NAME loopback_gcs_xterm SOURCES test_console_xterm.cpp
               LIBS skytrack::testsupport opencv_imgcodecs LABELS loopback TIMEOUT 200)
 add_dependencies(loopback_gcs_xterm gcs_payload_peer skytrack-gcs)
+skytrack_test(NAME loopback_gcs_live_console SOURCES test_console_live_video.cpp
+              LIBS skytrack::testsupport skytrack::video LABELS loopback TIMEOUT 200)
+add_dependencies(loopback_gcs_live_console gcs_payload_peer skytrack-gcs)

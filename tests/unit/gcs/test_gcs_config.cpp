@@ -70,5 +70,37 @@ TEST(GcsConfig, KeyFileIsRelativeToTheConfigFile) {
   EXPECT_EQ(c->signing.key_file, "/etc/skytrack/k.key");
 }
 
+TEST(GcsConfig, VideoSourceIsReadAndBadOnesAreNamed) {
+  auto c = parse_gcs_config("", ".");
+  ASSERT_TRUE(c.has_value()) << text_of(c.error());
+  EXPECT_EQ(c->video.source.kind, VideoSourceKind::automatic);
+  c = parse_gcs_config("video: {source: udp:5600, stale_ms: 500}\n", ".");
+  ASSERT_TRUE(c.has_value()) << text_of(c.error());
+  EXPECT_EQ(c->video.source, (VideoSource{VideoSourceKind::udp, 5600, {}}));
+  EXPECT_EQ(c->video.stale_ms, 500);
+  c = parse_gcs_config("video: {source: \"rtsp://10.0.0.2:8554/skytrack\"}\n", ".");
+  ASSERT_TRUE(c.has_value()) << text_of(c.error());
+  EXPECT_EQ(c->video.source.rtsp_url, "rtsp://10.0.0.2:8554/skytrack");
+  for (const char* bad : {"udp:0", "udp:5600x", "rtsp://a b", "http://x", "sampled"}) {
+    c = parse_gcs_config("\nvideo:\n  source: \"" + std::string{bad} + "\"\n", ".");
+    ASSERT_FALSE(c.has_value()) << bad;
+    EXPECT_NE(text_of(c.error()).find("(text):3: video.source: video source '" + std::string{bad} + "'"),
+              std::string::npos)
+        << text_of(c.error());
+  }
+  c = parse_gcs_config("video: {stale_ms: 10}\n", ".");
+  ASSERT_FALSE(c.has_value());
+  EXPECT_NE(text_of(c.error()).find("video.stale_ms: not in [200, 60000]"), std::string::npos) << text_of(c.error());
+  c = parse_gcs_config("video: {listen_address: \"any\"}\n", ".");
+  ASSERT_FALSE(c.has_value());
+  EXPECT_NE(text_of(c.error()).find("video.listen_address"), std::string::npos) << text_of(c.error());
+  c = parse_gcs_config("video: {max_width_px: 100000}\n", ".");
+  ASSERT_FALSE(c.has_value());
+  EXPECT_NE(text_of(c.error()).find("video.max_width_px"), std::string::npos) << text_of(c.error());
+  c = parse_gcs_config("video: {sorce: off}\n", ".");
+  ASSERT_FALSE(c.has_value());
+  EXPECT_NE(text_of(c.error()).find("video.sorce: unknown key"), std::string::npos) << text_of(c.error());
+}
+
 }  // namespace
 }  // namespace skytrack::gcs

@@ -328,6 +328,87 @@ TEST_F(Station, SlowLinkSummaryShowsCoastingAndSearchingWhenTheDownlinkIsOut) {
   EXPECT_EQ(gs.view().tracker.state, "TRACKING");
 }
 
+// A live picture is 320x240 of a 640x480 camera (CAMERA_INFORMATION), and no tracker status has said the
+// camera's size yet: the box goes up in the camera's pixels all the same.
+TEST_F(Station, SelectionOnALivePictureIsScaledToTheCameraInformationSize) {
+  msg::CameraInformation ci;
+  ci.resolution_h = 640;
+  ci.resolution_v = 480;
+  gs.on_message(ci, 1, 100);
+  gs.select(9001, PixelRect{30, 40, 24, 16}, 320, 240);
+  const auto sel = sent<msg::SkytrackTrackSelection>();
+  ASSERT_EQ(sel.size(), 1u);
+  EXPECT_EQ(sel[0].frame_id, 9001u);
+  EXPECT_EQ(sel[0].x, 60);
+  EXPECT_EQ(sel[0].y, 80);
+  EXPECT_EQ(sel[0].width, 48);
+  EXPECT_EQ(sel[0].height, 32);
+  EXPECT_EQ(sel[0].frame_width, 640);
+  EXPECT_EQ(sel[0].frame_height, 480);
+}
+
+std::vector<msg::CommandLong> video_requests(const std::vector<msg::CommandLong>& sent) {
+  std::vector<msg::CommandLong> v;
+  for (const auto& c : sent) {
+    if (c.command == 512 && c.param1 == 269.0f) v.push_back(c);  // REQUEST_MESSAGE(VIDEO_STREAM_INFORMATION)
+  }
+  return v;
+}
+
+TEST_F(Station, VideoStreamInformationIsAskedForUntilTheCameraWithAStreamAnswers) {
+  msg::CameraInformation ci;
+  ci.flags = static_cast<std::uint32_t>(protocol::CameraCapFlags::HAS_VIDEO_STREAM);
+  gs.on_message(ci, 1, 100);
+  run_for(3500ms);
+  auto req = video_requests(sent<msg::CommandLong>());
+  ASSERT_GE(req.size(), 3u);
+  EXPECT_EQ(req[0].target_component, 100);
+  msg::VideoStreamInformation vi;
+  vi.type = static_cast<std::uint8_t>(protocol::VideoStreamType::RTPUDP);
+  vi.flags = static_cast<std::uint16_t>(protocol::VideoStreamStatusFlags::RUNNING);
+  vi.encoding = static_cast<std::uint8_t>(protocol::VideoStreamEncoding::H264);
+  vi.resolution_h = 320;
+  vi.resolution_v = 240;
+  vi.framerate = 15;
+  protocol::wire::set_text(vi.uri, "5600");
+  gs.on_message(vi, 1, 154);  // not the camera: not its stream
+  EXPECT_FALSE(gs.view().video.has_value());
+  gs.on_message(vi, 1, 100);
+  ASSERT_TRUE(gs.view().video.has_value());
+  EXPECT_EQ(gs.view().video->uri, "5600");
+  EXPECT_TRUE(gs.view().video->running);
+  EXPECT_EQ(gs.view().video->width_px, 320);
+  out.clear();
+  run_for(3000ms);
+  EXPECT_TRUE(video_requests(sent<msg::CommandLong>()).empty());
+}
+
+TEST_F(Station, NoVideoRequestsWithoutAStreamOrWithVideoOffAndAFewDozenAtMost) {
+  gs.on_message(msg::CameraInformation{}, 1, 100);  // no HAS_VIDEO_STREAM
+  run_for(3000ms);
+  EXPECT_TRUE(video_requests(sent<msg::CommandLong>()).empty());
+  GcsConfig off;
+  off.video.source.kind = VideoSourceKind::off;
+  GroundStation quiet{off, clock};
+  std::vector<msg::CommandLong> q;
+  quiet.set_sink([&](const protocol::Message& m, link::Priority) {
+    if (const auto* c = std::get_if<msg::CommandLong>(&m)) q.push_back(*c);
+  });
+  msg::CameraInformation ci;
+  ci.flags = static_cast<std::uint32_t>(protocol::CameraCapFlags::HAS_VIDEO_STREAM);
+  quiet.on_message(ci, 1, 100);
+  gs.on_message(ci, 1, 100);
+  for (auto t = 0ms; t < 60000ms; t += 10ms) {
+    clock.advance(10ms);
+    quiet.tick();
+    gs.tick();
+  }
+  EXPECT_TRUE(video_requests(q).empty());
+  const auto n = video_requests(sent<msg::CommandLong>()).size();  // a payload that never answers
+  EXPECT_GE(n, 10u);
+  EXPECT_LE(n, 20u);
+}
+
 }  // namespace
 }  // namespace skytrack::gcs
 

@@ -16,6 +16,7 @@
 //              pitch: {axis: 1, deadband: 0.05, expo: 0.0, invert: true},
 //              buttons: {0: track, 1: stop, 2: centre, 3: select}}
 //   console:  {select_box_px: 48, jog_rate: 0.5, jog_hold_ms: 250, graphics: auto}
+//   video:    {source: auto, listen_address: "0.0.0.0", stale_ms: 2000}
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -91,6 +92,35 @@ struct ConsoleSection {
   ConsoleGraphics graphics = ConsoleGraphics::auto_detect;
 };
 
+// Where the console's live video comes from (video.source in gcs.yaml, or `console --video`):
+//   auto                  the stream the payload announces (VIDEO_STREAM_INFORMATION, asked for once its
+//                         CAMERA_INFORMATION says CAMERA_CAP_FLAGS_HAS_VIDEO_STREAM)
+//   off                   sampled frames only (a thin link)
+//   udp:PORT              RTP/H.264 arriving on PORT, whatever the payload announces
+//   rtsp://HOST:PORT/PATH that RTSP server
+// Whatever the source, the console shows the sampled frames whenever no live picture has arrived for stale_ms.
+enum class VideoSourceKind : std::uint8_t { automatic, off, udp, rtsp };
+struct VideoSource {
+  VideoSourceKind kind = VideoSourceKind::automatic;
+  int udp_port = 0;      // udp
+  std::string rtsp_url;  // rtsp
+  friend bool operator==(const VideoSource&, const VideoSource&) = default;
+};
+// "auto" "off" "udp:5600" "rtsp://10.0.0.2:8554/skytrack"; the error says what was expected.
+[[nodiscard]] expected<VideoSource, std::string> parse_video_source(std::string_view text);
+[[nodiscard]] std::string to_string(const VideoSource& s);
+// An RTSP URL safe to hand to GStreamer: rtsp://, at most 159 characters (VIDEO_STREAM_INFORMATION.uri),
+// only the characters a URL needs (no spaces, quotes or '!': it is placed in a pipeline description).
+[[nodiscard]] bool plausible_rtsp_url(std::string_view url);
+
+struct VideoSection {
+  VideoSource source;
+  std::string listen_address = "0.0.0.0";  // where RTP/UDP video is received (an IPv4 address)
+  int stale_ms = 2000;                      // no live picture for this long: back to the sampled frames
+  int max_width_px = 4096;                  // decoded pictures beyond this are dropped, never shown
+  int max_height_px = 4096;
+};
+
 struct GcsConfig {
   Identity identity;
   LinkSection links;
@@ -101,6 +131,7 @@ struct GcsConfig {
   SessionSection session;
   JoystickConfig joystick;
   ConsoleSection console;
+  VideoSection video;
 
   // Every bad field by its dotted path ("links.uplink"). Empty = valid.
   [[nodiscard]] FieldErrors validate() const;

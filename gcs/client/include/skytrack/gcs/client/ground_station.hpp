@@ -4,7 +4,9 @@
 // directly. What it does on its own, every tick:
 //   - HEARTBEAT (type GCS) at 1 Hz;
 //   - discovery: REQUEST_MESSAGE(CAMERA_INFORMATION) to the camera every discovery_interval until the
-//     payload answers, forever (a payload that starts late is still found);
+//     payload answers, forever (a payload that starts late is still found); then, with video.source auto and
+//     CAMERA_CAP_FLAGS_HAS_VIDEO_STREAM, REQUEST_MESSAGE(VIDEO_STREAM_INFORMATION) the same way (a bounded
+//     number of times);
 //   - TIMESYNC requests at 1 Hz (slower below 9600 bit/s), RTT from the echo; answers the payload's requests;
 //   - COMMAND_LONG retries (CommandQueue), selection resends until SKYTRACK_SELECTION_RESULT;
 //   - manual-control setpoints from the streamer (GIMBAL_MANAGER_SET_MANUAL_CONTROL).
@@ -102,8 +104,10 @@ class GroundStation {
   CommandId centre_gimbal() { return point_gimbal(0.0, 0.0); }
   [[nodiscard]] std::optional<CommandOutcome> command_outcome(CommandId id) const { return commands_.outcome(id); }
 
-  // A selection in the pixels of frame `frame_id` (of size frame_w x frame_h); resent until answered. When
-  // the payload no longer has that frame and this station received it, the patch is uploaded instead.
+  // A selection in the pixels of frame `frame_id` as shown (frame_w x frame_h: a sampled frame or a live
+  // picture, either possibly scaled down); scaled to the camera's pixels (CAMERA_INFORMATION's resolution,
+  // else the tracker status's frame size), which the payload cuts from. Resent until answered. When the
+  // payload no longer has that frame and this station received it, the patch is uploaded instead.
   std::uint16_t select(std::uint32_t frame_id, PixelRect box, int frame_w, int frame_h);
   [[nodiscard]] std::optional<SelectionOutcome> selection_outcome(std::uint16_t request_id) const;
 
@@ -139,6 +143,9 @@ class GroundStation {
   void param_refused(std::string_view statustext);
   void handle(const protocol::msg::SkytrackLinkStats& m);
   void handle(const protocol::msg::CameraTrackingImageStatus& m);
+  void handle(const protocol::msg::CameraInformation& m);
+  void handle(const protocol::msg::VideoStreamInformation& m, std::uint8_t compid);
+  void request_video_stream(MonoTime now);
   void uplink_heard();
   void on_selection_result(const protocol::msg::SkytrackSelectionResult& m);
   [[nodiscard]] expected<void, std::string> start_fallback(std::uint16_t request_id,
@@ -203,6 +210,8 @@ class GroundStation {
 
   MonoTime last_heartbeat_sent_{};
   MonoTime last_discovery_{};
+  MonoTime last_video_request_{};
+  int video_requests_ = 0;
   MonoTime last_timesync_{};
   std::optional<MonoTime> last_uplink_heard_;
   std::string last_statustext_;

@@ -71,10 +71,23 @@ struct ParamEntry {
   int index = -1;
 };
 
+// The payload's live stream as its VIDEO_STREAM_INFORMATION describes it.
+struct AnnouncedStream {
+  std::uint8_t type = 0;      // VIDEO_STREAM_TYPE (RTSP 0, RTPUDP 1, ...)
+  std::uint8_t encoding = 0;  // VIDEO_STREAM_ENCODING (H264 1); 0 = not said
+  bool running = false;       // VIDEO_STREAM_STATUS_FLAGS_RUNNING
+  std::string uri;            // RTP/UDP: the port the ground station listens on; RTSP: the URL
+  int width_px = 0, height_px = 0;
+  double fps = 0;
+  friend bool operator==(const AnnouncedStream&, const AnnouncedStream&) = default;
+};
+
 struct PayloadView {
   std::optional<MonoTime> last_heartbeat;
   bool camera_information = false;  // CAMERA_INFORMATION received (discovery complete)
   std::uint32_t camera_flags = 0;
+  int camera_width_px = 0, camera_height_px = 0;  // CAMERA_INFORMATION resolution_h/v: what selections are cut from
+  std::optional<AnnouncedStream> video;           // VIDEO_STREAM_INFORMATION, when the payload has a live stream
   TrackerView tracker;
   std::optional<MonoTime> last_tracker_status;   // SKYTRACK_TRACKER_STATUS (fast link)
   std::optional<MonoTime> last_tracker_summary;  // CAMERA_TRACKING_IMAGE_STATUS used (slow link)

@@ -1,7 +1,9 @@
 #pragma once
-// `skytrack-gcs console`: the interactive terminal ground station (ncurses). One thread: each turn
+// `skytrack-gcs console`: the interactive terminal ground station (ncurses). One loop thread: each turn
 // runs the event loop for at most 10 ms (links, retries, uploads), reads keys and the joystick without
-// waiting, and redraws at most 10 times a second, so a dead link or a slow upload never freezes it.
+// waiting, takes the newest live-video picture (decoded on LiveVideo's own thread; never waited for), and
+// redraws at most 10 times a second, so a dead link, a slow upload or a stalled stream never freezes it.
+// The frame pane shows the live picture while the stream plays and the sampled frames otherwise.
 #include "skytrack/gcs/client/station.hpp"
 
 namespace skytrack::gcs {

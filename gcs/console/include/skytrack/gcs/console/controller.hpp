@@ -40,6 +40,7 @@ struct Select {
   std::uint32_t frame_id;
   PixelRect box;
   int frame_w, frame_h;
+  bool has_frame_id = true;  // false: a live picture without the payload's stamp (no frame to name)
 };
 struct Upload {
   std::string path;
@@ -62,10 +63,13 @@ using ConsoleAction = std::variant<action::Quit, action::Centre, action::TrackCe
 
 enum class ConsoleMode { normal, select, prompt_upload, prompt_param };
 
-// The frame currently shown (what a selection refers to).
+// The frame currently shown (what a selection refers to): a sampled frame, or a live picture whose SEI stamp
+// names the payload's frame (has_frame_id false when a stream carries no stamp).
 struct ShownFrame {
   std::uint32_t frame_id = 0;
   int width = 0, height = 0;
+  bool live = false;
+  bool has_frame_id = true;
 };
 
 class ConsoleController {
