@@ -69,6 +69,8 @@ video:
                           # Also `console --video SOURCE`. Whatever the source, the sampled frames are shown
                           # whenever no live picture has arrived for stale_ms.
   listen_address: "0.0.0.0"
+  accept_from: ""         # RTP/UDP video only from this address (the payload's); "" = from anyone: RTP is
+                          # not authenticated, so anyone who reaches the port could put pictures on screen
   stale_ms: 2000
   max_width_px: 4096      # decoded pictures larger than this are dropped, never shown
   max_height_px: 4096

@@ -10,7 +10,7 @@ skytrack_warnings(skytrack_video_stamp)
 
 if(NOT SKYTRACK_FUZZ)
   find_package(PkgConfig REQUIRED)
-  pkg_check_modules(GST REQUIRED IMPORTED_TARGET gstreamer-1.0 gstreamer-app-1.0)
+  pkg_check_modules(GST REQUIRED IMPORTED_TARGET gstreamer-1.0 gstreamer-app-1.0 gstreamer-net-1.0 gio-2.0)
   find_package(OpenCV REQUIRED COMPONENTS core)
   add_library(skytrack_videolink STATIC src/gst.cpp src/receiver.cpp)
   add_library(skytrack::videolink ALIAS skytrack_videolink)

@@ -82,6 +82,7 @@ void read_video(const Node& video, VideoSection& v) {
     }
   }
   video.read("listen_address", v.listen_address);
+  video.read("accept_from", v.accept_from);
   video.read("stale_ms", v.stale_ms);
   video.read("max_width_px", v.max_width_px);
   video.read("max_height_px", v.max_height_px);
@@ -259,6 +260,9 @@ FieldErrors GcsConfig::validate() const {
   if (console.jog_hold_ms < 20) out.push_back({"console.jog_hold_ms", "must be >= 20"});
   if (video.listen_address.empty() || video.listen_address.find_first_not_of("0123456789.") != std::string::npos) {
     out.push_back({"video.listen_address", "'" + video.listen_address + "' is not an IPv4 address"});
+  }
+  if (video.accept_from.find_first_not_of("0123456789.") != std::string::npos) {
+    out.push_back({"video.accept_from", "'" + video.accept_from + "' is not an IPv4 address"});
   }
   if (video.stale_ms < 200 || video.stale_ms > 60000) out.push_back({"video.stale_ms", "not in [200, 60000]"});
   if (video.max_width_px < 16 || video.max_width_px > 16384) out.push_back({"video.max_width_px", "not in [16, 16384]"});

@@ -73,8 +73,10 @@ struct LiveVideo::Shared {
   LiveVideoStats stats;
   std::optional<std::string> failure;  // the worker ended on this (cleared when another starts)
 
+  std::string accept_from;
+
   void run(const std::stop_token& stop, const std::string& uri) {
-    auto rx = videolink::VideoReceiver::open({uri, 0}, *clock);
+    auto rx = videolink::VideoReceiver::open({uri, 0, accept_from}, *clock);
     if (!rx) {
       fail(rx.error());
       return;
@@ -120,6 +122,7 @@ LiveVideo::LiveVideo(const VideoSection& config, const Clock& clock, EventFn on_
   shared_->clock = &clock_;
   shared_->max_w = config.max_width_px;
   shared_->max_h = config.max_height_px;
+  shared_->accept_from = config.accept_from;
   fps_since_ = clock_.now();
 }
 

@@ -1,6 +1,8 @@
 #include <skytrack/videolink/receiver.hpp>
 
+#include <gio/gio.h>
 #include <gst/app/gstappsink.h>
+#include <gst/net/gstnetaddressmeta.h>
 
 #include <charconv>
 #include <mutex>
@@ -31,6 +33,25 @@ struct VideoReceiver::Impl {
   mutable std::mutex mutex;
   ReceiverStats stats;
 
+  std::string accept_from;
+
+  // udp:// with accept_from: drops every datagram udpsrc says came from another address.
+  static GstPadProbeReturn on_datagram(GstPad*, GstPadProbeInfo* info, gpointer self) {
+    auto& impl = *static_cast<Impl*>(self);
+    GstBuffer* buf = GST_PAD_PROBE_INFO_BUFFER(info);
+    GstNetAddressMeta* meta = buf != nullptr ? gst_buffer_get_net_address_meta(buf) : nullptr;
+    bool ours = false;
+    if (meta != nullptr && G_IS_INET_SOCKET_ADDRESS(meta->addr)) {
+      gchar* text = g_inet_address_to_string(g_inet_socket_address_get_address(G_INET_SOCKET_ADDRESS(meta->addr)));
+      ours = text != nullptr && impl.accept_from == text;
+      g_free(text);
+    }
+    if (ours) return GST_PAD_PROBE_OK;
+    std::lock_guard lock{impl.mutex};
+    ++impl.stats.refused_datagrams;
+    return GST_PAD_PROBE_DROP;
+  }
+
   // Reads the unit's SEI stamp and puts it on the buffer as a meta, which the decoder hands to the picture.
   static GstPadProbeReturn on_unit(GstPad*, GstPadProbeInfo* info, gpointer self) {
     auto& impl = *static_cast<Impl*>(self);
@@ -60,7 +81,10 @@ expected<std::string, std::string> receiver_pipeline(const ReceiverConfig& c) {
   if (c.uri.rfind("udp://", 0) == 0) {
     const auto hp = parse_udp(std::string_view{c.uri}.substr(6));
     if (!hp) return unexpected("video uri \"" + c.uri + "\": want udp://ADDRESS:PORT (an IPv4 address, port 1..65535)");
-    source = "udpsrc address=" + hp->first + " port=" + std::to_string(hp->second) +
+    if (!c.accept_from.empty() && !parse_udp(c.accept_from + ":1")) {
+      return unexpected("accept_from \"" + c.accept_from + "\": not an IPv4 address");
+    }
+    source = "udpsrc name=rx address=" + hp->first + " port=" + std::to_string(hp->second) +
              " caps=\"application/x-rtp,media=video,clock-rate=90000,encoding-name=H264,payload=96\"" +
              (c.jitter_latency_ms > 0 ? " ! rtpjitterbuffer latency=" + latency : std::string{});
   } else if (c.uri.rfind("rtsp://", 0) == 0) {
@@ -104,6 +128,14 @@ expected<std::unique_ptr<VideoReceiver>, std::string> VideoReceiver::open(const 
   gst_pad_add_probe(pad, GST_PAD_PROBE_TYPE_BUFFER, &Impl::on_unit, impl.get(), nullptr);
   gst_object_unref(pad);
   gst_object_unref(depay);
+  if (!rtsp && !config.accept_from.empty()) {
+    impl->accept_from = config.accept_from;
+    GstElement* rx = gst_bin_get_by_name(bin, "rx");
+    GstPad* out = gst_element_get_static_pad(rx, "src");
+    gst_pad_add_probe(out, GST_PAD_PROBE_TYPE_BUFFER, &Impl::on_datagram, impl.get(), nullptr);
+    gst_object_unref(out);
+    gst_object_unref(rx);
+  }
   gst_object_unref(impl->sink);  // the pipeline keeps it alive
   if (gst_element_set_state(impl->pipeline.get(), GST_STATE_PLAYING) == GST_STATE_CHANGE_FAILURE) {
     const auto why = pop_bus_error(impl->pipeline.get());

@@ -116,5 +116,31 @@ TEST(LiveVideo, PicturesBeyondTheSizeBoundAreNeverHandedOut) {
   EXPECT_GE(live.stats().oversize, 5U);
 }
 
+// RTP is not authenticated: with video.accept_from only the payload's address is played. The feeder sends from
+// 127.0.0.1; accepting only 127.0.0.2 nothing is shown, accepting 127.0.0.1 the same stream plays.
+TEST(LiveVideo, AStreamFromAnotherAddressThanAcceptFromIsNeverShown) {
+  SystemClock clock;
+  Events ev;
+  const auto port = skytrack::test::free_udp_port();
+  skytrack::test::VideoFeeder feeder{port, {160, 120}, 1};
+  auto config = udp_source(port);
+  config.accept_from = "127.0.0.2";
+  {
+    LiveVideo stranger{config, clock, ev.fn()};
+    bool shown = false;
+    (void)turn_until(
+        stranger,
+        [&](std::optional<LiveFrame>& f) {
+          shown = shown || f.has_value() || stranger.playing();
+          return shown;
+        },
+        2s);
+    EXPECT_FALSE(shown) << "pictures from 127.0.0.1 were shown with accept_from 127.0.0.2";
+  }
+  config.accept_from = "127.0.0.1";
+  LiveVideo payload{config, clock, ev.fn()};
+  EXPECT_TRUE(turn_until(payload, [](std::optional<LiveFrame>& f) { return f.has_value(); }, 10s)) << payload.status();
+}
+
 }  // namespace
 }  // namespace skytrack::gcs

@@ -94,6 +94,9 @@ TEST(GcsConfig, VideoSourceIsReadAndBadOnesAreNamed) {
   c = parse_gcs_config("video: {listen_address: \"any\"}\n", ".");
   ASSERT_FALSE(c.has_value());
   EXPECT_NE(text_of(c.error()).find("video.listen_address"), std::string::npos) << text_of(c.error());
+  c = parse_gcs_config("video: {accept_from: \"payload.local\"}\n", ".");
+  ASSERT_FALSE(c.has_value());
+  EXPECT_NE(text_of(c.error()).find("video.accept_from"), std::string::npos) << text_of(c.error());
   c = parse_gcs_config("video: {max_width_px: 100000}\n", ".");
   ASSERT_FALSE(c.has_value());
   EXPECT_NE(text_of(c.error()).find("video.max_width_px"), std::string::npos) << text_of(c.error());

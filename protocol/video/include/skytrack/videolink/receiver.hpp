@@ -27,6 +27,9 @@ namespace skytrack::videolink {
 struct ReceiverConfig {
   std::string uri;              // udp://0.0.0.0:5600 (listen) or rtsp://127.0.0.1:8554/skytrack
   int jitter_latency_ms = 0;    // rtpjitterbuffer / rtspsrc latency; 0 = show frames as they come
+  // udp://: only datagrams from this IPv4 address are played ("" = from anyone). RTP has no authentication,
+  // so without it anyone who can reach the port can put pictures on the screen.
+  std::string accept_from{};
 };
 
 struct DecodedFrame {
@@ -39,6 +42,7 @@ struct ReceiverStats {
   std::uint64_t access_units = 0;     // H.264 units out of the depayloader
   std::uint64_t stamped_units = 0;    // of them, with a frame stamp
   std::uint64_t frames = 0;           // decoded pictures handed out
+  std::uint64_t refused_datagrams = 0;  // from an address other than accept_from
 };
 
 class VideoReceiver {

@@ -116,6 +116,7 @@ struct VideoSource {
 struct VideoSection {
   VideoSource source;
   std::string listen_address = "0.0.0.0";  // where RTP/UDP video is received (an IPv4 address)
+  std::string accept_from;                  // RTP/UDP only from this IPv4 address (the payload's); "" = anyone
   int stale_ms = 2000;                      // no live picture for this long: back to the sampled frames
   int max_width_px = 4096;                  // decoded pictures beyond this are dropped, never shown
   int max_height_px = 4096;
