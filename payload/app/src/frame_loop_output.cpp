@@ -10,50 +10,79 @@
 
 namespace skytrack::payload {
 
+gimbal::ControlOutput FrameLoop::tracker_output(const camera::Frame* frame, const gimbal::Attitude& att_cap,
+                                               const gimbal::Attitude& att_now, MonoTime now) {
+  if (frame == nullptr || !last_result_) return law_.hold(att_now, now);
+  const auto& r = *last_result_;
+  const double unit = settings_.tracker.kalman_time_unit_s;
+  gimbal::TrackInput in;
+  in.target_px = {r.position.x, r.position.y};
+  if (unit > 0) in.velocity_pxs = gimbal::PixelVelocity{r.kalman.x(2) / unit, r.kalman.x(3) / unit};
+  in.capture_time = frame->capture_time;
+  if (att_cap.valid) in.attitude_at_capture = att_cap;
+  return law_.track(in, att_now, now);
+}
+
+gimbal::Setpoint FrameLoop::manual_setpoint(const ManualOutput& mo, const gimbal::Attitude& att_now, MonoTime now) {
+  // The manager's setpoints (device role) are rad/s as given: not the joystick's −1..1 through the law, whose
+  // manual step would also reset the tracking law that is asking the manager.
+  if (mo.pitch_rad || mo.yaw_rad || settings_.ask_manager) {
+    // Angles (MAVLink pitch = our tilt, yaw = our pan) on the axes given, rates on the others.
+    const double max = law_.params().max_rate_rads;
+    auto sp = gimbal::Setpoint::rates(std::clamp(mo.yaw_rate_rads, -max, max), std::clamp(mo.pitch_rate_rads, -max, max), now);
+    if (mo.yaw_rad) sp[gimbal::Axis::pan] = {gimbal::AxisMode::angle, *mo.yaw_rad};
+    if (mo.pitch_rad) sp[gimbal::Axis::tilt] = {gimbal::AxisMode::angle, *mo.pitch_rad};
+    return sp;
+  }
+  // Stamped with the setpoint's arrival, so both watchdogs bite: watchdogs.setpoint_timeout_ms (config)
+  // and the law's GMB_MAN_TOUT (a parameter the operator can set in flight); the shorter one wins.
+  const double full = std::max(1e-6, law_.params().manual_rate_rads);
+  return law_.manual(gimbal::ManualInput{std::clamp(mo.yaw_rate_rads / full, -1.0, 1.0),
+                                         std::clamp(mo.pitch_rate_rads / full, -1.0, 1.0),
+                                         manual_.last_setpoint_at().value_or(now)},
+                     att_now, now)
+      .setpoint;
+}
+
+// Device role: the tracking law runs as in the manager role, but its output goes to the gimbal manager, which
+// decides (its own sources, RC, a mission) and sends GIMBAL_DEVICE_SET_ATTITUDE; one request per frame, and a
+// zero-rate stop when tracking ends so the manager does not keep turning.
+void FrameLoop::ask_manager(bool tracking, const camera::Frame* frame, const gimbal::Attitude& att_cap,
+                            const gimbal::Attitude& att_now, MonoTime now) {
+  if (!tracking) {
+    if (asking_manager_) emit(ManagerPointing{ManualSetpoint{std::nan(""), std::nan(""), 0.0, 0.0}, true});
+    asking_manager_ = false;
+    return;
+  }
+  if (frame == nullptr) return;  // between frames the manager keeps the last request (its own timeout applies)
+  const gimbal::ControlOutput out = tracker_output(frame, att_cap, att_now, now);
+  ManualSetpoint want;
+  if (out.setpoint[gimbal::Axis::pan].mode == gimbal::AxisMode::angle) {
+    want.yaw_rad = out[gimbal::Axis::pan].target_rad;
+    want.pitch_rad = out[gimbal::Axis::tilt].target_rad;
+  } else {
+    want.yaw_rate_rads = out[gimbal::Axis::pan].rate_rads;
+    want.pitch_rate_rads = out[gimbal::Axis::tilt].rate_rads;
+  }
+  asking_manager_ = true;
+  emit(ManagerPointing{want, false});
+}
+
 void FrameLoop::command_gimbal(const camera::Frame* frame, const gimbal::Attitude& att_cap) {
   const MonoTime now = clock_.now();
   manual_.poll(now);
   const ManualOutput mo = manual_.output(now);
-  const ControlSource src = mode_.control_source(mo.active);
   const gimbal::Attitude att_now = driver_.attitude();
+  ControlSource src = mode_.control_source(mo.active);
+  if (settings_.ask_manager) {
+    ask_manager(mode_.control_source(false) == ControlSource::tracker, frame, att_cap, att_now, now);
+    if (src == ControlSource::tracker) src = ControlSource::hold;  // only the manager moves the device
+  }
   gimbal::Setpoint sp;
   switch (src) {
-    case ControlSource::manual: {
-      if (mo.pitch_rad || mo.yaw_rad) {
-        // Angles (MAVLink pitch = our tilt, yaw = our pan) on the axes given, rates on the others.
-        sp = gimbal::Setpoint::rates(mo.yaw_rate_rads, mo.pitch_rate_rads, now);
-        if (mo.yaw_rad) sp[gimbal::Axis::pan] = {gimbal::AxisMode::angle, *mo.yaw_rad};
-        if (mo.pitch_rad) sp[gimbal::Axis::tilt] = {gimbal::AxisMode::angle, *mo.pitch_rad};
-      } else {
-        // Stamped with the setpoint's arrival, so both watchdogs bite: watchdogs.setpoint_timeout_ms (config)
-        // and the law's GMB_MAN_TOUT (a parameter the operator can set in flight); the shorter one wins.
-        const double full = std::max(1e-6, law_.params().manual_rate_rads);
-        sp = law_.manual(gimbal::ManualInput{std::clamp(mo.yaw_rate_rads / full, -1.0, 1.0),
-                                             std::clamp(mo.pitch_rate_rads / full, -1.0, 1.0),
-                                             manual_.last_setpoint_at().value_or(now)},
-                         att_now, now)
-                 .setpoint;
-      }
-      break;
-    }
-    case ControlSource::tracker: {
-      if (frame != nullptr && last_result_) {
-        const auto& r = *last_result_;
-        const double unit = settings_.tracker.kalman_time_unit_s;
-        gimbal::TrackInput in;
-        in.target_px = {r.position.x, r.position.y};
-        if (unit > 0) in.velocity_pxs = gimbal::PixelVelocity{r.kalman.x(2) / unit, r.kalman.x(3) / unit};
-        in.capture_time = frame->capture_time;
-        if (att_cap.valid) in.attitude_at_capture = att_cap;
-        sp = law_.track(in, att_now, now).setpoint;
-      } else {
-        sp = law_.hold(att_now, now).setpoint;
-      }
-      break;
-    }
-    case ControlSource::hold:
-      sp = law_.hold(att_now, now).setpoint;
-      break;
+    case ControlSource::manual: sp = manual_setpoint(mo, att_now, now); break;
+    case ControlSource::tracker: sp = tracker_output(frame, att_cap, att_now, now).setpoint; break;
+    case ControlSource::hold: sp = law_.hold(att_now, now).setpoint; break;
   }
   const auto health = driver_.health();
   if (!health.usable()) {

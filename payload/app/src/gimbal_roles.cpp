@@ -1,6 +1,7 @@
 #include <skytrack/payload/gimbal_roles.hpp>
 
 #include <cmath>
+#include <utility>
 
 namespace skytrack::payload {
 namespace {
@@ -109,6 +110,54 @@ bool DeviceFilter::accepts(const msg::GimbalDeviceSetAttitude& m, Party sender) 
   const bool system_ok = m.target_system == system_id || m.target_system == 0;
   const bool component_ok = m.target_component == gimbal_component || m.target_component == 0;
   return system_ok && component_ok;
+}
+
+ManagerClient::ManagerClient(Party manager, std::uint8_t gimbal_component)
+    : manager_{manager}, gimbal_component_{gimbal_component} {}
+
+msg::CommandLong ManagerClient::configure(float who) const {
+  msg::CommandLong c;
+  c.target_system = manager_.system;
+  c.target_component = manager_.component;
+  c.command = std::to_underlying(protocol::MavCmd::DO_GIMBAL_MANAGER_CONFIGURE);
+  c.param1 = c.param2 = who;
+  c.param3 = c.param4 = -1.0F;  // secondary unchanged
+  c.param7 = static_cast<float>(gimbal_component_);
+  return c;
+}
+
+ManagerClient::Messages ManagerClient::ask(const ManualSetpoint& sp, bool stop, MonoTime now) {
+  constexpr float kSelf = -2.0F, kRelease = -3.0F;  // CONFIGURE's "the sender" and "release" (ControlArbiter)
+  constexpr auto kAgain = std::chrono::seconds{1};
+  Messages out;
+  if (last_request_ && now - *last_request_ > kAgain) in_control_ = false;
+  if (!stop && !in_control_ && (!last_take_ || now - *last_take_ >= kAgain)) {
+    out.take = configure(kSelf);
+    last_take_ = now;
+  }
+  auto& m = out.request;
+  m.target_system = manager_.system;
+  m.target_component = manager_.component;
+  m.gimbal_device_id = gimbal_component_;
+  m.flags = static_cast<std::uint32_t>(protocol::GimbalManagerFlags::YAW_IN_VEHICLE_FRAME);
+  m.pitch = static_cast<float>(sp.pitch_rad);
+  m.yaw = static_cast<float>(sp.yaw_rad);
+  m.pitch_rate = static_cast<float>(sp.pitch_rate_rads);
+  m.yaw_rate = static_cast<float>(sp.yaw_rate_rads);
+  last_request_ = now;
+  if (stop) {
+    out.release = configure(kRelease);
+    last_request_.reset();
+    last_take_.reset();  // the release's ACK is not an answer to a take
+    in_control_ = false;
+  }
+  return out;
+}
+
+bool ManagerClient::on_ack(const msg::CommandAck& a) {
+  if (!last_take_ || a.command != std::to_underlying(protocol::MavCmd::DO_GIMBAL_MANAGER_CONFIGURE)) return false;
+  const bool accepted = a.result == std::to_underlying(protocol::MavResult::ACCEPTED);
+  return std::exchange(in_control_, accepted) != accepted;
 }
 
 }  // namespace skytrack::payload

@@ -264,6 +264,7 @@ int run(int argc, char** argv) {
   fs.frame_jpeg_quality = config.telemetry.frame_jpeg_quality;
   fs.frame_max_width = config.telemetry.frame_max_width;
   fs.hfov_deg = config.camera.fov_h_deg;
+  fs.ask_manager = config.gimbal_role.role == sp::GimbalRole::device;
   sp::FrameLoop frames{fs, camera, driver, clock, stats, [&loop, &ground](sp::LoopEvent e) {
                          loop.post([&ground, e = std::move(e)]() mutable {
                            if (ground != nullptr) ground->on_loop_event(std::move(e));

@@ -55,7 +55,8 @@ PayloadStation::PayloadStation(StationSettings settings, const Clock& clock, Fra
                                           .own_component = settings_.identity.camera_component}},
       next_uplink_status_{boot_},
       next_device_status_{boot_},
-      device_filter_{settings_.gimbal_manager, settings_.identity.system_id, settings_.identity.gimbal_component} {}
+      device_filter_{settings_.gimbal_manager, settings_.identity.system_id, settings_.identity.gimbal_component},
+      manager_client_{settings_.gimbal_manager, settings_.identity.gimbal_component} {}
 
 std::uint32_t PayloadStation::time_boot_ms() const {
   return static_cast<std::uint32_t>(
@@ -75,6 +76,7 @@ void PayloadStation::on_message(const protocol::Message& message, const ReplyTo&
                  [&](const msg::GimbalManagerSetPitchyaw& m) { on_pitchyaw(m, from); },
                  [&](const msg::GimbalManagerSetAttitude& m) { on_manager_set_attitude(m, from); },
                  [&](const msg::GimbalDeviceSetAttitude& m) { on_device_set_attitude(m, from); },
+                 [&](const msg::CommandAck& m) { on_command_ack(m, from); },
                  [&](const msg::ParamRequestList& m) { on_param_request_list(m, from); },
                  [&](const msg::ParamRequestRead& m) { on_param_request_read(m, from); },
                  [&](const msg::ParamSet& m) { on_param_set(m, from); },
@@ -138,6 +140,7 @@ void PayloadStation::on_loop_event(LoopEvent event) {
                  },
                  [&](const StatusDone& e) { status_text(e.event); },
                  [&](const SampledFrame& e) { send_sampled_frame(e); },
+                 [&](const ManagerPointing& e) { ask_manager(e); },
              },
              event);
 }

@@ -123,4 +123,25 @@ void PayloadStation::device_status_to_manager() {
   send(device_manager_link_, Component::gimbal, m, link::Priority::setpoint);
 }
 
+// Device role, tracking: the frame loop's request goes to the autopilot's gimbal manager (ManagerClient says
+// what to send); the manager answers with GIMBAL_DEVICE_SET_ATTITUDE, which on_device_set_attitude obeys.
+void PayloadStation::ask_manager(const ManagerPointing& p) {
+  if (settings_.gimbal_role != GimbalRole::device) return;
+  const auto out = manager_client_.ask(p.setpoint, p.stop, clock_.now());
+  if (out.take) send(device_manager_link_, Component::camera, *out.take, link::Priority::command);
+  send(device_manager_link_, Component::camera, out.request, link::Priority::setpoint);
+  if (out.release) send(device_manager_link_, Component::camera, *out.release, link::Priority::command);
+}
+
+void PayloadStation::on_command_ack(const msg::CommandAck& a, const ReplyTo& from) {
+  if (settings_.gimbal_role != GimbalRole::device || Party{from.system, from.component} != settings_.gimbal_manager ||
+      !addressed_to_us(a.target_system, a.target_component, settings_.identity, Addressee::camera)) {
+    return;  // only our manager's answers to the camera (its client) count
+  }
+  if (manager_client_.on_ack(a)) {
+    log_->info("gimbal manager {}/{}: {} our control", from.system, from.component,
+               manager_client_.in_control() ? "accepted" : "refused");
+  }
+}
+
 }  // namespace skytrack::payload

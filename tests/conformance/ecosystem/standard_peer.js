@@ -4,6 +4,12 @@
 //   node standard_peer.js manager UP_PORT DOWN_PORT PITCH_DEG YAW_DEG SECONDS
 //       an autopilot's gimbal manager (ArduPilot AP_Mount / PX4 gimbal style, system 1 component 1): asks for
 //       GIMBAL_DEVICE_INFORMATION and streams GIMBAL_DEVICE_SET_ATTITUDE at 10 Hz to component 154
+//   node standard_peer.js relay UP_PORT DOWN_PORT GCS_REQUESTS MORE_REQUESTS SECONDS
+//       the same manager carrying out a gimbal manager client's requests: DO_GIMBAL_MANAGER_CONFIGURE is
+//       acknowledged, each GIMBAL_MANAGER_SET_PITCHYAW for device 154 becomes a GIMBAL_DEVICE_SET_ATTITUDE (angles
+//       as a quaternion, rates as angular velocity); until GCS_REQUESTS requests came it also beats as a ground
+//       station (system 255, same socket), then falls silent, so the payload loses its ground link; it stops
+//       after MORE_REQUESTS further requests, or after SECONDS
 //   node standard_peer.js camera UP_PORT DOWN_PORT RECT_FILE SECONDS
 //       a ground station's camera client (QGroundControl style, system 255 component 190): REQUEST_MESSAGE
 //       CAMERA_INFORMATION, CAMERA_TRACK_RECTANGLE as COMMAND_LONG, later CAMERA_TRACK_POINT as COMMAND_INT,
@@ -42,7 +48,8 @@ function peer(sysid, compid, upPort, downPort, onMessage, ready) {
   const send = msg => up.send(protocol.serialize(msg, seq++ & 255), upPort, '127.0.0.1');
   listen(up, 'uplink', onMessage);
   listen(down, 'downlink', onMessage);
-  down.bind(downPort, '127.0.0.1', () => up.bind(0, '127.0.0.1', () => ready(send, () => { up.close(); down.close(); })));
+  const raw = buf => up.send(buf, upPort, '127.0.0.1');  // someone else's frame from the same socket
+  down.bind(downPort, '127.0.0.1', () => up.bind(0, '127.0.0.1', () => ready(send, () => { up.close(); down.close(); }, raw)));
 }
 
 function heartbeat(type, autopilot) {
@@ -130,6 +137,59 @@ function manager(upPort, downPort, pitchDeg, yawDeg, seconds) {
   });
 }
 
+function relay(upPort, downPort, gcsRequests, moreRequests, seconds) {
+  const C = mav.common;
+  let send = null;
+  let requests = 0;
+  let silent = null;  // stops the ground station's heartbeat
+  let done = null;
+  let closed = false;
+  peer(1, 1, upPort, downPort, (m, h, link) => {
+    if (closed) return;
+    if (m instanceof C.CommandLong && m.command === C.MavCmd.DO_GIMBAL_MANAGER_CONFIGURE) {
+      print({ msg: 'DO_GIMBAL_MANAGER_CONFIGURE', link, compid: h.compid, params: [m._param1, m._param2, m._param3, m._param4, m._param7] });
+      const a = new C.CommandAck();
+      a.command = m.command;
+      a.result = C.MavResult.ACCEPTED;
+      a.targetSystem = h.sysid;
+      a.targetComponent = h.compid;
+      send(a);
+    } else if (m instanceof C.GimbalManagerSetPitchyaw) {
+      print({ msg: 'GIMBAL_MANAGER_SET_PITCHYAW', link, sysid: h.sysid, compid: h.compid, target: [m.targetSystem, m.targetComponent],
+        device_id: m.gimbalDeviceId, flags: m.flags, pitch: m.pitch, yaw: m.yaw, pitch_rate: m.pitchRate, yaw_rate: m.yawRate });
+      if (++requests === gcsRequests) silent();
+      if (requests === gcsRequests + moreRequests) { done(); return; }
+      if (m.gimbalDeviceId !== 154 && m.gimbalDeviceId !== 0) return;
+      const s = new C.GimbalDeviceSetAttitude();
+      s.targetSystem = 1;
+      s.targetComponent = 154;
+      s.flags = C.GimbalDeviceFlags.YAW_IN_VEHICLE_FRAME;
+      s.q = Number.isFinite(m.pitch) && Number.isFinite(m.yaw) ? quaternion(m.pitch, m.yaw) : [NaN, NaN, NaN, NaN];
+      s.angularVelocityX = NaN;
+      s.angularVelocityY = Number.isFinite(m.pitchRate) ? m.pitchRate : NaN;
+      s.angularVelocityZ = Number.isFinite(m.yawRate) ? m.yawRate : NaN;
+      send(s);
+    } else if (m instanceof C.GimbalDeviceAttitudeStatus) {
+      const [p, y] = pitchYaw(m.q);
+      print({ msg: 'GIMBAL_DEVICE_ATTITUDE_STATUS', link, compid: h.compid, pitch_deg: deg(p), yaw_deg: deg(y) });
+    } else if (m instanceof C.StatusText) {
+      print({ msg: 'STATUSTEXT', link, compid: h.compid, text: m.text });
+    }
+  }, (sender, close, raw) => {
+    send = sender;
+    const gcs = new mav.MavLinkProtocolV2(255, 190);
+    let gcsSeq = 0;
+    const beat = setInterval(() => send(heartbeat(mav.minimal.MavType.QUADROTOR, mav.minimal.MavAutopilot.ARDUPILOTMEGA)), 1000);
+    const gcsBeat = () => raw(gcs.serialize(heartbeat(mav.minimal.MavType.GCS, mav.minimal.MavAutopilot.INVALID), gcsSeq++ & 255));
+    gcsBeat();
+    const gcsBeats = setInterval(gcsBeat, 500);
+    silent = () => { clearInterval(gcsBeats); print({ msg: 'GCS_SILENT' }); };
+    let timeout = null;
+    done = () => { if (closed) return; closed = true; clearInterval(beat); clearInterval(gcsBeats); clearTimeout(timeout); close(); };
+    timeout = setTimeout(done, seconds * 1000);
+  });
+}
+
 function camera(upPort, downPort, rectFile, seconds) {
   const C = mav.common;
   let phase = 'discover';
@@ -171,8 +231,9 @@ function camera(upPort, downPort, rectFile, seconds) {
 
 const [role, ...a] = process.argv.slice(2);
 if (role === 'manager' && a.length === 5) manager(+a[0], +a[1], +a[2], +a[3], +a[4]);
+else if (role === 'relay' && a.length === 5) relay(+a[0], +a[1], +a[2], +a[3], +a[4]);
 else if (role === 'camera' && a.length === 4) camera(+a[0], +a[1], a[2], +a[3]);
 else {
-  process.stderr.write('usage: standard_peer.js manager UP DOWN PITCH_DEG YAW_DEG SECONDS | camera UP DOWN RECT_FILE SECONDS\n');
+  process.stderr.write('usage: standard_peer.js manager UP DOWN PITCH_DEG YAW_DEG SECONDS | relay UP DOWN GCS_REQUESTS MORE_REQUESTS SECONDS | camera UP DOWN RECT_FILE SECONDS\n');
   process.exit(2);
 }

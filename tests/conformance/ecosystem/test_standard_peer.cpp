@@ -2,7 +2,8 @@
 // independent implementation: as an autopilot's gimbal manager it drives the payload in gimbal.role: device
 // with GIMBAL_DEVICE_SET_ATTITUDE and sees the simulated gimbal get there; as a ground station's camera client
 // it starts tracking with CAMERA_TRACK_RECTANGLE (COMMAND_LONG) and CAMERA_TRACK_POINT (COMMAND_INT), sees the
-// lock in CAMERA_TRACKING_IMAGE_STATUS, and stops it with CAMERA_STOP_TRACKING.
+// lock in CAMERA_TRACKING_IMAGE_STATUS, and stops it with CAMERA_STOP_TRACKING. In device role the payload's own
+// tracking goes through that manager too (GIMBAL_MANAGER_SET_PITCHYAW), and outlives the ground station.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -83,6 +84,63 @@ TEST(StandardPeer, AutopilotGimbalManagerPointsTheDeviceRolePayload) {
   }
   std::cout << settled.size() << " attitude statuses after 6 s: worst error pitch " << worst_pitch << " deg, yaw "
             << worst_yaw << " deg\n";
+}
+
+// Device role, autonomous tracking (stored template, autostart): the payload asks the manager to point and the
+// manager's GIMBAL_DEVICE_SET_ATTITUDE is what moves the gimbal; a ground station beats for the first 30 requests
+// (1 s of tracking) and falls silent (link lost 1 s later), and for 90 more (3 s) the car stays in the middle of
+// the picture through the manager.
+TEST(StandardPeer, DeviceRoleTrackingAsksTheManagerToPointAndOutlivesTheGroundLink) {
+  const auto peer = node_peer();
+  if (!peer) GTEST_SKIP() << "skipped: node or tests/conformance/node_modules missing (tools/setup-debian.sh)";
+  auto o = standard_peer_options("{ backend: sim, role: device, manager: { system: 1, component: 1 } }");
+  o.autonomous = true;
+  o.extra_yaml = "watchdogs: { gcs_timeout_ms: 1000 }\n";
+  System sys{o};
+  const auto r = run({peer->node.string(), peer->script.string(), "relay", std::to_string(sys.payload_uplink_port()),
+                      std::to_string(sys.ground_down_port()), "30", "90", "20"},
+                     40s);
+  (void)sys.payload().stop();  // the truth ends with the manager (without it the device holds and the car leaves)
+  ASSERT_EQ(r.exit_code, 0) << r.err << "\npayload:\n" << sys.payload().stderr_text();
+  int configures = 0, requests = 0, after_loss = 0, bad = 0;
+  bool lost = false;
+  double max_yaw = 0;
+  for (const auto& m : lines_of(r.out)) {
+    if (m["msg"] == "DO_GIMBAL_MANAGER_CONFIGURE" && m["compid"] == 100 && m["params"][0] == -2 && m["params"][4] == 154) {
+      ++configures;
+    }
+    if (m["msg"] == "STATUSTEXT" && m["text"].get<std::string>().find("link lost") != std::string::npos) lost = true;
+    if (m["msg"] == "GIMBAL_DEVICE_ATTITUDE_STATUS") max_yaw = std::max(max_yaw, std::abs(m["yaw_deg"].get<double>()));
+    if (m["msg"] != "GIMBAL_MANAGER_SET_PITCHYAW") continue;
+    ++requests;
+    after_loss += lost ? 1 : 0;
+    // From the camera, to the manager, for our device, with rates (the law's default output).
+    if (m["compid"] != 100 || m["target"] != Json::array({1, 1}) || m["device_id"] != 154 || !m["yaw_rate"].is_number() ||
+        !m["pitch_rate"].is_number()) {
+      ++bad;
+    }
+  }
+  EXPECT_GE(configures, 1) << "no DO_GIMBAL_MANAGER_CONFIGURE taking control";
+  EXPECT_TRUE(lost) << "the payload never said it lost the ground link";
+  EXPECT_EQ(requests, 120) << "the manager gave up waiting for GIMBAL_MANAGER_SET_PITCHYAW";
+  EXPECT_GT(after_loss, 45) << "the requests stopped with the ground link";
+  EXPECT_EQ(bad, 0);
+  EXPECT_GT(max_yaw, 2.0) << "the gimbal never turned";
+  // The last 2 s of the simulator's truth (all after the link was lost): the car near the middle of the picture.
+  const auto truth = sys.truth();
+  ASSERT_FALSE(truth.empty());
+  const double end_s = truth.rbegin()->second.time_s;
+  int frames = 0, centred = 0;
+  for (const auto& [id, t] : truth) {
+    if (t.time_s < end_s - 2.0) continue;
+    ++frames;
+    centred += t.visible && std::hypot(t.x - 320, t.y - 240) < 60 ? 1 : 0;
+  }
+  std::cout << requests << " requests (" << after_loss << " after the ground link was lost), " << configures
+            << " CONFIGURE; gimbal yaw up to " << max_yaw << " deg; car within 60 px of the centre in " << centred << " of the last "
+            << frames << " frames\n";
+  EXPECT_GT(centred, frames * 9 / 10);
+  if (HasFailure()) std::cout << r.out << "\npayload:\n" << sys.payload().stderr_text();
 }
 
 TEST(StandardPeer, CameraCommandsStartAndStopTracking) {

@@ -120,6 +120,55 @@ TEST(PayloadClosedLoop, SimTargetStaysCentredForSixtySimulatedSeconds) {
   EXPECT_GT(total.commands, static_cast<std::uint64_t>(frames - 1));
 }
 
+// gimbal.role device: tracking asks the manager (ManagerPointing, one per frame) and never moves the gimbal
+// itself; with the test playing the manager (each request back as its setpoint, as the autopilot's
+// GIMBAL_DEVICE_SET_ATTITUDE would bring it) the loop closes and the car stays centred; a stop ends with a
+// zero-rate request that releases the manager.
+TEST(PayloadClosedLoop, DeviceRoleTrackingMovesTheGimbalOnlyThroughTheManager) {
+  std::map<std::uint64_t, sim::GroundTruth> truth;
+  camera::CameraOptions o;
+  o.on_sim_truth = [&truth](std::uint64_t id, const sim::GroundTruth& t) { truth[id] = t; };
+  FrameLoopSettings fs;
+  fs.ask_manager = true;
+  Rig rig{"sim:", o, fs};
+  rig.loop->push(TemplateRequest{sim::snapshot_template(sim::default_sim_config(), 0.0, 4), TemplateSource::stored, true,
+                                 std::nullopt});
+  const auto requests = [&rig] {
+    std::vector<ManagerPointing> out;
+    for (const auto& e : rig.events) {
+      if (const auto* p = std::get_if<ManagerPointing>(&e)) out.push_back(*p);
+    }
+    rig.events.clear();
+    return out;
+  };
+  const int second = static_cast<int>(std::lround(1.0 / rig.frame_period_s()));
+  for (int i = 0; i < second; ++i) ASSERT_TRUE(rig.step());
+  const auto unanswered = requests();
+  EXPECT_GT(unanswered.size(), static_cast<std::size_t>(second / 2)) << "no requests to the manager";
+  EXPECT_TRUE(std::all_of(unanswered.begin(), unanswered.end(), [](const ManagerPointing& p) {
+    return !p.stop && std::isfinite(p.setpoint.yaw_rate_rads) && std::isfinite(p.setpoint.pitch_rate_rads);
+  }));
+  EXPECT_EQ(rig.sim->true_attitude().pan_rad, 0.0) << "the device moved without its manager";
+  EXPECT_EQ(rig.sim->true_attitude().tilt_rad, 0.0);
+  const cv::Point2d centre{rig.camera->info().width_px / 2.0, rig.camera->info().height_px / 2.0};
+  std::vector<double> error_px;
+  for (int i = 0; i < 4 * second; ++i) {
+    for (const auto& p : requests()) rig.loop->push(ManualRequest{p.setpoint, rig.clock.now()});
+    ASSERT_TRUE(rig.step());
+    if (i > 2 * second) error_px.push_back(cv::norm(truth.at(rig.loop->snapshot().frame_id).target_centre_px - centre));
+  }
+  std::cout << "device role through the manager: centring error median " << percentile(error_px, 0.5) << " px, p95 "
+            << percentile(error_px, 0.95) << " px; pan " << rig.sim->true_attitude().pan_rad << " rad\n";
+  EXPECT_LT(percentile(error_px, 0.95), 20.0);
+  rig.loop->push(StopRequest{});
+  ASSERT_TRUE(rig.step());
+  const auto last = requests();
+  ASSERT_FALSE(last.empty());
+  EXPECT_TRUE(last.back().stop);
+  EXPECT_EQ(last.back().setpoint.yaw_rate_rads, 0.0);
+  EXPECT_EQ(last.back().setpoint.pitch_rate_rads, 0.0);
+}
+
 std::vector<std::array<double, 5>> read_tlp_truth(const std::filesystem::path& file) {
   std::vector<std::array<double, 5>> out;  // x, y, w, h, occluded
   std::ifstream in{file};

@@ -3,6 +3,7 @@
 // it — so a selection or an uploaded template goes the whole way to the tracker and back.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <utility>
 
 #include <spdlog/sinks/null_sink.h>
@@ -66,7 +67,10 @@ class Station : public ::testing::Test {
     EXPECT_FALSE(add_tunables(params, gimbal::ControlParams{}, tracking::Params::defaults(),
                               [](const std::string&, double) {}, [](const tracking::Params&) {})
                      .has_value());
-    station = std::make_unique<PayloadStation>(StationSettings{}, clock, *frames, params, world().driver->capabilities(),
+    make_station(StationSettings{});
+  }
+  void make_station(StationSettings settings) {
+    station = std::make_unique<PayloadStation>(std::move(settings), clock, *frames, params, world().driver->capabilities(),
                                                std::make_shared<spdlog::logger>(
                                                    "station", std::make_shared<spdlog::sinks::null_sink_mt>()));
     station->set_sink([this](LinkId l, Component from, const protocol::Message& m, link::Priority p) {
@@ -276,6 +280,85 @@ TEST_F(Station, AnUploadedTemplateIsCompletedAndTracked) {
   for (const auto& t : status_texts(LinkId::downlink)) applied = applied || t == "template accepted: 24x16 (upload)";
   EXPECT_TRUE(applied);
   EXPECT_NE(frames->snapshot().phase, TrackPhase::idle);
+}
+
+// Device role, tracking through the autopilot's gimbal manager (system 1 component 1): each request of the frame
+// loop (ManagerPointing) goes out as GIMBAL_MANAGER_SET_PITCHYAW, after a DO_GIMBAL_MANAGER_CONFIGURE taking
+// control (-2), which repeats once a second until the manager's COMMAND_ACK accepts it and again after a second
+// without requests; the stop is zero rates and a release (-3). Time is the FakeClock's, 33 ms a frame.
+class DeviceStation : public Station {
+ protected:
+  static constexpr ReplyTo kManager{LinkId::uplink, 1, 1};
+  DeviceStation() {
+    StationSettings s;
+    s.gimbal_role = GimbalRole::device;
+    s.gimbal_manager = Party{kManager.system, kManager.component};
+    make_station(s);
+  }
+  // `n` requests, a frame apart; what the station sent for them, in order: 'C' take, 'R' release, 'P' request.
+  std::string ask(int n, double yaw_rate_rads, bool stop = false) {
+    std::string out;
+    for (int i = 0; i < n; ++i) {
+      sent.clear();
+      station->on_loop_event(ManagerPointing{ManualSetpoint{std::nan(""), std::nan(""), 0.0, yaw_rate_rads}, stop});
+      for (const auto& x : sent) {
+        EXPECT_EQ(x.from, Component::camera) << "the camera is the manager's client";
+        EXPECT_EQ(x.link, LinkId::uplink) << "where the manager is";
+        if (const auto* c = std::get_if<msg::CommandLong>(&x.message)) {
+          EXPECT_EQ(c->command, std::to_underlying(protocol::MavCmd::DO_GIMBAL_MANAGER_CONFIGURE));
+          EXPECT_EQ(c->param2, c->param1);
+          EXPECT_EQ(c->param7, 154.0F) << "our device";
+          out += c->param1 == -2.0F ? 'C' : c->param1 == -3.0F ? 'R' : '?';
+        } else if (const auto* p = std::get_if<msg::GimbalManagerSetPitchyaw>(&x.message)) {
+          EXPECT_EQ(p->target_system, 1);
+          EXPECT_EQ(p->target_component, 1);
+          EXPECT_EQ(p->gimbal_device_id, 154);
+          EXPECT_FLOAT_EQ(p->yaw_rate, static_cast<float>(yaw_rate_rads));
+          EXPECT_TRUE(std::isnan(p->yaw));
+          out += 'P';
+        }
+      }
+      clock.advance(33ms);
+    }
+    return out;
+  }
+  void configure_ack(protocol::MavResult result, const ReplyTo& from = kManager, std::uint8_t to_component = 100) {
+    msg::CommandAck a;
+    a.command = std::to_underlying(protocol::MavCmd::DO_GIMBAL_MANAGER_CONFIGURE);
+    a.result = std::to_underlying(result);
+    a.target_system = 1;
+    a.target_component = to_component;
+    station->on_message(a, from);
+  }
+};
+
+std::string repeat(std::string_view s, int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i) out += s;
+  return out;
+}
+
+TEST_F(DeviceStation, TakesControlOnceASecondUntilTheManagerAcceptsAndAgainAfterSilenceAndReleasesOnStop) {
+  // No answer: the take with the first request and again a second (31 frames) later.
+  EXPECT_EQ(ask(32, 0.1), "CP" + repeat("P", 30) + "CP");
+  // Answers that are not the manager's to us change nothing: from a ground station, or to another component.
+  configure_ack(protocol::MavResult::ACCEPTED, kFromUplink);
+  configure_ack(protocol::MavResult::ACCEPTED, kManager, 190);
+  configure_ack(protocol::MavResult::DENIED);
+  EXPECT_EQ(ask(31, 0.1), repeat("P", 30) + "CP");
+  configure_ack(protocol::MavResult::ACCEPTED);
+  EXPECT_EQ(ask(61, -0.2), repeat("P", 61)) << "in control: no more takes";
+  clock.advance(1500ms);  // no requests for 1.5 s: the manager may have restarted and forgotten us
+  EXPECT_EQ(ask(2, 0.1), "CPP");
+  configure_ack(protocol::MavResult::ACCEPTED);
+  EXPECT_EQ(ask(1, 0.0, true), "PR") << "zero rates, then the release";
+  configure_ack(protocol::MavResult::ACCEPTED);  // the release's answer is not control for the next track
+  EXPECT_EQ(ask(1, 0.1), "CP");
+}
+
+TEST_F(Station, AManagerRolePayloadAsksNoManager) {
+  station->on_loop_event(ManagerPointing{ManualSetpoint{std::nan(""), std::nan(""), 0.0, 0.1}, false});
+  EXPECT_TRUE(sent.empty());
 }
 
 }  // namespace

@@ -46,6 +46,10 @@ struct FrameLoopSettings {
   int track_point_side_px = 48;       // CAMERA_TRACK_POINT with radius 0: the box side
   CameraBackoffSettings camera_backoff;             // retries of a failed camera
   std::chrono::milliseconds idle_step{20};          // gimbal service while no frame comes
+  // gimbal.role device: tracking asks the gimbal manager to point (ManagerPointing events) and the gimbal
+  // follows the manager's GIMBAL_DEVICE_SET_ATTITUDE (ManualRequest), in rad/s as given; false: the tracker
+  // drives the gimbal itself.
+  bool ask_manager = false;
 };
 
 class FrameLoop {
@@ -93,6 +97,11 @@ class FrameLoop {
   void adopt(tracking::Tracker fresh, TemplateSource source, cv::Size size);
   void track(const camera::Frame& frame, const gimbal::Attitude& att_at_capture);
   void command_gimbal(const camera::Frame* frame, const gimbal::Attitude& att_at_capture);
+  [[nodiscard]] gimbal::ControlOutput tracker_output(const camera::Frame* frame, const gimbal::Attitude& att_at_capture,
+                                                     const gimbal::Attitude& att_now, MonoTime now);
+  [[nodiscard]] gimbal::Setpoint manual_setpoint(const ManualOutput& mo, const gimbal::Attitude& att_now, MonoTime now);
+  void ask_manager(bool tracking, const camera::Frame* frame, const gimbal::Attitude& att_at_capture,
+                   const gimbal::Attitude& att_now, MonoTime now);
   void sample_frame(const camera::Frame& frame);
   void offer_video(const camera::Frame& frame);
   void emit(LoopEvent e) {
@@ -134,6 +143,7 @@ class FrameLoop {
   bool fault_reported_ = false;       // this run of faults has been reported
   std::uint64_t faults_ = 0;
   bool gimbal_unhealthy_ = false;
+  bool asking_manager_ = false;  // ask_manager: requests are going to the manager (a stop is owed when tracking ends)
   double fps_smoothed_ = 0.0;
   double last_latency_ms_ = 0.0;
   gimbal::Setpoint last_setpoint_{};

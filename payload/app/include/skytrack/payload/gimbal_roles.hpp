@@ -13,7 +13,8 @@
 //                          154 is only the device: it obeys GIMBAL_DEVICE_SET_ATTITUDE from its manager alone,
 //                          streams GIMBAL_DEVICE_ATTITUDE_STATUS and answers GIMBAL_DEVICE_INFORMATION with
 //                          gimbal_device_id 0 (the manager addresses it by its component id), and sends no
-//                          manager messages.
+//                          manager messages. While it tracks, the camera (component 100) is a client of
+//                          that manager (ManagerClient): it asks it to point rather than moving the gimbal.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -24,6 +25,7 @@
 #include <skytrack/payload/config.hpp>
 #include <skytrack/payload/watchdogs.hpp>
 #include <skytrack/protocol/messages.hpp>
+#include <skytrack/shared/clock.hpp>
 
 namespace skytrack::payload {
 
@@ -102,6 +104,34 @@ struct DeviceFilter {
   std::uint8_t system_id = 1;      // ours
   std::uint8_t gimbal_component = 154;
   [[nodiscard]] bool accepts(const protocol::msg::GimbalDeviceSetAttitude& m, Party sender) const;
+};
+
+// Device role, tracking: the camera as a gimbal manager client (gimbal protocol v2). It takes primary control
+// with DO_GIMBAL_MANAGER_CONFIGURE (-2, -2: itself) — once a second until the manager's COMMAND_ACK accepts it,
+// and again after a second without requests (a manager that restarted has forgotten us) — asks for rates or
+// angles with GIMBAL_MANAGER_SET_PITCHYAW for our device, and when tracking ends sends zero rates and releases
+// control (-3). Time comes in with each call; the station sends what it returns, in this order.
+class ManagerClient {
+ public:
+  struct Messages {
+    std::optional<protocol::msg::CommandLong> take;  // before the request
+    protocol::msg::GimbalManagerSetPitchyaw request;
+    std::optional<protocol::msg::CommandLong> release;  // after it (stop)
+  };
+  ManagerClient(Party manager, std::uint8_t gimbal_component);
+  // One request of the tracking law (NaN fields: not asked); `stop`: tracking ended.
+  [[nodiscard]] Messages ask(const ManualSetpoint& setpoint, bool stop, MonoTime now);
+  // A COMMAND_ACK from our manager; returns whether it changed our control (a CONFIGURE of ours was open).
+  [[nodiscard]] bool on_ack(const protocol::msg::CommandAck& ack);
+  [[nodiscard]] bool in_control() const { return in_control_; }
+
+ private:
+  [[nodiscard]] protocol::msg::CommandLong configure(float who) const;
+  Party manager_;
+  std::uint8_t gimbal_component_;
+  std::optional<MonoTime> last_request_;
+  std::optional<MonoTime> last_take_;  // set while a take of ours may be answered
+  bool in_control_ = false;
 };
 
 }  // namespace skytrack::payload

@@ -96,7 +96,14 @@ struct SampledFrame {
   int height = 0;
   std::vector<std::uint8_t> jpeg;
 };
-using LoopEvent = std::variant<SelectionDone, CommandDone, StatusDone, SampledFrame>;
+// gimbal.role device: where tracking wants the gimbal, for the autopilot's gimbal manager to carry out
+// (GIMBAL_MANAGER_SET_PITCHYAW); rates, or angles with the law's angle output; NaN = not asked. `stop`: tracking
+// ended, the rates are zero and the manager may give control back.
+struct ManagerPointing {
+  ManualSetpoint setpoint;
+  bool stop = false;
+};
+using LoopEvent = std::variant<SelectionDone, CommandDone, StatusDone, SampledFrame, ManagerPointing>;
 
 // Everything telemetry needs about the last processed frame.
 struct LoopSnapshot {

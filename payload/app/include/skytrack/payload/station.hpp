@@ -17,7 +17,8 @@
 //   station_templates.cpp   SKYTRACK_TEMPLATE_BEGIN / _CHUNK → a TemplateRequest for the frame loop
 //   station_selections.cpp  SKYTRACK_TRACK_SELECTION → a SelectRequest, answered once per request id
 //   station_telemetry.cpp   streams, requested messages, the uplink's status, SKYTRACK_LINK_STATS
-//   station_gimbal.cpp      gimbal protocol v2: setpoints, control arbitration, the device role
+//   station_gimbal.cpp      gimbal protocol v2: setpoints, control arbitration, the device role (and its
+//                           requests to the autopilot's gimbal manager while tracking)
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -121,6 +122,8 @@ class PayloadStation {
   void point(const PointingRequest& r);
   [[nodiscard]] MavResult configure_control(const CommandLong& c, const ReplyTo& from);
   void device_status_to_manager();
+  void ask_manager(const ManagerPointing& p);
+  void on_command_ack(const protocol::msg::CommandAck& m, const ReplyTo& from);
 
   StationSettings settings_;
   const Clock& clock_;
@@ -151,6 +154,7 @@ class PayloadStation {
   LinkId device_manager_link_ = LinkId::uplink;  // where our manager was last heard
   std::uint64_t refused_setpoints_ = 0;
   bool yaw_refusal_told_ = false;
+  ManagerClient manager_client_;  // device role: tracking asks our manager to point
 };
 
 }  // namespace skytrack::payload
