@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cstdint>
 
 #include "skytrack/shared/file.hpp"
 
@@ -66,6 +67,26 @@ Result read_jpeg(Bytes b) {
   }
 }
 
+std::uint32_t le16(Bytes b, std::size_t at) { return std::uint32_t{b[at]} | (std::uint32_t{b[at + 1]} << 8); }
+std::uint32_t le32(Bytes b, std::size_t at) { return le16(b, at) | (le16(b, at + 2) << 16); }
+
+// BMP: "BM", the 14-byte file header, then the DIB header's size: 12 (OS/2 core: 16-bit width and height)
+// or at least 40 (BITMAPINFOHEADER and later: signed 32-bit, a negative height is a top-down image).
+Result read_bmp(Bytes b) {
+  if (b.size() < 18) return unexpected(std::string{"BMP header: truncated before the DIB header's size"});
+  const std::uint32_t dib = le32(b, 14);
+  if (dib == 12) {
+    if (b.size() < 22) return unexpected(std::string{"BMP header: truncated before the width and height"});
+    return sized(ImageFormat::bmp, le16(b, 18), le16(b, 20));
+  }
+  if (dib < 40) return unexpected("BMP header: DIB header of " + std::to_string(dib) + " bytes (12 or at least 40)");
+  if (b.size() < 26) return unexpected(std::string{"BMP header: truncated before the width and height"});
+  const auto w = static_cast<std::int32_t>(le32(b, 18));
+  const auto h = static_cast<std::int32_t>(le32(b, 22));
+  if (w < 0 || h == INT32_MIN) return unexpected(std::string{"BMP header: negative width or a height of -2^31"});
+  return sized(ImageFormat::bmp, static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(h < 0 ? -h : h));
+}
+
 // Netpbm: "P1".."P6", then width and height as decimal, separated by whitespace and # comments.
 Result read_netpbm(Bytes b) {
   std::size_t at = 2;
@@ -99,6 +120,7 @@ std::string_view to_string(ImageFormat format) {
     case ImageFormat::png: return "PNG";
     case ImageFormat::jpeg: return "JPEG";
     case ImageFormat::netpbm: return "Netpbm";
+    case ImageFormat::bmp: return "BMP";
   }
   return "?";
 }
@@ -108,7 +130,8 @@ expected<ImageSize, std::string> read_image_size(std::span<const std::uint8_t> b
   if (bytes.size() >= kPng.size() && std::equal(kPng.begin(), kPng.end(), bytes.begin())) return read_png(bytes);
   if (bytes.size() >= 2 && bytes[0] == 0xFF && bytes[1] == 0xD8) return read_jpeg(bytes);
   if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6') return read_netpbm(bytes);
-  return unexpected(std::string{"not a PNG, JPEG or Netpbm (PGM/PPM) image"});
+  if (bytes.size() >= 2 && bytes[0] == 'B' && bytes[1] == 'M') return read_bmp(bytes);
+  return unexpected(std::string{"not a PNG, JPEG, Netpbm (PGM/PPM) or BMP image"});
 }
 
 expected<ImageSize, std::string> check_image_size(std::span<const std::uint8_t> bytes, const ImageLimit& limit) {

@@ -4,14 +4,37 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <system_error>
+
+#include <skytrack/shared/image_header.hpp>
+#include <skytrack/sim/config.hpp>
 
 namespace skytrack::camera::detail {
 namespace {
 
 CameraError err(CameraErrc code, const std::string& uri, std::string detail) {
   return CameraError{code, uri, std::move(detail)};
+}
+
+// The largest frame a camera here may deliver, as for a simulated camera (36 MiB a BGR frame): a frame file
+// or a video stream claiming more is refused from its header, before anything is decoded for it.
+constexpr ImageLimit kFrameLimit{static_cast<std::uint32_t>(sim::kMaxSimCameraSidePx),
+                                 static_cast<std::uint32_t>(sim::kMaxSimCameraSidePx),
+                                 static_cast<std::uint64_t>(sim::kMaxSimCameraPixels)};
+
+// A folder's frame file within kFrameLimit and the size of the folder's first frame (`want`, when known).
+expected<cv::Size, std::string> check_frame_file(const std::string& path, std::optional<cv::Size> want) {
+  const auto size = check_image_file(path, kFrameLimit);
+  if (!size) return unexpected(size.error());
+  const cv::Size got{static_cast<int>(size->width_px), static_cast<int>(size->height_px)};
+  if (want && got != *want) {
+    return unexpected(path + ": " + std::to_string(got.width) + " x " + std::to_string(got.height) +
+                      " px, the folder's first frame is " + std::to_string(want->width) + " x " +
+                      std::to_string(want->height));
+  }
+  return got;
 }
 
 class VideoSource final : public IndexedSource {
@@ -21,6 +44,16 @@ class VideoSource final : public IndexedSource {
 
   [[nodiscard]] expected<void, CameraError> open() {
     if (!reopen()) return unexpected(err(CameraErrc::open_failed, uri_, "OpenCV cannot open " + path_));
+    // The container's frame size, before the first frame is decoded (0 when the backend cannot say).
+    const double w = cap_.get(cv::CAP_PROP_FRAME_WIDTH);
+    const double h = cap_.get(cv::CAP_PROP_FRAME_HEIGHT);
+    if (w > kFrameLimit.max_width_px || h > kFrameLimit.max_height_px || w * h > static_cast<double>(kFrameLimit.max_pixels)) {
+      return unexpected(err(CameraErrc::open_failed, uri_,
+                            path_ + ": " + std::to_string(std::lround(w)) + " x " + std::to_string(std::lround(h)) +
+                                " px frames, more than the limit of " + std::to_string(kFrameLimit.max_width_px) +
+                                " x " + std::to_string(kFrameLimit.max_height_px) + " px, " +
+                                std::to_string(kFrameLimit.max_pixels) + " pixels"));
+    }
     cv::Mat first;
     if (!cap_.read(first) || first.empty()) {
       return unexpected(err(CameraErrc::no_frames, uri_, path_ + " opened but delivered no frame"));
@@ -114,6 +147,9 @@ class FolderSource final : public IndexedSource {
           err(CameraErrc::end_of_stream, uri_, "all " + std::to_string(files_.size()) + " frames read"));
     }
     last_ = n % files_.size();
+    if (auto ok = check_frame_file(files_[last_], size_); !ok) {
+      return unexpected(err(CameraErrc::read_failed, uri_, ok.error()));
+    }
     cv::Mat image = cv::imread(files_[last_], cv::IMREAD_COLOR);
     if (image.empty()) {
       std::error_code ec;
@@ -184,6 +220,9 @@ expected<std::unique_ptr<IndexedSource>, CameraError> open_folder(const std::str
         err(CameraErrc::no_frames, uri, "folder " + dir + " holds no .jpg/.jpeg/.png/.bmp frame"));
   }
   std::sort(files.begin(), files.end());
+  if (auto ok = check_frame_file(files.front(), std::nullopt); !ok) {
+    return unexpected(err(CameraErrc::open_failed, uri, ok.error()));
+  }
   const cv::Mat first = cv::imread(files.front(), cv::IMREAD_COLOR);
   if (first.empty()) return unexpected(err(CameraErrc::read_failed, uri, "cannot decode " + files.front()));
   return std::unique_ptr<IndexedSource>{

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <skytrack/shared/image_header.hpp>
 #include <skytrack/sim/simulator.hpp>
 
 #include "effects.hpp"
@@ -214,6 +215,11 @@ expected<Simulator, SimError> Simulator::create(const SimConfig& config) {
     impl->map =
         detail::procedural_ground(config.seed, config.ground.procedural_size_px, mpp, impl->path.polyline());
   } else {
+    // Checked from the header first (a small file may claim 30000 x 30000 px): no larger than the biggest
+    // procedural ground (8192 px a side, 192 MiB in BGR).
+    if (auto ok = check_image_file(config.ground.image, {8192, 8192, 8192ULL * 8192ULL}); !ok) {
+      return unexpected(SimError{SimErrc::unreadable_ground_image, "ground.image: " + ok.error()});
+    }
     impl->map = cv::imread(config.ground.image, cv::IMREAD_COLOR);
     if (impl->map.empty()) {
       return unexpected(
@@ -228,6 +234,9 @@ expected<Simulator, SimError> Simulator::create(const SimConfig& config) {
   if (config.target.image.empty()) {
     patch = detail::procedural_car(config.seed);
   } else {
+    if (auto ok = check_image_file(config.target.image, {2048, 2048, 2048ULL * 2048ULL}); !ok) {
+      return unexpected(SimError{SimErrc::unreadable_target_image, "target.image: " + ok.error()});
+    }
     patch = cv::imread(config.target.image, cv::IMREAD_UNCHANGED);
     if (patch.empty() || patch.depth() != CV_8U) {
       return unexpected(SimError{SimErrc::unreadable_target_image,

@@ -179,6 +179,46 @@ TEST(ImagesCamera, BrokenFrameIsAReadErrorNamingTheFile) {
   EXPECT_NE(f.error().detail.find("b.jpg"), std::string::npos);
 }
 
+// A 33-byte PNG that claims 30000 x 30000 px: only its header, which is all a size check may read.
+void write_png_header(const std::filesystem::path& path, std::uint32_t w, std::uint32_t h) {
+  std::string b{"\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR", 16};
+  for (std::uint32_t v : {w, h})
+    for (int i = 3; i >= 0; --i) b.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
+  b.append("\x08\x02\0\0\0\0\0\0\0", 9);
+  std::ofstream{path, std::ios::binary} << b;
+}
+
+// Each frame file is checked from its header before it is decoded: one claiming 30000 x 30000 px (2.7 GB
+// in BGR) is refused naming the limit, first or later, and a later frame of another size is refused too
+// (the tracker and the ring take one frame size for the camera's life).
+TEST(ImagesCamera, AFrameFileOverTheLimitOrOfAnotherSizeIsRefusedFromItsHeader) {
+  skytrack::test::TempDir dir;
+  cv::imwrite((dir / "a.png").string(), numbered(0));
+  cv::imwrite((dir / "b.png").string(), numbered(1, {32, 24}));
+  write_png_header(dir / "c.png", 30000, 30000);
+  FakeClock clock;
+  auto cam = open_camera("images:" + dir.path().string(), fast(), clock);
+  ASSERT_TRUE(cam) << cam.error().message();
+  ASSERT_TRUE((*cam)->read());
+  auto f = (*cam)->read();
+  ASSERT_FALSE(f);
+  EXPECT_EQ(f.error().code, CameraErrc::read_failed);
+  EXPECT_NE(f.error().detail.find("b.png: 32 x 24 px, the folder's first frame is 64 x 48"), std::string::npos)
+      << f.error().detail;
+  f = (*cam)->read();
+  ASSERT_FALSE(f);
+  EXPECT_NE(f.error().detail.find("c.png: 30000 x 30000 px (PNG header): more than the limit of 4096 x 4096 px"),
+            std::string::npos)
+      << f.error().detail;
+
+  skytrack::test::TempDir huge;
+  write_png_header(huge / "a.png", 30000, 30000);
+  auto refused = open_camera("images:" + huge.path().string(), fast(), clock);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, CameraErrc::open_failed);
+  EXPECT_NE(refused.error().detail.find("30000 x 30000 px"), std::string::npos) << refused.error().detail;
+}
+
 TEST(CameraErrors, MissingEmptyOrUnreadableSourcesAreClearErrors) {
   skytrack::test::TempDir dir;
   std::ofstream{dir / "text.avi"} << "this is not a video";

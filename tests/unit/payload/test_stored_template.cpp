@@ -41,7 +41,7 @@ TEST(StoredTemplate, MissingAndNonImageFilesAreNamed) {
   EXPECT_EQ(load_stored_template(dir / "none.png").error(), "mode.template: " + (dir / "none.png").string() + ": no such file");
   std::ofstream{dir / "t.txt"} << "not an image\n";
   EXPECT_EQ(load_stored_template(dir / "t.txt").error(),
-            "mode.template: " + (dir / "t.txt").string() + ": not a PNG, JPEG or Netpbm (PGM/PPM) image");
+            "mode.template: " + (dir / "t.txt").string() + ": not a PNG, JPEG, Netpbm (PGM/PPM) or BMP image");
 }
 
 }  // namespace

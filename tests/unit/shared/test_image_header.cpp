@@ -42,6 +42,26 @@ Bytes jpeg(std::uint32_t w, std::uint32_t h, std::uint8_t sof = 0xC0) {
 
 Bytes text(const std::string& s) { return Bytes(s.begin(), s.end()); }
 
+void put_le(Bytes& b, std::uint32_t v, int n) {
+  for (int i = 0; i < n; ++i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+}
+
+// "BM", file size, reserved, pixel offset; then a DIB header of `dib` bytes: width, height (16-bit in the
+// 12-byte core header, signed 32-bit in the info header), planes, bits per pixel.
+Bytes bmp(std::int32_t w, std::int32_t h, std::uint32_t dib = 40) {
+  Bytes b{'B', 'M'};
+  put_le(b, 0, 4);
+  put_le(b, 0, 4);
+  put_le(b, 14 + dib, 4);
+  put_le(b, dib, 4);
+  const int side = dib == 12 ? 2 : 4;
+  put_le(b, static_cast<std::uint32_t>(w), side);
+  put_le(b, static_cast<std::uint32_t>(h), side);
+  put_le(b, 1, 2);
+  put_le(b, 24, 2);
+  return b;
+}
+
 // The refusal, or "accepted" (so a check that stopped refusing fails the comparison instead of crashing).
 std::string refusal(const expected<ImageSize, std::string>& r) { return r ? std::string{"accepted"} : r.error(); }
 
@@ -71,11 +91,28 @@ TEST(ImageHeader, NetpbmSizeWithComments) {
   EXPECT_EQ(s->height_px, 480U);
 }
 
+TEST(ImageHeader, BmpSizeFromTheCoreOrInfoHeaderAndATopDownHeightCountsAsItsSize) {
+  for (const Bytes& b : {bmp(640, 480), bmp(640, -480), bmp(640, 480, 12), bmp(640, 480, 124)}) {
+    const auto s = read_image_size(b);
+    ASSERT_TRUE(s) << s.error();
+    EXPECT_EQ(s->format, ImageFormat::bmp);
+    EXPECT_EQ(s->width_px, 640U);
+    EXPECT_EQ(s->height_px, 480U);
+  }
+  EXPECT_EQ(refusal(read_image_size(bmp(-640, 480))), "BMP header: negative width or a height of -2^31");
+  EXPECT_EQ(refusal(read_image_size(bmp(640, INT32_MIN))), "BMP header: negative width or a height of -2^31");
+  EXPECT_EQ(refusal(read_image_size(bmp(640, 480, 20))), "BMP header: DIB header of 20 bytes (12 or at least 40)");
+  EXPECT_EQ(refusal(read_image_size(bmp(0, 480))), "BMP header: zero width or height");
+  const ImageLimit limit{4096, 4096, 4096U * 3072U};
+  EXPECT_EQ(refusal(check_image_size(bmp(30000, -30000), limit)),
+            "30000 x 30000 px (BMP header): more than the limit of 4096 x 4096 px, 12582912 pixels");
+}
+
 TEST(ImageHeader, TruncatedHeadersAreRefusedAtEveryLength) {
   // Each header with the bytes it needs: through IHDR's height; through SOF's width; up to the byte after
   // the height (which might have gone on "480").
   const std::vector<std::pair<Bytes, std::size_t>> cases{{png(64, 48), 24}, {jpeg(64, 48), 37},
-                                                         {text("P5 64 48 255\n"), 9}};
+                                                         {text("P5 64 48 255\n"), 9}, {bmp(64, 48), 26}};
   for (const auto& [whole, needed] : cases) {
     for (std::size_t n = 0; n < needed; ++n) {
       const auto s = read_image_size(std::span{whole.data(), n});
@@ -91,7 +128,7 @@ TEST(ImageHeader, TruncatedHeadersAreRefusedAtEveryLength) {
 TEST(ImageHeader, GarbageIsRefusedWithTheReason) {
   auto s = read_image_size(text("GIF89a......"));
   ASSERT_FALSE(s);
-  EXPECT_EQ(s.error(), "not a PNG, JPEG or Netpbm (PGM/PPM) image");
+  EXPECT_EQ(s.error(), "not a PNG, JPEG, Netpbm (PGM/PPM) or BMP image");
   Bytes bad_chunk = png(10, 10);
   bad_chunk[12] = 'X';  // first chunk not IHDR
   EXPECT_EQ(refusal(read_image_size(bad_chunk)), "PNG header: the first chunk is not a 13-byte IHDR");

@@ -7,6 +7,10 @@
 #include <opencv2/imgproc.hpp>
 #include <skytrack/sim/simulator.hpp>
 
+#include <filesystem>
+#include <fstream>
+#include <skytrack/test/paths.hpp>
+
 #include "lab.hpp"
 
 namespace {
@@ -123,6 +127,29 @@ TEST(SimEffects, AerialStillIsTiledBeyondItsEdge) {
   cv::Scalar mean, sd;
   cv::meanStdDev(r.image, mean, sd);
   EXPECT_GT(sd[0], 10.0) << "the view beyond the edge must still be textured";
+}
+
+// A ground or target picture is checked from its header before it is decoded: a few bytes claiming
+// 30000 x 30000 px (2.7 GB in BGR) are refused naming the limit.
+TEST(SimEffects, AGroundOrTargetPictureOverTheLimitIsRefusedFromItsHeader) {
+  skytrack::test::TempDir dir;
+  std::string png{"\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x75\x30\0\0\x75\x30\x08\x02\0\0\0\0\0\0\0", 33};
+  std::ofstream{dir / "huge.png", std::ios::binary} << png;
+  SimConfig c = quiet_default();
+  c.ground.image = (dir / "huge.png").string();
+  auto sim = Simulator::create(c);
+  ASSERT_FALSE(sim);
+  EXPECT_EQ(sim.error().code, skytrack::sim::SimErrc::unreadable_ground_image);
+  EXPECT_NE(sim.error().message().find("huge.png: 30000 x 30000 px (PNG header): more than the limit of 8192 x 8192 px"),
+            std::string::npos)
+      << sim.error().message();
+  c = quiet_default();
+  c.target.image = (dir / "huge.png").string();
+  sim = Simulator::create(c);
+  ASSERT_FALSE(sim);
+  EXPECT_EQ(sim.error().code, skytrack::sim::SimErrc::unreadable_target_image);
+  EXPECT_NE(sim.error().message().find("more than the limit of 2048 x 2048 px"), std::string::npos)
+      << sim.error().message();
 }
 
 TEST(SimEffects, UnreadableImagesAreErrorsNamingTheFile) {

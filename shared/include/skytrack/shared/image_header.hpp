@@ -1,7 +1,9 @@
 #pragma once
 // An image's width and height from its first bytes, without decoding it: PNG (IHDR), JPEG (the SOFn
-// frame header after any APPn/COM/DQT/DHT segments), PGM and the other Netpbm formats (P1-P6). Every
-// image size that comes from outside (a template file, a received or replayed JPEG frame) is checked
+// frame header after any APPn/COM/DQT/DHT segments), PGM and the other Netpbm formats (P1-P6), BMP (its
+// core or info header). Every
+// image size that comes from outside (a template file, a received or replayed JPEG frame, a frame file of
+// an images: camera, a simulator's ground or target picture) is checked
 // against a limit from this before cv::imread / cv::imdecode allocate for what the header claims: a
 // 396-byte JPEG may claim 30000 x 30000 pixels.
 #include <cstdint>
@@ -14,7 +16,7 @@
 
 namespace skytrack {
 
-enum class ImageFormat : std::uint8_t { png, jpeg, netpbm };
+enum class ImageFormat : std::uint8_t { png, jpeg, netpbm, bmp };
 [[nodiscard]] std::string_view to_string(ImageFormat format);
 
 struct ImageSize {
@@ -27,7 +29,7 @@ struct ImageSize {
 // profiles), at most a few of 64 KiB each in the files a camera or an editor writes.
 inline constexpr std::size_t kImageHeaderScanBytes = 512U * 1024U;
 
-// The size the header claims. Refused, with the reason: not PNG/JPEG/Netpbm, truncated before the size,
+// The size the header claims. Refused, with the reason: not PNG/JPEG/Netpbm/BMP, truncated before the size,
 // a corrupt segment, a zero dimension, a JPEG whose height comes later (DNL), a scan before any frame header.
 [[nodiscard]] expected<ImageSize, std::string> read_image_size(std::span<const std::uint8_t> bytes);
 
