@@ -38,7 +38,7 @@ if(_payload_have_all)
   target_link_libraries(skytrack_payload_app PUBLIC skytrack::payload_core ${_payload_deps} opencv_imgcodecs)
   skytrack_warnings(skytrack_payload_app)
 
-  add_executable(skytrack-payload src/main.cpp src/options.cpp)
+  add_executable(skytrack-payload src/main.cpp src/exit_report.cpp src/options.cpp)
   target_link_libraries(skytrack-payload PRIVATE skytrack::payload_app CLI11::CLI11)
   skytrack_warnings(skytrack-payload)
   # g++ 12 at -O2 reports a "potential null pointer dereference" inside CLI11 2.1's own string code.
