@@ -29,6 +29,109 @@ bool camera_id_matches(float p, std::uint8_t camera_component) {
   return p == 0.0F || p == static_cast<float>(camera_component) || std::isnan(p);
 }
 
+using Params = std::array<float, 7>;
+
+CommandDecision deny(CommandDecision d, MavResult r, std::string why) {
+  d.result = r;
+  d.reason = std::move(why);
+  return d;
+}
+CommandDecision accept(CommandDecision d, CommandAction a) {
+  d.result = MavResult::accepted;
+  d.action = std::move(a);
+  return d;
+}
+// Not for us after all (another camera's id): no answer.
+CommandDecision silent(CommandDecision d) {
+  d.answer = false;
+  return d;
+}
+
+// Sets which of our components answers; a refusal when the command went to the other one (or, for the
+// manager commands, when we are only a gimbal device).
+std::optional<CommandDecision> route(const CommandLong& c, const Identity& id, bool gimbal_manager,
+                                     CommandDecision& d) {
+  const bool to_camera = c.target_component == id.camera_component;
+  const bool to_gimbal = c.target_component == id.gimbal_component;
+  switch (static_cast<MavCmd>(c.command)) {
+    case MavCmd::camera_track_point:
+    case MavCmd::camera_track_rectangle:
+    case MavCmd::camera_stop_tracking:
+      d.from_component = id.camera_component;
+      if (to_gimbal) return deny(d, MavResult::unsupported, "tracking commands go to the camera");
+      return std::nullopt;
+    case MavCmd::do_gimbal_manager_pitchyaw:
+    case MavCmd::do_gimbal_manager_configure:
+      d.from_component = id.gimbal_component;
+      if (to_camera) return deny(d, MavResult::unsupported, "gimbal commands go to the gimbal");
+      if (!gimbal_manager) return deny(d, MavResult::unsupported, "a gimbal device: the manager is the autopilot");
+      return std::nullopt;
+    default:
+      // Broadcast commands we do not know are answered by the camera component.
+      d.from_component = to_gimbal ? id.gimbal_component : id.camera_component;
+      return std::nullopt;
+  }
+}
+
+CommandDecision track_point(const Params& p, const Identity& id, CommandDecision d) {
+  if (!camera_id_matches(p[3], id.camera_component)) return silent(d);
+  const double r = std::isfinite(p[2]) ? p[2] : 0.0;
+  if (!in_unit(p[0]) || !in_unit(p[1]) || r < 0.0 || r > 0.5) {
+    return deny(d, MavResult::denied, "point outside the image or radius not in 0..0.5");
+  }
+  return accept(d, TrackPoint{p[0], p[1], r});
+}
+
+CommandDecision track_rectangle(const Params& p, const Identity& id, CommandDecision d) {
+  if (!camera_id_matches(p[4], id.camera_component)) return silent(d);
+  if (!in_unit(p[0]) || !in_unit(p[1]) || !in_unit(p[2]) || !in_unit(p[3]) || !(p[2] > p[0]) || !(p[3] > p[1])) {
+    return deny(d, MavResult::denied, "rectangle not inside 0..1 with top-left before bottom-right");
+  }
+  return accept(d, TrackRectangle{p[0], p[1], p[2], p[3]});
+}
+
+CommandDecision gimbal_pitch_yaw(const Params& p, const Identity& id, CommandDecision d) {
+  // p7: gimbal device id; 0 = all, else our compid (1..6 would be non-MAVLink gimbals: not ours).
+  if (!(p[6] == 0.0F || std::isnan(p[6]) || p[6] == static_cast<float>(id.gimbal_component))) {
+    return deny(d, MavResult::denied, "no such gimbal device");
+  }
+  const auto opt = [](float deg) { return std::isnan(deg) ? std::nan("") : deg_to_rad(deg); };
+  const double pitch = opt(p[0]);
+  const double yaw = opt(p[1]);
+  const double pitch_rate = opt(p[2]);
+  const double yaw_rate = opt(p[3]);
+  for (double v : {pitch, yaw, pitch_rate, yaw_rate}) {
+    if (std::isinf(v)) return deny(d, MavResult::denied, "infinite angle or rate");
+  }
+  if (std::isnan(pitch) && std::isnan(yaw) && std::isnan(pitch_rate) && std::isnan(yaw_rate)) {
+    return deny(d, MavResult::denied, "no angle and no rate given");
+  }
+  const auto flags = std::isfinite(p[4]) && p[4] >= 0 ? static_cast<std::uint32_t>(p[4]) : 0U;
+  return accept(d, GimbalPitchYaw{pitch, yaw, pitch_rate, yaw_rate, flags});
+}
+
+CommandDecision request_message(const Params& p, const CommandTable::Capabilities& caps, CommandDecision d) {
+  if (!std::isfinite(p[0]) || p[0] < 0) return deny(d, MavResult::denied, "bad message id");
+  const auto id = static_cast<std::uint32_t>(p[0]);
+  if (!contains(caps.requestable, id) && !contains(caps.streamable, id)) {
+    return deny(d, MavResult::unsupported, "message " + std::to_string(id) + " not available");
+  }
+  return accept(d, RequestMessage{id, p[1]});
+}
+
+CommandDecision set_message_interval(const Params& p, const CommandTable::Capabilities& caps, CommandDecision d) {
+  if (!std::isfinite(p[0]) || p[0] < 0) return deny(d, MavResult::denied, "bad message id");
+  const auto id = static_cast<std::uint32_t>(p[0]);
+  if (!contains(caps.streamable, id)) {
+    return deny(d, MavResult::unsupported, "message " + std::to_string(id) + " is not streamed");
+  }
+  const double us = p[1];
+  if (!(us == -1.0 || us >= 0.0) || !std::isfinite(us)) {
+    return deny(d, MavResult::denied, "interval must be -1, 0 or > 0 microseconds");
+  }
+  return accept(d, SetMessageInterval{id, us});
+}
+
 }  // namespace
 
 std::string_view to_string(MavResult r) {
@@ -61,110 +164,19 @@ CommandDecision CommandTable::classify(const CommandLong& c) const {
     d.reason = for_our_system(c.target_system, id_) ? "for another component" : "for another system";
     return d;
   }
-  const bool to_camera = c.target_component == id_.camera_component;
-  const bool to_gimbal = c.target_component == id_.gimbal_component;
-  const auto deny = [&d](MavResult r, std::string why) {
-    d.result = r;
-    d.reason = std::move(why);
-    return d;
-  };
-  const auto accept = [&d](CommandAction a) {
-    d.result = MavResult::accepted;
-    d.action = std::move(a);
-    return d;
-  };
+  if (auto refused = route(c, id_, caps_.gimbal_manager, d)) return *refused;
   const auto& p = c.param;
   switch (static_cast<MavCmd>(c.command)) {
-    case MavCmd::camera_track_point:
-    case MavCmd::camera_track_rectangle:
-    case MavCmd::camera_stop_tracking: {
-      d.from_component = id_.camera_component;
-      if (to_gimbal) return deny(MavResult::unsupported, "tracking commands go to the camera");
-      break;
-    }
-    case MavCmd::do_gimbal_manager_pitchyaw:
-    case MavCmd::do_gimbal_manager_configure:
-      d.from_component = id_.gimbal_component;
-      if (to_camera) return deny(MavResult::unsupported, "gimbal commands go to the gimbal");
-      if (!caps_.gimbal_manager) return deny(MavResult::unsupported, "a gimbal device: the manager is the autopilot");
-      break;
-    default:
-      // Broadcast commands we do not know are answered by the camera component.
-      d.from_component = to_gimbal ? id_.gimbal_component : id_.camera_component;
-      break;
-  }
-  switch (static_cast<MavCmd>(c.command)) {
-    case MavCmd::camera_track_point: {
-      if (!camera_id_matches(p[3], id_.camera_component)) {
-        d.answer = false;
-        return d;
-      }
-      const double r = std::isfinite(p[2]) ? p[2] : 0.0;
-      if (!in_unit(p[0]) || !in_unit(p[1]) || r < 0.0 || r > 0.5) {
-        return deny(MavResult::denied, "point outside the image or radius not in 0..0.5");
-      }
-      return accept(TrackPoint{p[0], p[1], r});
-    }
-    case MavCmd::camera_track_rectangle: {
-      if (!camera_id_matches(p[4], id_.camera_component)) {
-        d.answer = false;
-        return d;
-      }
-      if (!in_unit(p[0]) || !in_unit(p[1]) || !in_unit(p[2]) || !in_unit(p[3]) || !(p[2] > p[0]) ||
-          !(p[3] > p[1])) {
-        return deny(MavResult::denied, "rectangle not inside 0..1 with top-left before bottom-right");
-      }
-      return accept(TrackRectangle{p[0], p[1], p[2], p[3]});
-    }
+    case MavCmd::camera_track_point: return track_point(p, id_, d);
+    case MavCmd::camera_track_rectangle: return track_rectangle(p, id_, d);
     case MavCmd::camera_stop_tracking:
-      if (!camera_id_matches(p[0], id_.camera_component)) {
-        d.answer = false;
-        return d;
-      }
-      return accept(StopTracking{});
-    case MavCmd::do_gimbal_manager_pitchyaw: {
-      // p7: gimbal device id; 0 = all, else our compid (1..6 would be non-MAVLink gimbals: not ours).
-      if (!(p[6] == 0.0F || std::isnan(p[6]) || p[6] == static_cast<float>(id_.gimbal_component))) {
-        return deny(MavResult::denied, "no such gimbal device");
-      }
-      const auto opt = [](float deg) { return std::isnan(deg) ? std::nan("") : deg_to_rad(deg); };
-      const double pitch = opt(p[0]);
-      const double yaw = opt(p[1]);
-      const double pitch_rate = opt(p[2]);
-      const double yaw_rate = opt(p[3]);
-      for (double v : {pitch, yaw, pitch_rate, yaw_rate}) {
-        if (std::isinf(v)) return deny(MavResult::denied, "infinite angle or rate");
-      }
-      if (std::isnan(pitch) && std::isnan(yaw) && std::isnan(pitch_rate) && std::isnan(yaw_rate)) {
-        return deny(MavResult::denied, "no angle and no rate given");
-      }
-      const auto flags = std::isfinite(p[4]) && p[4] >= 0 ? static_cast<std::uint32_t>(p[4]) : 0U;
-      return accept(GimbalPitchYaw{pitch, yaw, pitch_rate, yaw_rate, flags});
-    }
-    case MavCmd::do_gimbal_manager_configure:
-      return accept(GimbalConfigure{});
-    case MavCmd::request_message: {
-      if (!std::isfinite(p[0]) || p[0] < 0) return deny(MavResult::denied, "bad message id");
-      const auto id = static_cast<std::uint32_t>(p[0]);
-      if (!contains(caps_.requestable, id) && !contains(caps_.streamable, id)) {
-        return deny(MavResult::unsupported, "message " + std::to_string(id) + " not available");
-      }
-      return accept(RequestMessage{id, p[1]});
-    }
-    case MavCmd::set_message_interval: {
-      if (!std::isfinite(p[0]) || p[0] < 0) return deny(MavResult::denied, "bad message id");
-      const auto id = static_cast<std::uint32_t>(p[0]);
-      if (!contains(caps_.streamable, id)) {
-        return deny(MavResult::unsupported, "message " + std::to_string(id) + " is not streamed");
-      }
-      const double us = p[1];
-      if (!(us == -1.0 || us >= 0.0) || !std::isfinite(us)) {
-        return deny(MavResult::denied, "interval must be -1, 0 or > 0 microseconds");
-      }
-      return accept(SetMessageInterval{id, us});
-    }
+      return camera_id_matches(p[0], id_.camera_component) ? accept(d, StopTracking{}) : silent(d);
+    case MavCmd::do_gimbal_manager_pitchyaw: return gimbal_pitch_yaw(p, id_, d);
+    case MavCmd::do_gimbal_manager_configure: return accept(d, GimbalConfigure{});
+    case MavCmd::request_message: return request_message(p, caps_, d);
+    case MavCmd::set_message_interval: return set_message_interval(p, caps_, d);
   }
-  return deny(MavResult::unsupported, "command " + std::to_string(c.command) + " not supported");
+  return deny(d, MavResult::unsupported, "command " + std::to_string(c.command) + " not supported");
 }
 
 std::optional<CommandTable::Answered> CommandTable::find_answered(const CommandLong& cmd,
