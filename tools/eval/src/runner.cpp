@@ -56,18 +56,13 @@ std::vector<std::size_t> snapshot_frames(std::size_t first, std::size_t last, st
   return frames;
 }
 
-}  // namespace
+using Trackers = std::vector<std::unique_ptr<EvalTracker>>;
 
-expected<SequenceRun, RunFailure> run_sequence(const Sequence& sequence, const std::vector<std::string>& trackers,
-                                               const RunOptions& options,
-                                               const std::function<void(const Progress&)>& progress) {
-  if (!(options.scale > 0.0) || !std::isfinite(options.scale) || !(options.fps > 0.0) || !std::isfinite(options.fps)) {
-    return skytrack::unexpected(RunFailure{RunError::BadOptions, "scale and fps must be positive numbers"});
-  }
-  SequenceRun out;
-  out.sequence = sequence.name;
-  std::vector<std::unique_ptr<EvalTracker>> instances;
-  for (const auto& name : trackers) {
+// One tracker per name, with its TrackerRun in `out` (every frame unscored until it is run).
+expected<Trackers, RunFailure> make_trackers(const Sequence& sequence, const std::vector<std::string>& names,
+                                             SequenceRun& out) {
+  Trackers instances;
+  for (const auto& name : names) {
     auto made = make_tracker(name);
     if (!made) return skytrack::unexpected(RunFailure{RunError::UnknownTracker, made.error().message()});
     instances.push_back(std::move(*made));
@@ -80,6 +75,103 @@ expected<SequenceRun, RunFailure> run_sequence(const Sequence& sequence, const s
     }
     out.runs.push_back(std::move(run));
   }
+  return instances;
+}
+
+// Frame `path` decoded, the same size as the first (whose size it sets when `first`).
+expected<cv::Mat, RunFailure> read_frame(const std::filesystem::path& path, bool first, cv::Size& original_size) {
+  cv::Mat original = cv::imread(path.string(), cv::IMREAD_COLOR);
+  if (original.empty()) {
+    return skytrack::unexpected(RunFailure{RunError::UnreadableFrame, path.string() + " cannot be decoded"});
+  }
+  if (first) {
+    original_size = original.size();
+  } else if (original.size() != original_size) {
+    return skytrack::unexpected(RunFailure{RunError::FrameSizeChanged,
+                                           path.string() + " is " + std::to_string(original.cols) + "x" +
+                                               std::to_string(original.rows) + ", the first frame was " +
+                                               std::to_string(original_size.width) + "x" +
+                                               std::to_string(original_size.height)});
+  }
+  return original;
+}
+
+void resize_to(const cv::Mat& original, double scale, cv::Mat& frame) {
+  if (scale != 1.0) {
+    cv::resize(original, frame, cv::Size{}, scale, scale, scale < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  } else {
+    frame = original;
+  }
+}
+
+// One scaled frame as the trackers see it, and how to take their boxes back to original pixels.
+struct ScaledFrame {
+  const cv::Mat& image;
+  double sx = 1.0;  // integer pixel sizes make the true scale differ slightly from the requested one
+  double sy = 1.0;
+  double t_s = 0.0;
+  [[nodiscard]] cv::Rect2d to_original(const cv::Rect2d& b) const {
+    return cv::Rect2d{b.x / sx, b.y / sy, b.width / sx, b.height / sy};
+  }
+};
+
+// The OTB convention: the first frame counts, with the box the tracker was given.
+void init_tracker(EvalTracker& tracker, TrackerRun& run, FrameRecord& record, const ScaledFrame& f,
+                  const cv::Rect2d& truth_box, double scale) {
+  const cv::Rect box = init_box(truth_box, scale, f.image.size());
+  if (auto ok = tracker.init(f.image, box, f.t_s); !ok) {
+    run.init_failed = true;
+    run.first_error = ok.error().message();
+    return;
+  }
+  record.reported = true;
+  record.box = f.to_original(cv::Rect2d{box});
+}
+
+// One update, timed; a box is recorded only when it is a real one (positive, finite).
+void update_tracker(EvalTracker& tracker, TrackerRun& run, FrameRecord& record, const ScaledFrame& f,
+                    std::size_t frame_index, bool thread_cpu_time) {
+  const double start = now_ms(thread_cpu_time);
+  auto result = tracker.update(f.image, f.t_s);
+  run.update_ms.push_back(now_ms(thread_cpu_time) - start);
+  if (!result) {
+    if (run.update_errors++ == 0) {
+      run.first_error = "frame " + std::to_string(frame_index + 1) + ": " + result.error().message();
+    }
+    return;
+  }
+  if (const auto& box = *result; box && box->width > 0.0 && box->height > 0.0 && std::isfinite(box->x) &&
+                                 std::isfinite(box->y) && std::isfinite(box->width) && std::isfinite(box->height)) {
+    record.reported = true;
+    record.box = f.to_original(*box);
+  }
+}
+
+Snapshot snapshot(std::size_t i, const cv::Mat& original, const GroundTruthFrame& truth,
+                  const std::vector<TrackerRun>& runs) {
+  Snapshot snap;
+  snap.frame_index = i;
+  snap.image = original.clone();
+  if (truth.scored) snap.truth = truth.box;
+  for (const auto& run : runs) {
+    const auto& r = run.frames[i];
+    snap.boxes.push_back(r.reported ? std::optional<cv::Rect2d>{r.box} : std::nullopt);
+  }
+  return snap;
+}
+
+}  // namespace
+
+expected<SequenceRun, RunFailure> run_sequence(const Sequence& sequence, const std::vector<std::string>& trackers,
+                                               const RunOptions& options,
+                                               const std::function<void(const Progress&)>& progress) {
+  if (!(options.scale > 0.0) || !std::isfinite(options.scale) || !(options.fps > 0.0) || !std::isfinite(options.fps)) {
+    return skytrack::unexpected(RunFailure{RunError::BadOptions, "scale and fps must be positive numbers"});
+  }
+  SequenceRun out;
+  out.sequence = sequence.name;
+  auto instances = make_trackers(sequence, trackers, out);
+  if (!instances) return skytrack::unexpected(instances.error());
 
   const std::size_t first = sequence.first_frame;
   std::size_t end = sequence.frame_paths.size();
@@ -88,76 +180,26 @@ expected<SequenceRun, RunFailure> run_sequence(const Sequence& sequence, const s
   const auto keep = snapshot_frames(first, end - 1, options.snapshots);
   std::size_t next_snapshot = 0;
 
-  cv::Mat original;
   cv::Mat frame;
   for (std::size_t i = first; i < end; ++i) {
-    const auto& path = sequence.frame_paths[i];
-    original = cv::imread(path.string(), cv::IMREAD_COLOR);
-    if (original.empty()) {
-      return skytrack::unexpected(RunFailure{RunError::UnreadableFrame, path.string() + " cannot be decoded"});
-    }
-    if (i == first) {
-      out.original_size = original.size();
-    } else if (original.size() != out.original_size) {
-      return skytrack::unexpected(RunFailure{RunError::FrameSizeChanged,
-                                             path.string() + " is " + std::to_string(original.cols) + "x" +
-                                                 std::to_string(original.rows) + ", the first frame was " +
-                                                 std::to_string(out.original_size.width) + "x" +
-                                                 std::to_string(out.original_size.height)});
-    }
-    if (options.scale != 1.0) {
-      cv::resize(original, frame, cv::Size{}, options.scale, options.scale,
-                 options.scale < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
-    } else {
-      frame = original;
-    }
-    // Integer pixel sizes make the true scale differ slightly from the requested one.
-    const double sx = static_cast<double>(frame.cols) / original.cols;
-    const double sy = static_cast<double>(frame.rows) / original.rows;
-    const double t_s = static_cast<double>(i) / options.fps;
+    const auto original = read_frame(sequence.frame_paths[i], i == first, out.original_size);
+    if (!original) return skytrack::unexpected(original.error());
+    resize_to(*original, options.scale, frame);
+    const ScaledFrame f{frame, static_cast<double>(frame.cols) / original->cols,
+                        static_cast<double>(frame.rows) / original->rows, static_cast<double>(i) / options.fps};
     const auto& truth = sequence.truth[i];
-
-    for (std::size_t k = 0; k < instances.size(); ++k) {
+    for (std::size_t k = 0; k < instances->size(); ++k) {
       TrackerRun& run = out.runs[k];
       FrameRecord& record = run.frames[i];
       record.scored = truth.scored;
       if (i == first) {
-        // The OTB convention: the first frame counts, with the box the tracker was given.
-        const cv::Rect box = init_box(truth.box, options.scale, frame.size());
-        if (auto ok = instances[k]->init(frame, box, t_s); !ok) {
-          run.init_failed = true;
-          run.first_error = ok.error().message();
-          continue;
-        }
-        record.reported = true;
-        record.box = cv::Rect2d{box.x / sx, box.y / sy, box.width / sx, box.height / sy};
-        continue;
-      }
-      if (run.init_failed) continue;
-      const double start = now_ms(options.thread_cpu_time);
-      auto result = instances[k]->update(frame, t_s);
-      run.update_ms.push_back(now_ms(options.thread_cpu_time) - start);
-      if (!result) {
-        if (run.update_errors++ == 0) run.first_error = "frame " + std::to_string(i + 1) + ": " + result.error().message();
-        continue;
-      }
-      if (const auto& box = *result; box && box->width > 0.0 && box->height > 0.0 && std::isfinite(box->x) &&
-                                     std::isfinite(box->y) && std::isfinite(box->width) && std::isfinite(box->height)) {
-        record.reported = true;
-        record.box = cv::Rect2d{box->x / sx, box->y / sy, box->width / sx, box->height / sy};
+        init_tracker(*(*instances)[k], run, record, f, truth.box, options.scale);
+      } else if (!run.init_failed) {
+        update_tracker(*(*instances)[k], run, record, f, i, options.thread_cpu_time);
       }
     }
-
     if (next_snapshot < keep.size() && keep[next_snapshot] == i) {
-      Snapshot snap;
-      snap.frame_index = i;
-      snap.image = original.clone();
-      if (truth.scored) snap.truth = truth.box;
-      for (const auto& run : out.runs) {
-        const auto& r = run.frames[i];
-        snap.boxes.push_back(r.reported ? std::optional<cv::Rect2d>{r.box} : std::nullopt);
-      }
-      out.snapshots.push_back(std::move(snap));
+      out.snapshots.push_back(snapshot(i, *original, truth, out.runs));
       ++next_snapshot;
     }
     if (progress) progress(Progress{sequence.name, i - first + 1, total, out.runs});
