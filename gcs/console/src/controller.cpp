@@ -81,55 +81,69 @@ std::vector<ConsoleAction> ConsoleController::on_prompt_key(KeyPress k) {
 
 std::vector<ConsoleAction> ConsoleController::on_key(KeyPress k, const std::optional<ShownFrame>& shown,
                                                      MonoTime now) {
-  std::vector<ConsoleAction> out;
-  if (mode_ == ConsoleMode::prompt_upload || mode_ == ConsoleMode::prompt_param) return on_prompt_key(k);
-  if (mode_ == ConsoleMode::select) {
-    auto& b = *box_;
-    const auto move = [&](int dx, int dy) {
-      b.x += dx;
-      b.y += dy;
-    };
-    const auto grow = [&](int dw, int dh) {
-      b.x -= dw / 2;
-      b.y -= dh / 2;
-      b.w += dw;
-      b.h += dh;
-    };
-    switch (k.key) {
-      case Key::up: move(0, -4); break;
-      case Key::down: move(0, 4); break;
-      case Key::left: move(-4, 0); break;
-      case Key::right: move(4, 0); break;
-      case Key::escape:
-        mode_ = ConsoleMode::normal;
-        box_.reset();
-        return out;
-      case Key::enter:
-        out.push_back(action::Select{box_frame_.frame_id, b, box_frame_.width, box_frame_.height,
-                                     box_frame_.has_frame_id});
-        mode_ = ConsoleMode::normal;
-        box_.reset();
-        return out;
-      case Key::backspace: break;
-      case Key::character:
-        switch (k.ch) {
-          case 'H': move(-16, 0); break;
-          case 'L': move(16, 0); break;
-          case 'K': move(0, -16); break;
-          case 'J': move(0, 16); break;
-          case '+': case '=': grow(4, 4); break;
-          case '-': grow(-4, -4); break;
-          case 'w': grow(-4, 0); break;
-          case 'W': grow(4, 0); break;
-          case 'e': grow(0, -4); break;
-          case 'E': grow(0, 4); break;
-          default: break;
-        }
-        break;
-    }
-    clamp_box();
-    return out;
+  switch (mode_) {
+    case ConsoleMode::prompt_upload:
+    case ConsoleMode::prompt_param: return on_prompt_key(k);
+    case ConsoleMode::select: return on_select_key(k);
+    case ConsoleMode::normal: break;
   }
+  return on_normal_key(k, shown, now);
+}
+
+// Arrows move the box by 4 px (HJKL by 16), + - w W e E resize it, Enter selects it, Escape drops it.
+std::vector<ConsoleAction> ConsoleController::on_select_key(KeyPress k) {
+  std::vector<ConsoleAction> out;
+  auto& b = *box_;
+  const auto move = [&](int dx, int dy) {
+    b.x += dx;
+    b.y += dy;
+  };
+  const auto grow = [&](int dw, int dh) {
+    b.x -= dw / 2;
+    b.y -= dh / 2;
+    b.w += dw;
+    b.h += dh;
+  };
+  switch (k.key) {
+    case Key::up: move(0, -4); break;
+    case Key::down: move(0, 4); break;
+    case Key::left: move(-4, 0); break;
+    case Key::right: move(4, 0); break;
+    case Key::escape:
+      mode_ = ConsoleMode::normal;
+      box_.reset();
+      return out;
+    case Key::enter:
+      out.push_back(action::Select{box_frame_.frame_id, b, box_frame_.width, box_frame_.height,
+                                   box_frame_.has_frame_id});
+      mode_ = ConsoleMode::normal;
+      box_.reset();
+      return out;
+    case Key::backspace: break;
+    case Key::character:
+      switch (k.ch) {
+        case 'H': move(-16, 0); break;
+        case 'L': move(16, 0); break;
+        case 'K': move(0, -16); break;
+        case 'J': move(0, 16); break;
+        case '+': case '=': grow(4, 4); break;
+        case '-': grow(-4, -4); break;
+        case 'w': grow(-4, 0); break;
+        case 'W': grow(4, 0); break;
+        case 'e': grow(0, -4); break;
+        case 'E': grow(0, 4); break;
+        default: break;
+      }
+      break;
+  }
+  clamp_box();
+  return out;
+}
+
+// Arrows jog the gimbal for jog_hold_; letters are the console's commands.
+std::vector<ConsoleAction> ConsoleController::on_normal_key(KeyPress k, const std::optional<ShownFrame>& shown,
+                                                            MonoTime now) {
+  std::vector<ConsoleAction> out;
   const auto jog = [&](double pitch, double yaw) {
     jog_ = ManualRates{pitch, yaw};
     jog_until_ = now + jog_hold_;
@@ -152,15 +166,7 @@ std::vector<ConsoleAction> ConsoleController::on_key(KeyPress k, const std::opti
         case 'u': mode_ = ConsoleMode::prompt_upload; break;
         case 'p': mode_ = ConsoleMode::prompt_param; break;
         case 's':
-          if (!shown || shown->width <= 0 || shown->height <= 0) {
-            out.push_back(action::Message{"no frame received yet: nothing to select in"});
-            break;
-          }
-          box_frame_ = *shown;
-          box_ = PixelRect{shown->width / 2 - box_px_ / 2, shown->height / 2 - box_px_ / 2, box_px_, box_px_};
-          mode_ = ConsoleMode::select;
-          jog_until_ = now;
-          clamp_box();
+          if (auto refused = start_selection(shown, now)) out.push_back(std::move(*refused));
           break;
         default: break;
       }
@@ -168,6 +174,19 @@ std::vector<ConsoleAction> ConsoleController::on_key(KeyPress k, const std::opti
     default: break;
   }
   return out;
+}
+
+std::optional<ConsoleAction> ConsoleController::start_selection(const std::optional<ShownFrame>& shown,
+                                                               MonoTime now) {
+  if (!shown || shown->width <= 0 || shown->height <= 0) {
+    return action::Message{"no frame received yet: nothing to select in"};
+  }
+  box_frame_ = *shown;
+  box_ = PixelRect{shown->width / 2 - box_px_ / 2, shown->height / 2 - box_px_ / 2, box_px_, box_px_};
+  mode_ = ConsoleMode::select;
+  jog_until_ = now;
+  clamp_box();
+  return std::nullopt;
 }
 
 }  // namespace skytrack::gcs

@@ -89,6 +89,10 @@ class ConsoleController {
  private:
   void clamp_box();
   std::vector<ConsoleAction> on_prompt_key(KeyPress k);
+  std::vector<ConsoleAction> on_select_key(KeyPress k);
+  std::vector<ConsoleAction> on_normal_key(KeyPress k, const std::optional<ShownFrame>& shown, MonoTime now);
+  // 's': a box of box_px_ in the middle of the shown frame, or a message when none has arrived.
+  std::optional<ConsoleAction> start_selection(const std::optional<ShownFrame>& shown, MonoTime now);
 
   int box_px_;
   double jog_rate_;
