@@ -1,48 +1,14 @@
-// GroundStation's protocol logic with no sockets: messages in, messages out, a FakeClock stepped by hand.
+// GroundStation's protocol logic with no sockets: messages in, messages out, a FakeClock stepped by hand
+// (station_fixture.hpp). Heartbeats, discovery, commands, manual rates, time sync, links, parameters,
+// status text and video requests; selections are in test_ground_station_selection.cpp.
 #include <gtest/gtest.h>
 
 #include <utility>
 
-#include "skytrack/gcs/client/ground_station.hpp"
+#include "station_fixture.hpp"
 
-namespace skytrack::gcs {
+namespace skytrack::gcs::station_test {
 namespace {
-using namespace std::chrono_literals;
-namespace msg = protocol::msg;
-
-constexpr std::uint8_t kCamera = std::to_underlying(protocol::MavComponent::CAMERA);
-constexpr std::uint8_t kGimbal = std::to_underlying(protocol::MavComponent::GIMBAL);
-constexpr std::uint16_t kStopTracking = std::to_underlying(protocol::MavCmd::CAMERA_STOP_TRACKING);
-
-class Station : public ::testing::Test {
- protected:
-  Station() {
-    gs.set_sink([this](const protocol::Message& m, link::Priority p) { out.push_back({m, p}); });
-  }
-  template <class M>
-  std::vector<M> sent() const {
-    std::vector<M> v;
-    for (const auto& [m, p] : out) {
-      if (const auto* x = std::get_if<M>(&m)) v.push_back(*x);
-    }
-    return v;
-  }
-  void run_for(std::chrono::milliseconds d) {
-    for (auto t = 0ms; t < d; t += 10ms) {
-      clock.advance(10ms);
-      gs.tick();
-    }
-  }
-  void heartbeat_from_payload() {
-    msg::Heartbeat hb;
-    hb.type = std::to_underlying(protocol::MavType::CAMERA);
-    gs.on_message(hb, 1, kCamera);
-  }
-  FakeClock clock;
-  GcsConfig config;
-  GroundStation gs{config, clock};
-  std::vector<std::pair<protocol::Message, link::Priority>> out;
-};
 
 TEST_F(Station, HeartbeatsAtOneHertz) {
   run_for(5000ms);
@@ -109,27 +75,6 @@ TEST_F(Station, AckFromAnotherComponentDoesNotCount) {
   EXPECT_FALSE(gs.command_outcome(id).has_value());
   gs.on_message(ack, 2, kCamera);  // another vehicle
   EXPECT_FALSE(gs.command_outcome(id).has_value());
-}
-
-TEST_F(Station, SelectionNamesItsFrameAndIsResentUntilAnswered) {
-  const auto id = gs.select(777, PixelRect{10, 20, 30, 40}, 640, 480);
-  run_for(2500ms);
-  const auto sel = sent<msg::SkytrackTrackSelection>();
-  ASSERT_GE(sel.size(), 3u);
-  EXPECT_EQ(sel[0].frame_id, 777u);
-  EXPECT_EQ(sel[0].x, 10);
-  EXPECT_EQ(sel[0].height, 40);
-  EXPECT_EQ(sel[0].frame_width, 640);
-  EXPECT_EQ(sel[1].request_id, sel[0].request_id) << "a resend keeps the request id";
-  msg::SkytrackSelectionResult r;
-  r.request_id = id;
-  r.frame_id = 777;
-  r.result = std::to_underlying(protocol::SkytrackSelectionStatus::UNKNOWN_FRAME);
-  gs.on_message(r, 1, kCamera);
-  const auto o = gs.selection_outcome(id);
-  ASSERT_TRUE(o.has_value());
-  EXPECT_FALSE(o->accepted());
-  EXPECT_TRUE(o->describe().starts_with("UNKNOWN_FRAME")) << o->describe();
 }
 
 TEST_F(Station, ManualRatesAreKeptAliveAndStopWithOneZero) {
@@ -234,40 +179,6 @@ TEST_F(Station, ParameterRefusalEndsThePendingSetWithThePayloadsReason) {
   EXPECT_EQ(sent<msg::ParamSet>().size(), before) << "a refused set is not resent";
 }
 
-TEST_F(Station, EmptyTemplateIsRefusedBeforeSending) {
-  transfer::TemplateImage empty;
-  auto r = gs.upload_template(empty);
-  EXPECT_FALSE(r.has_value());
-}
-
-}  // namespace
-}  // namespace skytrack::gcs
-
-namespace skytrack::gcs {
-namespace {
-
-TEST_F(Station, SelectionOnAScaledFrameIsSentInCameraPixels) {
-  msg::SkytrackTrackerStatus s;
-  s.frame_width = 640;
-  s.frame_height = 480;
-  gs.on_message(s, 1, kCamera);
-  gs.select(5, PixelRect{100, 50, 20, 10}, 320, 240);  // drawn on a half-size sampled frame
-  const auto sel = sent<msg::SkytrackTrackSelection>();
-  ASSERT_EQ(sel.size(), 1u);
-  EXPECT_EQ(sel[0].x, 200);
-  EXPECT_EQ(sel[0].y, 100);
-  EXPECT_EQ(sel[0].width, 40);
-  EXPECT_EQ(sel[0].height, 20);
-  EXPECT_EQ(sel[0].frame_width, 640);
-  EXPECT_EQ(sel[0].frame_height, 480);
-}
-
-}  // namespace
-}  // namespace skytrack::gcs
-
-namespace skytrack::gcs {
-namespace {
-
 TEST_F(Station, StatustextOnBothLinksIsLoggedOnce) {
   msg::Statustext t;
   protocol::wire::set_text(t.text, "target locked");
@@ -283,12 +194,6 @@ TEST_F(Station, StatustextOnBothLinksIsLoggedOnce) {
   for (const auto& e : gs.view().events) n += e == "INFO: target locked" ? 1 : 0;
   EXPECT_EQ(n, 2);
 }
-
-}  // namespace
-}  // namespace skytrack::gcs
-
-namespace skytrack::gcs {
-namespace {
 
 // With the downlink out, the tracker's state reaches the ground only as the slow-link summary, whose
 // tracking_status is a CAMERA_TRACKING_STATUS_FLAGS bitmask.
@@ -326,25 +231,6 @@ TEST_F(Station, SlowLinkSummaryShowsCoastingAndSearchingWhenTheDownlinkIsOut) {
   summary.tracking_status = bits(F::ERROR);
   gs.on_message(summary, 1, kCamera);
   EXPECT_EQ(gs.view().tracker.state, "TRACKING");
-}
-
-// A live picture is 320x240 of a 640x480 camera (CAMERA_INFORMATION), and no tracker status has said the
-// camera's size yet: the box goes up in the camera's pixels all the same.
-TEST_F(Station, SelectionOnALivePictureIsScaledToTheCameraInformationSize) {
-  msg::CameraInformation ci;
-  ci.resolution_h = 640;
-  ci.resolution_v = 480;
-  gs.on_message(ci, 1, 100);
-  gs.select(9001, PixelRect{30, 40, 24, 16}, 320, 240);
-  const auto sel = sent<msg::SkytrackTrackSelection>();
-  ASSERT_EQ(sel.size(), 1u);
-  EXPECT_EQ(sel[0].frame_id, 9001u);
-  EXPECT_EQ(sel[0].x, 60);
-  EXPECT_EQ(sel[0].y, 80);
-  EXPECT_EQ(sel[0].width, 48);
-  EXPECT_EQ(sel[0].height, 32);
-  EXPECT_EQ(sel[0].frame_width, 640);
-  EXPECT_EQ(sel[0].frame_height, 480);
 }
 
 std::vector<msg::CommandLong> video_requests(const std::vector<msg::CommandLong>& sent) {
@@ -410,93 +296,4 @@ TEST_F(Station, NoVideoRequestsWithoutAStreamOrWithVideoOffAndAFewDozenAtMost) {
 }
 
 }  // namespace
-}  // namespace skytrack::gcs
-
-#include <opencv2/imgcodecs.hpp>
-
-#include "skytrack/transfer/frame_transfer.hpp"
-
-namespace skytrack::gcs {
-namespace {
-
-// The paper's way as the fallback: the payload no longer has the selected frame, so the ground cuts the
-// patch from its own copy and uploads it with where it was cut; a real TemplateReceiver stands for the
-// payload's side of the transfer.
-TEST_F(Station, UnknownFrameFallsBackToUploadingTheGroundsOwnPatchWithItsPlace) {
-  msg::SkytrackTrackerStatus s;  // the camera is 640x480; sampled frames come down at 320x240
-  s.frame_width = 640;
-  s.frame_height = 480;
-  gs.on_message(s, 1, 100);
-  cv::Mat shown(240, 320, CV_8UC1);
-  cv::randu(shown, 0, 255);
-  std::vector<std::uint8_t> jpeg;
-  ASSERT_TRUE(cv::imencode(".jpg", shown, jpeg, {cv::IMWRITE_JPEG_QUALITY, 95}));
-  for (const auto& chunk : transfer::chunk_frame({4242, 0, 320, 240}, jpeg)) gs.on_message(chunk, 1, 100);
-  ASSERT_TRUE(gs.latest_frame().has_value());
-
-  const auto id = gs.select(4242, PixelRect{100, 50, 11, 18}, 320, 240);
-  msg::SkytrackSelectionResult r;
-  r.request_id = id;
-  r.frame_id = 4242;
-  r.result = static_cast<std::uint8_t>(protocol::SkytrackSelectionStatus::UNKNOWN_FRAME);
-  gs.on_message(r, 1, 100);
-  EXPECT_FALSE(gs.selection_outcome(id).has_value()) << "not final: the fallback upload is under way";
-
-  transfer::TemplateReceiver payload;
-  std::optional<msg::SkytrackTemplateBegin> begin;
-  std::optional<transfer::TemplateImage> received;
-  for (int i = 0; i < 200 && !received; ++i) {
-    clock.advance(10ms);
-    gs.tick();
-    while (auto m = gs.next_bulk()) {
-      std::optional<msg::SkytrackTemplateAck> ack;
-      if (const auto* b = std::get_if<msg::SkytrackTemplateBegin>(&*m)) {
-        begin = *b;
-        ack = payload.on_begin(*b, 255, 190, clock.now());
-      } else if (const auto* c = std::get_if<msg::SkytrackTemplateChunk>(&*m)) {
-        ack = payload.on_chunk(*c, clock.now());
-      }
-      if (ack) gs.on_message(*ack, 1, 100);
-      if ((received = payload.take_completed())) break;
-    }
-  }
-  ASSERT_TRUE(begin.has_value()) << "no upload started";
-  ASSERT_TRUE(received.has_value()) << "the upload did not complete";
-  // Where it was cut, in camera pixels: the payload searches there and scales the patch to that box.
-  EXPECT_EQ(begin->frame_id, 4242u);
-  EXPECT_EQ(begin->box_x, 200);
-  EXPECT_EQ(begin->box_y, 100);
-  EXPECT_EQ(begin->box_width, 22);
-  EXPECT_EQ(begin->box_height, 36);
-  // The patch is the ground's copy under the box, grey, at the size shown.
-  EXPECT_EQ(received->width, 11);
-  EXPECT_EQ(received->height, 18);
-  cv::Mat decoded = cv::imdecode(jpeg, cv::IMREAD_GRAYSCALE);
-  const cv::Mat expected = decoded(cv::Rect(100, 50, 11, 18)).clone();
-  EXPECT_EQ(std::vector<std::uint8_t>(expected.datastart, expected.dataend), received->bytes);
-
-  gs.on_message(payload.finish(static_cast<std::uint8_t>(protocol::SkytrackTransferStatus::COMPLETE)), 1, 100);
-  run_for(20ms);
-  const auto o = gs.selection_outcome(id);
-  ASSERT_TRUE(o.has_value());
-  EXPECT_TRUE(o->fell_back);
-  EXPECT_TRUE(o->accepted()) << o->describe();
-}
-
-TEST_F(Station, UnknownFrameForAFrameThisStationNeverSawStaysARefusal) {
-  const auto id = gs.select(99, PixelRect{10, 10, 20, 20}, 320, 240);
-  msg::SkytrackSelectionResult r;
-  r.request_id = id;
-  r.frame_id = 99;
-  r.result = static_cast<std::uint8_t>(protocol::SkytrackSelectionStatus::UNKNOWN_FRAME);
-  gs.on_message(r, 1, 100);
-  const auto o = gs.selection_outcome(id);
-  ASSERT_TRUE(o.has_value());
-  EXPECT_FALSE(o->accepted());
-  EXPECT_FALSE(o->fell_back);
-  EXPECT_NE(o->describe().find("did not receive that frame"), std::string::npos) << o->describe();
-  EXPECT_FALSE(gs.next_bulk().has_value());
-}
-
-}  // namespace
-}  // namespace skytrack::gcs
+}  // namespace skytrack::gcs::station_test
