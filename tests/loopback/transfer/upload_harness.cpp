@@ -79,6 +79,94 @@ link::RateLimiterConfig limiter_config(double rate_bps) {
   return rl;
 }
 
+protocol::Signer signer(const protocol::SigningKey& key, std::uint8_t link_id, const Clock& clock) {
+  auto s = protocol::Signer::create(key, link_id, clock);
+  if (!s) throw std::runtime_error("signer");
+  return std::move(*s);
+}
+
+struct Ports {
+  std::uint16_t ground;   // the ground's socket, which sends to the link's A side
+  std::uint16_t link_a;
+  std::uint16_t payload;  // replies go back to the link's B socket
+};
+
+// Both ends of the signed link: the ground's and the payload's socket, signer (a key from the seed),
+// strict receiver and paced sender at the line rate.
+struct SignedEnds {
+  SignedEnds(const UploadRun& run, link::EventLoop& loop, const Clock& clock, Ports ports)
+      : ground{udp(ports.ground, ports.link_a)},
+        payload{udp(ports.payload, std::nullopt)},
+        key{protocol::SigningKey::from_passphrase("skytrack loopback " + std::to_string(run.seed))},
+        ground_signer{signer(key, 1, clock)},
+        payload_signer{signer(key, 2, clock)},
+        at_payload{key, clock},
+        at_ground{key, clock},
+        uplink{loop, *ground, limiter_config(run.rate_bps), kGcsSystem, &ground_signer},
+        downlink{loop, *payload, limiter_config(run.rate_bps), kPayloadSystem, &payload_signer} {}
+  std::unique_ptr<link::UdpTransport> ground;
+  std::unique_ptr<link::UdpTransport> payload;
+  protocol::SigningKey key;
+  protocol::Signer ground_signer;
+  protocol::Signer payload_signer;
+  StrictReceiver at_payload;
+  StrictReceiver at_ground;
+  protocol::PacedSender uplink;
+  protocol::PacedSender downlink;
+};
+
+// What the receiving ends refused: bad frames at the payload, replays both ways.
+void count_refusals(const SignedEnds& ends, UploadOutcome& out) {
+  out.frames_rejected = ends.at_payload.verifier.stats().rejected() + ends.at_payload.parser.stats().bad_crc;
+  out.replayed_copies = ends.at_payload.copies + ends.at_ground.copies;
+  out.replay_refusals = ends.at_payload.refused_new + ends.at_ground.refused_new;
+}
+
+// skytrack-link between the ground (A, which listens on link_a) and the payload (B, sent to payload_port
+// from link_b), at run.rate_bps with run.link_flags.
+std::vector<std::string> link_argv(const UploadRun& run, std::uint16_t link_a, std::uint16_t link_b,
+                                   std::uint16_t payload_port) {
+  std::vector<std::string> argv{program("skytrack-link").string(),
+                                "--a", "udpin:127.0.0.1:" + std::to_string(link_a),
+                                "--b", "udp:127.0.0.1:" + std::to_string(payload_port) + "@" + std::to_string(link_b),
+                                "--seed", std::to_string(run.seed),
+                                "--rate-bps", std::to_string(run.rate_bps)};
+  argv.insert(argv.end(), run.link_flags.begin(), run.link_flags.end());
+  return argv;
+}
+
+// One period of both sides' chatter (UploadRun::chatter_period says what and at which priority).
+void send_chatter(protocol::PacedSender& uplink, protocol::PacedSender& downlink) {
+  msg::Heartbeat hb{};
+  hb.type = 6;  // MAV_TYPE_GCS
+  (void)uplink.send(kGcsComponent, hb, link::Priority::command);
+  msg::GimbalManagerSetManualControl sp{};
+  sp.target_system = kPayloadSystem;
+  sp.pitch = sp.yaw = NAN;
+  sp.pitch_rate = 0.1F;
+  (void)uplink.send(kGcsComponent, sp, link::Priority::setpoint);
+  msg::Heartbeat camera{};
+  camera.type = 30;  // MAV_TYPE_CAMERA
+  (void)downlink.send(kCameraComponent, camera, link::Priority::setpoint);
+  (void)downlink.send(kGimbalComponent, msg::Heartbeat{}, link::Priority::setpoint);
+  (void)downlink.send(kCameraComponent, msg::CameraTrackingImageStatus{}, link::Priority::bulk);
+}
+
+// The payload's receiver on one verified frame: the ACK to send, if any; a completed template is
+// compared with what was sent.
+std::optional<msg::SkytrackTemplateAck> receive(transfer::TemplateReceiver& receiver, const protocol::Frame& f,
+                                                const transfer::TemplateImage& sent, MonoTime now,
+                                                UploadOutcome& out) {
+  std::optional<msg::SkytrackTemplateAck> ack;
+  if (auto b = f.as<msg::SkytrackTemplateBegin>()) ack = receiver.on_begin(*b, f.sysid, f.compid, now);
+  if (auto c = f.as<msg::SkytrackTemplateChunk>()) ack = receiver.on_chunk(*c, now);
+  if (auto done = receiver.take_completed()) {
+    out.byte_identical = done->bytes == sent.bytes && done->width == sent.width;
+    ack = receiver.finish(1 /* SKYTRACK_TRANSFER_STATUS_COMPLETE */);
+  }
+  return ack;
+}
+
 }  // namespace
 
 transfer::TemplateImage textured_patch(std::uint16_t width, std::uint16_t height, std::uint32_t seed) {
@@ -106,29 +194,15 @@ UploadOutcome run_upload(const UploadRun& run) {
   const std::uint16_t ground_port = free_udp_port();
   const std::uint16_t payload_port = free_udp_port();
 
-  std::vector<std::string> argv{program("skytrack-link").string(),
-                                "--a", "udpin:127.0.0.1:" + std::to_string(link_a),
-                                "--b", "udp:127.0.0.1:" + std::to_string(payload_port) + "@" + std::to_string(link_b),
-                                "--seed", std::to_string(run.seed),
-                                "--rate-bps", std::to_string(run.rate_bps)};
-  argv.insert(argv.end(), run.link_flags.begin(), run.link_flags.end());
+  const auto argv = link_argv(run, link_a, link_b, payload_port);
   Process link_process{"skytrack-link-" + std::to_string(run.seed), argv, run.work_dir};
   if (!link_process.wait_for_output("skytrack-link ready", 10s)) throw std::runtime_error("skytrack-link did not start: " + link_process.stderr_text());
 
-  auto ground = udp(ground_port, link_a);
-  auto payload = udp(payload_port, std::nullopt);  // replies go back to the link's B socket
   auto loop_or = link::EventLoop::create(clock);
   if (!loop_or) throw std::runtime_error("event loop: " + loop_or.error().message());
   auto& loop = **loop_or;
-
-  const auto key = protocol::SigningKey::from_passphrase("skytrack loopback " + std::to_string(run.seed));
-  auto ground_signer = protocol::Signer::create(key, 1, clock);
-  auto payload_signer = protocol::Signer::create(key, 2, clock);
-  if (!ground_signer || !payload_signer) throw std::runtime_error("signer");
-  StrictReceiver at_payload{key, clock};
-  StrictReceiver at_ground{key, clock};
-  protocol::PacedSender uplink{loop, *ground, limiter_config(run.rate_bps), kGcsSystem, &*ground_signer};
-  protocol::PacedSender downlink{loop, *payload, limiter_config(run.rate_bps), kPayloadSystem, &*payload_signer};
+  SignedEnds ends{run, loop, clock, {ground_port, link_a, payload_port}};
+  auto& [ground, payload, key, ground_signer, payload_signer, at_payload, at_ground, uplink, downlink] = ends;
 
   UploadOutcome out;
   uplink.set_on_sent([&](std::span<const std::uint8_t> frame, link::Priority) { out.wire_bytes_sent += frame.size(); });
@@ -138,6 +212,12 @@ UploadOutcome run_upload(const UploadRun& run) {
   transfer::TemplateReceiver receiver;
   const MonoTime started = clock.now();
   std::optional<MonoTime> finished;
+  const auto stop_when_done = [&] {  // the upload completed or failed: the run is over
+    if (sender.state() != transfer::UploadState::InProgress && !finished) {
+      finished = clock.now();
+      loop.stop();
+    }
+  };
 
   // Ground: hand the sender's next message to the link only when the bulk queue is empty, so that
   // "sent" means on the wire (the sender's round-trip timing depends on it) and a retransmission
@@ -152,21 +232,7 @@ UploadOutcome run_upload(const UploadRun& run) {
   uplink.set_on_bulk_space(pump);
   loop.call_every(10ms, [&] { pump(); });
   if (run.chatter_period > 0ms) {
-    loop.call_every(run.chatter_period, [&] {
-      msg::Heartbeat hb{};
-      hb.type = 6;  // MAV_TYPE_GCS
-      (void)uplink.send(kGcsComponent, hb, link::Priority::command);
-      msg::GimbalManagerSetManualControl sp{};
-      sp.target_system = kPayloadSystem;
-      sp.pitch = sp.yaw = NAN;
-      sp.pitch_rate = 0.1F;
-      (void)uplink.send(kGcsComponent, sp, link::Priority::setpoint);
-      msg::Heartbeat camera{};
-      camera.type = 30;  // MAV_TYPE_CAMERA
-      (void)downlink.send(kCameraComponent, camera, link::Priority::setpoint);
-      (void)downlink.send(kGimbalComponent, msg::Heartbeat{}, link::Priority::setpoint);
-      (void)downlink.send(kCameraComponent, msg::CameraTrackingImageStatus{}, link::Priority::bulk);
-    });
+    loop.call_every(run.chatter_period, [&] { send_chatter(uplink, downlink); });
   }
 
   // Payload: receive, answer with ACKs on the command priority (they are small and unblock the sender).
@@ -175,14 +241,7 @@ UploadOutcome run_upload(const UploadRun& run) {
   };
   (void)loop.watch(payload->fd(), link::IoEvents::readable, [&](link::IoEvents) {
     at_payload.drain(*payload, [&](const protocol::Frame& f) {
-      std::optional<msg::SkytrackTemplateAck> ack;
-      if (auto b = f.as<msg::SkytrackTemplateBegin>()) ack = receiver.on_begin(*b, f.sysid, f.compid, clock.now());
-      if (auto c = f.as<msg::SkytrackTemplateChunk>()) ack = receiver.on_chunk(*c, clock.now());
-      if (auto done = receiver.take_completed()) {
-        out.byte_identical = done->bytes == run.image.bytes && done->width == run.image.width;
-        ack = receiver.finish(1 /* SKYTRACK_TRANSFER_STATUS_COMPLETE */);
-      }
-      if (ack) send_ack(*ack);
+      if (auto ack = receive(receiver, f, run.image, clock.now(), out)) send_ack(*ack);
     });
   });
   loop.call_every(50ms, [&] {
@@ -192,28 +251,18 @@ UploadOutcome run_upload(const UploadRun& run) {
   (void)loop.watch(ground->fd(), link::IoEvents::readable, [&](link::IoEvents) {
     at_ground.drain(*ground, [&](const protocol::Frame& f) {
       if (auto a = f.as<msg::SkytrackTemplateAck>()) sender.on_ack(*a, clock.now());
-      if (sender.state() != transfer::UploadState::InProgress && !finished) {
-        finished = clock.now();
-        loop.stop();
-      }
+      stop_when_done();
     });
     pump();
   });
-  loop.call_every(100ms, [&] {
-    if (sender.state() != transfer::UploadState::InProgress && !finished) {
-      finished = clock.now();
-      loop.stop();
-    }
-  });
+  loop.call_every(100ms, stop_when_done);
   pump();
   loop.run_for(run.limit);
 
   out.state = sender.state();
   out.seconds = seconds_between(started, finished.value_or(clock.now()));
   out.progress = sender.progress();
-  out.frames_rejected = at_payload.verifier.stats().rejected() + at_payload.parser.stats().bad_crc;
-  out.replayed_copies = at_payload.copies + at_ground.copies;
-  out.replay_refusals = at_payload.refused_new + at_ground.refused_new;
+  count_refusals(ends, out);
   link_process.stop();
   out.link_output = link_process.stdout_text() + link_process.stderr_text();
   return out;
