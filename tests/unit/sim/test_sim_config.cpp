@@ -21,9 +21,20 @@ struct BadCase {
 
 TEST(SimConfig, DefaultIsValid) { EXPECT_TRUE(skytrack::sim::default_sim_config().validate().empty()); }
 
-TEST(SimConfig, ValidateNamesEveryBadField) {
-  using skytrack::sim::PathKind;
-  const std::vector<BadCase> cases{
+// Each case spoils one field of the default; validate() must name exactly that field, with a message.
+void expect_each_names_its_field(const std::vector<BadCase>& cases) {
+  for (const auto& bad : cases) {
+    SimConfig c = skytrack::sim::default_sim_config();
+    bad.spoil(c);
+    const auto r = c.validate();
+    ASSERT_EQ(r.size(), 1U) << bad.field << ": " << skytrack::to_string(r);
+    EXPECT_EQ(r.front().field, bad.field) << skytrack::to_string(r);
+    EXPECT_FALSE(r.front().message.empty());
+  }
+}
+
+TEST(SimConfig, ValidateNamesEveryBadCameraAircraftAndGroundField) {
+  expect_each_names_its_field({
       {"camera.width_px", [](SimConfig& c) { c.camera.width_px = 0; }},
       {"camera.height_px", [](SimConfig& c) { c.camera.height_px = 100000; }},
       {"camera.width_px", [](SimConfig& c) { c.camera.width_px = 8192; }},  // the 8192 x 8192 camera
@@ -41,6 +52,12 @@ TEST(SimConfig, ValidateNamesEveryBadField) {
       {"aircraft.vy_mps", [](SimConfig& c) { c.aircraft.vy_mps = -1000; }},
       {"ground.metres_per_pixel", [](SimConfig& c) { c.ground.metres_per_pixel = 0; }},
       {"ground.procedural_size_px", [](SimConfig& c) { c.ground.procedural_size_px = 10; }},
+  });
+}
+
+TEST(SimConfig, ValidateNamesEveryBadTargetAndPathField) {
+  using skytrack::sim::PathKind;
+  expect_each_names_its_field({
       {"target.length_m", [](SimConfig& c) { c.target.length_m = 0; }},
       {"target.path.centre_x_m", [](SimConfig& c) { c.target.path.centre_x_m = 1e9; }},
       {"target.path.centre_y_m", [](SimConfig& c) { c.target.path.centre_y_m = -1e9; }},
@@ -68,6 +85,11 @@ TEST(SimConfig, ValidateNamesEveryBadField) {
          c.target.path.kind = PathKind::waypoints;
          c.target.path.waypoints = {{0, 0, 5}, {0.1, 0, 5}, {0, 10, 5}};
        }},
+  });
+}
+
+TEST(SimConfig, ValidateNamesEveryBadDecoyAndEffectField) {
+  expect_each_names_its_field({
       {"decoys[0].tint_bgr",
        [](SimConfig& c) {
          c.decoys.resize(1);
@@ -115,15 +137,7 @@ TEST(SimConfig, ValidateNamesEveryBadField) {
          c.effects.occluders.resize(1);
          c.effects.occluders[0].radius_m = 0;
        }},
-  };
-  for (const auto& bad : cases) {
-    SimConfig c = skytrack::sim::default_sim_config();
-    bad.spoil(c);
-    const auto r = c.validate();
-    ASSERT_EQ(r.size(), 1U) << bad.field << ": " << skytrack::to_string(r);
-    EXPECT_EQ(r.front().field, bad.field) << skytrack::to_string(r);
-    EXPECT_FALSE(r.front().message.empty());
-  }
+  });
 }
 
 TEST(SimConfig, EmbeddedDefaultEqualsTheDocumentedFile) {
