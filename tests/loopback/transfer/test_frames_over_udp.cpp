@@ -18,6 +18,22 @@
 using namespace std::chrono_literals;
 using namespace skytrack;
 
+namespace {
+
+// A UDP socket on 127.0.0.1 (port 0: any), sending to `remote` when given.
+std::unique_ptr<link::UdpTransport> loopback_udp(std::uint16_t port, std::optional<std::uint16_t> remote,
+                                                 int receive_buffer_bytes = 0) {
+  link::UdpOptions o;
+  o.bind = link::UdpAddress{0x7F000001, port};
+  if (remote) o.remote = link::UdpAddress{0x7F000001, *remote};
+  o.receive_buffer_bytes = receive_buffer_bytes;  // SO_RCVBUF when > 0
+  auto t = link::UdpTransport::open(o);
+  if (!t) throw std::runtime_error("udp open: " + t.error().message());
+  return std::move(*t);
+}
+
+}  // namespace
+
 TEST(FramesOverUdp, TenPercentLossDropsIncompleteFramesAndKeepsMemoryBounded) {
   test::TempDir dir;
   const std::uint32_t seed = 424242;
@@ -35,15 +51,9 @@ TEST(FramesOverUdp, TenPercentLossDropsIncompleteFramesAndKeepsMemoryBounded) {
 
   SystemClock clock;
   auto loop = std::move(*link::EventLoop::create(clock));
-  link::UdpOptions payload_opts;
-  payload_opts.bind = link::UdpAddress{0x7F000001, 0};
-  payload_opts.remote = link::UdpAddress{0x7F000001, link_in};
-  auto payload = std::move(*link::UdpTransport::open(payload_opts));
+  auto payload = loopback_udp(0, link_in);
   link::BatchingTransport batched{*loop, *payload, link::BatchConfig{}};
-  link::UdpOptions ground_opts;
-  ground_opts.bind = link::UdpAddress{0x7F000001, ground_port};
-  ground_opts.receive_buffer_bytes = 4 << 20;
-  auto ground = std::move(*link::UdpTransport::open(ground_opts));
+  auto ground = loopback_udp(ground_port, std::nullopt, 4 << 20);
 
   protocol::Encoder enc{1, 100};
   protocol::StreamParser parser;
