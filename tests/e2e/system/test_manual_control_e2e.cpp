@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <functional>
 #include <sstream>
 #include <thread>
 
@@ -119,9 +120,9 @@ Rates rates_between(const std::vector<AttitudeSample>& s, const PayloadTime& pt,
   return r;
 }
 
-}  // namespace
-
-TEST(EndToEnd, ManualControlVirtualJoystickMovesTheGimbalAndEveryWayOfLettingGoStopsIt) {
+// The payload's configuration under test: the sim gimbal with its delays, the watchdogs, attitude often
+// (time resolution) and little else, so a frozen ground station's socket holds what arrives.
+SystemOptions manual_control_system() {
   SystemOptions o;
   o.seed = 605;
   o.uplink_flags = {"--rate-bps", "57600", "--latency-ms", std::to_string(kLinkLatencyMs)};
@@ -131,12 +132,117 @@ TEST(EndToEnd, ManualControlVirtualJoystickMovesTheGimbalAndEveryWayOfLettingGoS
          << " } }";
   o.gimbal_yaml = gimbal.str();
   std::ostringstream extra;
-  // Attitude often (time resolution); little else, so a frozen ground station's socket holds what arrives.
   extra << "watchdogs: { gcs_timeout_ms: " << kGcsTimeoutMs << ", setpoint_timeout_ms: " << kSetpointTimeoutMs << " }\n"
         << "telemetry: { attitude_hz: " << kAttitudeHz
         << ", tracker_status_hz: 2, tracking_status_hz: 1, manager_status_hz: 1, frames_hz: 0 }\n";
   o.extra_yaml = extra.str();
-  System sys{o};
+  return o;
+}
+
+// The operator's side once the payload is discovered, and the bounds derived from the configuration.
+struct Operator {
+  OperatorStation& op;
+  VirtualPad& stick;
+  std::function<void()> console_turn;  // what the console does between loop turns
+  PayloadTime pt;
+  double rate = 0;       // rad/s per axis at half deflection
+  double margin_ms = 0;  // on the payload's reaction to a stop, link latency included
+};
+
+// --- 1. deflect: half right, half back (pitch down); returns when the stick is let go ---
+void deflection_moves_the_gimbal_at_the_shaped_rate(Operator& o, MonoTime& release) {
+  const std::size_t mark = o.op.wire().size();
+  o.stick.set_axes(kHalf, kHalf);
+  const MonoTime deflect = o.op.now();
+  o.op.run_for(1500ms, o.console_turn);
+  release = o.op.now();
+  const auto r = rates_between(attitudes(o.op.wire(), mark), o.pt, deflect + 600ms, release);
+  std::cout << "manual: deflected right+down: pan " << r.pan << " rad/s (slope " << r.pan_slope << "), tilt "
+            << r.tilt << " rad/s (slope " << r.tilt_slope << "), expected +/-" << o.rate << ", " << r.n << " samples\n";
+  ASSERT_GT(r.n, 20U);
+  EXPECT_NEAR(r.pan, o.rate, 0.02 * o.rate) << "stick right = pan right at the shaped rate";
+  EXPECT_NEAR(r.tilt, -o.rate, 0.02 * o.rate) << "stick back = pitch down at the shaped rate";
+  EXPECT_NEAR(r.pan_slope, o.rate, 0.1 * o.rate) << "the reported angle moves at the reported rate";
+  EXPECT_NEAR(r.tilt_slope, -o.rate, 0.1 * o.rate);
+  const auto sent = setpoints(o.op.wire(), mark);
+  ASSERT_FALSE(sent.empty());
+  EXPECT_NEAR(sent.back().yaw_rate, shaped(kHalf), 1e-6);
+  EXPECT_NEAR(sent.back().pitch_rate, -shaped(kHalf), 1e-6);
+}
+
+// --- 2. release: the stick back to centre; one zero setpoint goes out, the gimbal stops ---
+void release_sends_one_zero_and_stops_the_gimbal(Operator& o, MonoTime release) {
+  const std::size_t mark = o.op.wire().size();
+  o.stick.set_axes(0, 0);
+  o.op.run_for(1500ms, o.console_turn);
+  ASSERT_TRUE(one_zero_then_silence(setpoints(o.op.wire(), mark), "release"));
+  const auto stop = stopped_from(attitudes(o.op.wire(), mark), o.pt, release, o.op.now());
+  ASSERT_TRUE(stop) << "the gimbal did not stop after release";
+  std::cout << "manual: release -> gimbal stopped in " << ms_between(release, *stop) << " ms (watchdog "
+            << kSetpointTimeoutMs << " ms)\n";
+  EXPECT_LT(ms_between(release, *stop), kSetpointTimeoutMs) << "release stops it within the watchdog time";
+}
+
+// --- 3. freeze mid-deflection: half left, half forward, then the ground station stops (no joystick
+// polling, no streamer, nothing sent: the whole console hangs), the payload's setpoint watchdog stops it ---
+void a_frozen_ground_station_is_stopped_by_the_setpoint_watchdog(Operator& o) {
+  const std::size_t mark = o.op.wire().size();
+  o.stick.set_axes(-kHalf, -kHalf);
+  const MonoTime deflect = o.op.now();
+  o.op.run_for(1000ms, o.console_turn);
+  const auto before_freeze = setpoints(o.op.wire(), mark);
+  ASSERT_FALSE(before_freeze.empty());
+  const MonoTime last_sent = before_freeze.back().at;
+  EXPECT_NEAR(before_freeze.back().yaw_rate, -shaped(kHalf), 1e-6);
+  EXPECT_NEAR(before_freeze.back().pitch_rate, shaped(kHalf), 1e-6);
+  const MonoTime freeze = o.op.now();
+  std::this_thread::sleep_for(std::chrono::milliseconds{kSetpointTimeoutMs} +
+                              std::chrono::milliseconds{static_cast<int>(o.margin_ms)} + 500ms);
+  const MonoTime thaw = o.op.now();
+  o.op.station().spin(0ms);  // read what queued up in the downlink socket (no joystick turn)
+  o.op.run_for(30ms);        // (the streamer resumes here: that is the thawed console, after the measurement)
+  const auto r = rates_between(attitudes(o.op.wire(), mark), o.pt, deflect + 600ms, freeze);
+  std::cout << "manual: deflected left+up: pan " << r.pan << " rad/s, tilt " << r.tilt << " rad/s\n";
+  EXPECT_NEAR(r.pan, -o.rate, 0.02 * o.rate) << "stick left = pan left";
+  EXPECT_NEAR(r.tilt, o.rate, 0.02 * o.rate) << "stick forward = pitch up";
+  const auto stop = stopped_from(attitudes(o.op.wire(), mark), o.pt, last_sent, thaw);
+  ASSERT_TRUE(stop) << "the payload's watchdog did not stop the gimbal while no setpoints came";
+  const double t = ms_between(last_sent, *stop);
+  std::cout << "manual: frozen mid-deflection -> gimbal stopped " << t << " ms after the last setpoint left "
+            << "(watchdog " << kSetpointTimeoutMs << " ms, bound " << kSetpointTimeoutMs + o.margin_ms << " ms)\n";
+  EXPECT_GE(t, kSetpointTimeoutMs) << "it kept the last rate until the watchdog fired";
+  EXPECT_LE(t, kSetpointTimeoutMs + o.margin_ms) << "the watchdog stops it within its time plus latency";
+}
+
+// --- 4. unplug while deflected: the ground station sends one zero at once ---
+void unplugging_sends_one_zero_at_once(Operator& o, gcs::SdlJoystick& reader) {
+  o.stick.set_axes(kHalf, kHalf);
+  o.op.run_for(800ms, o.console_turn);
+  const std::size_t mark = o.op.wire().size();
+  ASSERT_NE(setpoints(o.op.wire(), 0).back().yaw_rate, 0.0);
+  ASSERT_TRUE(o.stick.unplug()) << SDL_GetError();
+  const MonoTime unplugged = o.op.now();
+  o.op.run_for(1500ms, o.console_turn);
+  const auto zero = one_zero_then_silence(setpoints(o.op.wire(), mark), "unplug");
+  ASSERT_TRUE(zero);
+  MonoTime last_nonzero{};
+  for (const auto& sp : setpoints(o.op.wire(), 0)) {
+    if (sp.at < zero->at) last_nonzero = sp.at;
+  }
+  const auto stop = stopped_from(attitudes(o.op.wire(), mark), o.pt, unplugged, o.op.now());
+  ASSERT_TRUE(stop) << "the gimbal did not stop after unplug";
+  const double t = ms_between(unplugged, *stop);
+  std::cout << "manual: unplug (SDL_JoystickDetachVirtual) -> zero sent " << ms_between(unplugged, zero->at)
+            << " ms later, gimbal stopped in " << t << " ms\n";
+  // Stopped by the zero, before the watchdog could have fired on the last non-zero setpoint.
+  EXPECT_LT(ms_between(last_nonzero, *stop), kSetpointTimeoutMs);
+  EXPECT_FALSE(reader.poll().connected);
+}
+
+}  // namespace
+
+TEST(EndToEnd, ManualControlVirtualJoystickMovesTheGimbalAndEveryWayOfLettingGoStopsIt) {
+  System sys{manual_control_system()};
 
   // The ground station, its joystick reader and the virtual stick (SDL's joystick subsystem, no display).
   auto cfg = operator_config(sys);
@@ -149,120 +255,29 @@ TEST(EndToEnd, ManualControlVirtualJoystickMovesTheGimbalAndEveryWayOfLettingGoS
   skytrack::test::VirtualPad stick;
   ASSERT_TRUE(stick.plug()) << SDL_GetError();
   gcs::StickInterpreter interpreter{cfg.joystick};
-  bool polling = true;
-  const auto console_turn = [&] {  // what the console does between loop turns
-    if (!polling) return;
-    const auto out = interpreter.interpret((*reader)->poll());
-    op.gs().set_manual_rates(out.rates);
-  };
+  const auto console_turn = [&] { op.gs().set_manual_rates(interpreter.interpret((*reader)->poll()).rates); };
 
   ASSERT_TRUE(op.run_until([&] { return op.gs().view().camera_information && attitudes(op.wire()).size() > 20; }, 40s,
                            console_turn))
       << "the payload was not discovered:\n" << sys.payload().stderr_text();
   double fps = 0;
   ASSERT_TRUE(op.run_until([&] { return (fps = op.gs().view().tracker.fps) > 0; }, 10s, console_turn));
-  const PayloadTime pt{attitudes(op.wire())};
 
   // The bounds, from the configuration: after the payload decides to stop, the gimbal's rate is zero within
   // one frame (the loop commands once per frame), the slew from the commanded rate down (the law's rate
   // slew limit), the sim's command and measurement delays and one attitude period.
-  const double rate = shaped(kHalf) * kManRate;  // rad/s per axis at half deflection
+  const double rate = shaped(kHalf) * kManRate;
   const double react_ms = (1.0 / fps + rate / kMaxAccel + kSimCommandDelayS + kSimMeasurementDelayS + 1.0 / kAttitudeHz) * 1e3;
-  const double margin_ms = 3 * (react_ms + kLinkLatencyMs);  // generous: shared, loaded machine
+  Operator o{op, stick, console_turn, PayloadTime{attitudes(op.wire())}, rate, 3 * (react_ms + kLinkLatencyMs)};
   std::cout << "manual: camera " << fps << " fps, expected rate " << rate << " rad/s per axis, payload reaction "
             << react_ms << " ms + link " << kLinkLatencyMs << " ms, watchdog " << kSetpointTimeoutMs
-            << " ms, margin " << margin_ms << " ms\n";
+            << " ms, margin " << o.margin_ms << " ms\n";  // margin generous: shared, loaded machine
 
-  // --- 1. deflect: half right, half back (pitch down) ---
-  std::size_t mark = op.wire().size();
-  stick.set_axes(kHalf, kHalf);
-  const MonoTime deflect = op.now();
-  op.run_for(1500ms, console_turn);
-  const MonoTime release = op.now();
-  {
-    const auto r = rates_between(attitudes(op.wire(), mark), pt, deflect + 600ms, release);
-    std::cout << "manual: deflected right+down: pan " << r.pan << " rad/s (slope " << r.pan_slope << "), tilt "
-              << r.tilt << " rad/s (slope " << r.tilt_slope << "), expected +/-" << rate << ", " << r.n << " samples\n";
-    ASSERT_GT(r.n, 20U);
-    EXPECT_NEAR(r.pan, rate, 0.02 * rate) << "stick right = pan right at the shaped rate";
-    EXPECT_NEAR(r.tilt, -rate, 0.02 * rate) << "stick back = pitch down at the shaped rate";
-    EXPECT_NEAR(r.pan_slope, rate, 0.1 * rate) << "the reported angle moves at the reported rate";
-    EXPECT_NEAR(r.tilt_slope, -rate, 0.1 * rate);
-    const auto sent = setpoints(op.wire(), mark);
-    ASSERT_FALSE(sent.empty());
-    EXPECT_NEAR(sent.back().yaw_rate, shaped(kHalf), 1e-6);
-    EXPECT_NEAR(sent.back().pitch_rate, -shaped(kHalf), 1e-6);
-  }
-
-  // --- 2. release: the stick back to centre; one zero setpoint goes out, the gimbal stops ---
-  mark = op.wire().size();
-  stick.set_axes(0, 0);
-  op.run_for(1500ms, console_turn);
-  {
-    ASSERT_TRUE(one_zero_then_silence(setpoints(op.wire(), mark), "release"));
-    const auto stop = stopped_from(attitudes(op.wire(), mark), pt, release, op.now());
-    ASSERT_TRUE(stop) << "the gimbal did not stop after release";
-    std::cout << "manual: release -> gimbal stopped in " << ms_between(release, *stop) << " ms (watchdog "
-              << kSetpointTimeoutMs << " ms)\n";
-    EXPECT_LT(ms_between(release, *stop), kSetpointTimeoutMs) << "release stops it within the watchdog time";
-  }
-
-  // --- 3. freeze mid-deflection: half left, half forward, then the ground station stops (no joystick
-  // polling, no streamer, nothing sent: the whole console hangs), the payload's setpoint watchdog stops it ---
-  mark = op.wire().size();
-  stick.set_axes(-kHalf, -kHalf);
-  const MonoTime deflect2 = op.now();
-  op.run_for(1000ms, console_turn);
-  const auto before_freeze = setpoints(op.wire(), mark);
-  ASSERT_FALSE(before_freeze.empty());
-  const MonoTime last_sent = before_freeze.back().at;
-  EXPECT_NEAR(before_freeze.back().yaw_rate, -shaped(kHalf), 1e-6);
-  EXPECT_NEAR(before_freeze.back().pitch_rate, shaped(kHalf), 1e-6);
-  const MonoTime freeze = op.now();
-  std::this_thread::sleep_for(std::chrono::milliseconds{kSetpointTimeoutMs} +
-                              std::chrono::milliseconds{static_cast<int>(margin_ms)} + 500ms);
-  const MonoTime thaw = op.now();
-  op.station().spin(0ms);  // read what queued up in the downlink socket (no joystick turn)
-  op.run_for(30ms);        // (the streamer resumes here: that is the thawed console, after the measurement)
-  {
-    const auto r = rates_between(attitudes(op.wire(), mark), pt, deflect2 + 600ms, freeze);
-    std::cout << "manual: deflected left+up: pan " << r.pan << " rad/s, tilt " << r.tilt << " rad/s\n";
-    EXPECT_NEAR(r.pan, -rate, 0.02 * rate) << "stick left = pan left";
-    EXPECT_NEAR(r.tilt, rate, 0.02 * rate) << "stick forward = pitch up";
-    const auto during = attitudes(op.wire(), mark);
-    const auto stop = stopped_from(during, pt, last_sent, thaw);
-    ASSERT_TRUE(stop) << "the payload's watchdog did not stop the gimbal while no setpoints came";
-    const double t = ms_between(last_sent, *stop);
-    std::cout << "manual: frozen mid-deflection -> gimbal stopped " << t << " ms after the last setpoint left "
-              << "(watchdog " << kSetpointTimeoutMs << " ms, bound " << kSetpointTimeoutMs + margin_ms << " ms)\n";
-    EXPECT_GE(t, kSetpointTimeoutMs) << "it kept the last rate until the watchdog fired";
-    EXPECT_LE(t, kSetpointTimeoutMs + margin_ms) << "the watchdog stops it within its time plus latency";
-  }
-
-  // --- 4. unplug while deflected: the ground station sends one zero at once ---
-  stick.set_axes(kHalf, kHalf);
-  op.run_for(800ms, console_turn);
-  mark = op.wire().size();
-  ASSERT_NE(setpoints(op.wire(), 0).back().yaw_rate, 0.0);
-  ASSERT_TRUE(stick.unplug()) << SDL_GetError();
-  const MonoTime unplugged = op.now();
-  op.run_for(1500ms, console_turn);
-  {
-    const auto zero = one_zero_then_silence(setpoints(op.wire(), mark), "unplug");
-    ASSERT_TRUE(zero);
-    MonoTime last_nonzero{};
-    for (const auto& sp : setpoints(op.wire(), 0)) {
-      if (sp.at < zero->at) last_nonzero = sp.at;
-    }
-    const auto stop = stopped_from(attitudes(op.wire(), mark), pt, unplugged, op.now());
-    ASSERT_TRUE(stop) << "the gimbal did not stop after unplug";
-    const double t = ms_between(unplugged, *stop);
-    std::cout << "manual: unplug (SDL_JoystickDetachVirtual) -> zero sent " << ms_between(unplugged, zero->at)
-              << " ms later, gimbal stopped in " << t << " ms\n";
-    // Stopped by the zero, before the watchdog could have fired on the last non-zero setpoint.
-    EXPECT_LT(ms_between(last_nonzero, *stop), kSetpointTimeoutMs);
-    EXPECT_FALSE((*reader)->poll().connected);
-  }
+  MonoTime release{};
+  ASSERT_NO_FATAL_FAILURE(deflection_moves_the_gimbal_at_the_shaped_rate(o, release));
+  ASSERT_NO_FATAL_FAILURE(release_sends_one_zero_and_stops_the_gimbal(o, release));
+  ASSERT_NO_FATAL_FAILURE(a_frozen_ground_station_is_stopped_by_the_setpoint_watchdog(o));
+  ASSERT_NO_FATAL_FAILURE(unplugging_sends_one_zero_at_once(o, **reader));
 
   sys.payload().signal(SIGINT);
   ASSERT_TRUE(sys.payload().wait(15s));
