@@ -5,6 +5,8 @@
 #include <opencv2/tracking/tracking_legacy.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include <type_traits>
+
 #include "presets.hpp"
 
 namespace skytrack::eval::detail {
@@ -14,52 +16,27 @@ TrackerFailure failure(TrackerError code, std::string_view tracker, const cv::Ex
   return TrackerFailure{code, std::string{tracker} + ": " + e.what()};
 }
 
-// cv::Tracker (CSRT, KCF, MIL): init(frame, Rect), bool update(frame, Rect&).
-class ModernTracker final : public EvalTracker {
+// One OpenCV tracker. Cv is cv::Tracker (CSRT, KCF, MIL: void init(frame, Rect), bool update(frame, Rect&))
+// or cv::legacy::Tracker (MOSSE lives only there in 4.6: bool init(frame, Rect2d), bool update(frame, Rect2d&));
+// Box is the rectangle type its update() fills.
+template <typename Cv, typename Box>
+class OpenCvTracker final : public EvalTracker {
  public:
-  ModernTracker(std::string name, std::function<cv::Ptr<cv::Tracker>()> create)
+  static constexpr bool legacy = std::is_same_v<Cv, cv::legacy::Tracker>;
+
+  OpenCvTracker(std::string name, std::function<cv::Ptr<Cv>()> create)
       : name_{std::move(name)}, create_{std::move(create)} {}
 
   expected<void, TrackerFailure> init(const cv::Mat& frame, const cv::Rect& box, double /*t_s*/) override {
     try {
       tracker_ = create_();
-      tracker_->init(frame, box);
-    } catch (const cv::Exception& e) {
-      tracker_.reset();
-      return skytrack::unexpected(failure(TrackerError::InitFailed, name_, e));
-    }
-    return {};
-  }
-
-  expected<std::optional<cv::Rect2d>, TrackerFailure> update(const cv::Mat& frame, double /*t_s*/) override {
-    if (!tracker_) return skytrack::unexpected(TrackerFailure{TrackerError::UpdateFailed, name_ + ": not initialised"});
-    cv::Rect box;
-    try {
-      if (!tracker_->update(frame, box)) return std::optional<cv::Rect2d>{};
-    } catch (const cv::Exception& e) {
-      return skytrack::unexpected(failure(TrackerError::UpdateFailed, name_, e));
-    }
-    return std::optional<cv::Rect2d>{cv::Rect2d{box}};
-  }
-
- private:
-  std::string name_;
-  std::function<cv::Ptr<cv::Tracker>()> create_;
-  cv::Ptr<cv::Tracker> tracker_;
-};
-
-// cv::legacy::Tracker (MOSSE lives only there in 4.6): bool init(frame, Rect2d), bool update(frame, Rect2d&).
-class LegacyTracker final : public EvalTracker {
- public:
-  LegacyTracker(std::string name, std::function<cv::Ptr<cv::legacy::Tracker>()> create)
-      : name_{std::move(name)}, create_{std::move(create)} {}
-
-  expected<void, TrackerFailure> init(const cv::Mat& frame, const cv::Rect& box, double /*t_s*/) override {
-    try {
-      tracker_ = create_();
-      if (!tracker_->init(frame, cv::Rect2d{box})) {
-        tracker_.reset();
-        return skytrack::unexpected(TrackerFailure{TrackerError::InitFailed, name_ + ": init refused the box"});
+      if constexpr (legacy) {
+        if (!tracker_->init(frame, cv::Rect2d{box})) {
+          tracker_.reset();
+          return skytrack::unexpected(TrackerFailure{TrackerError::InitFailed, name_ + ": init refused the box"});
+        }
+      } else {
+        tracker_->init(frame, box);
       }
     } catch (const cv::Exception& e) {
       tracker_.reset();
@@ -70,20 +47,22 @@ class LegacyTracker final : public EvalTracker {
 
   expected<std::optional<cv::Rect2d>, TrackerFailure> update(const cv::Mat& frame, double /*t_s*/) override {
     if (!tracker_) return skytrack::unexpected(TrackerFailure{TrackerError::UpdateFailed, name_ + ": not initialised"});
-    cv::Rect2d box;
+    Box box;
     try {
       if (!tracker_->update(frame, box)) return std::optional<cv::Rect2d>{};
     } catch (const cv::Exception& e) {
       return skytrack::unexpected(failure(TrackerError::UpdateFailed, name_, e));
     }
-    return std::optional<cv::Rect2d>{box};
+    return std::optional<cv::Rect2d>{cv::Rect2d{box}};
   }
 
  private:
   std::string name_;
-  std::function<cv::Ptr<cv::legacy::Tracker>()> create_;
-  cv::Ptr<cv::legacy::Tracker> tracker_;
+  std::function<cv::Ptr<Cv>()> create_;
+  cv::Ptr<Cv> tracker_;
 };
+using ModernTracker = OpenCvTracker<cv::Tracker, cv::Rect>;
+using LegacyTracker = OpenCvTracker<cv::legacy::Tracker, cv::Rect2d>;
 
 template <typename T>
 TrackerSpec modern(std::string name, std::string description) {
