@@ -147,14 +147,17 @@ class FolderSource final : public IndexedSource {
           err(CameraErrc::end_of_stream, uri_, "all " + std::to_string(files_.size()) + " frames read"));
     }
     last_ = n % files_.size();
-    if (auto ok = check_frame_file(files_[last_], size_); !ok) {
-      return unexpected(err(CameraErrc::read_failed, uri_, ok.error()));
-    }
-    cv::Mat image = cv::imread(files_[last_], cv::IMREAD_COLOR);
-    if (image.empty()) {
+    const std::string& path = files_[last_];
+    const auto gone = [&] {
       std::error_code ec;
-      const bool gone = !std::filesystem::exists(files_[last_], ec);
-      return unexpected(err(CameraErrc::read_failed, uri_, (gone ? "frame file gone: " : "cannot decode ") + files_[last_]));
+      return !std::filesystem::exists(path, ec);
+    };
+    if (auto ok = check_frame_file(path, size_); !ok) {
+      return unexpected(err(CameraErrc::read_failed, uri_, gone() ? "frame file gone: " + path : ok.error()));
+    }
+    cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+    if (image.empty()) {
+      return unexpected(err(CameraErrc::read_failed, uri_, (gone() ? "frame file gone: " : "cannot decode ") + path));
     }
     return image;
   }
