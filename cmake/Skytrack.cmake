@@ -25,6 +25,12 @@ function(skytrack_warnings target)
   endif()
 endfunction()
 
+# The test executables' own sources (not the product code they test, which keeps the build type's flags):
+# GoogleTest's macros and the system-test harness are most of the build, and at -O1 without debug info a
+# test source compiles in about half the time of -O2 -g (test_restart_e2e.cpp: 11 s instead of 21 s).
+# -DSKYTRACK_TEST_COMPILE_OPTIONS="-O0;-g" to step through a test in a debugger.
+set(SKYTRACK_TEST_COMPILE_OPTIONS "-O1;-g0" CACHE STRING "compile options of the test executables' own sources")
+
 # skytrack_test(NAME name SOURCES ... [LIBS ...] LABELS unit|loopback|conformance|fuzz|e2e|eval [TIMEOUT s] [SERIAL])
 # One GoogleTest executable; every test in it becomes a CTest test carrying the labels, so
 # `ctest -L unit` runs one tier.
@@ -39,6 +45,7 @@ function(skytrack_test)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   skytrack_warnings(${T_NAME})
+  target_compile_options(${T_NAME} PRIVATE ${SKYTRACK_TEST_COMPILE_OPTIONS})
   # Tests find ../shared, build/bin and the checkout through skytrack::testsupport's compiled-in paths
   # (overridable by environment variables of the same names). Labels are joined with an escaped ';'
   # because gtest_discover_tests flattens list-valued PROPERTIES into separate arguments.
