@@ -139,7 +139,8 @@ void TrackerImpl::cf_accept(const cv::Mat& frame, const Located& l, Acceptance h
 
 void TrackerImpl::update_cf(const cv::Mat& frame, const SearchWindow& w, TrackResult& r) {
   const cv::Rect frame_rect(0, 0, grey_.cols, grey_.rows);
-  const bool lost = state == TrackState::Lost;
+  // LOST, or the caller's redetect_next(): the whole frame, as the ZNCC path does.
+  const bool lost = state == TrackState::Lost || whole_frame_next_;
   r.search_window = lost ? frame_rect : (w.window & frame_rect);
   // The patch at the prediction first; when it is not confident (or the model is still warming up), the
   // rest of the window: more patches, or — wider than max_search_tiles patches, or LOST — re-detection.

@@ -230,6 +230,29 @@ TEST(TrackerStates, AnInitFrameSecondsOldIsAcquiredByTheBankNotTakenAtTheOldPlac
   EXPECT_NEAR(r.position.y, now_at.y, 2.0);
 }
 
+// redetect_next(): the caller knows the target may be anywhere by now; the next update searches the whole
+// frame in every preset (the correlation filter too, not only the window around the old place).
+TEST(TrackerStates, RedetectNextSearchesTheWholeFrameInEveryPreset) {
+  for (const Params& p : {Params::paper(), Params::defaults()}) {
+    SCOPED_TRACE(p.appearance == AppearanceModel::CorrelationFilter ? "correlation filter" : "ZNCC");
+    SyntheticScene scene(5, {320, 240}, 24);
+    const cv::Point2d home(80, 70);
+    const cv::Point2d away(240, 170);
+    Tracker t(p);
+    ASSERT_TRUE(t.init(scene.render({home}), scene.box_at(home), 0.0).has_value());
+    double ts = 0.0;
+    TrackResult r;
+    for (int i = 0; i < 5; ++i) r = t.update(scene.render({home}), ts += kFrameS).value_or(TrackResult{});
+    ASSERT_TRUE(r.found);
+    t.redetect_next();
+    r = t.update(scene.render({away}), ts += kFrameS).value_or(TrackResult{});
+    EXPECT_EQ(r.search_window, cv::Rect(0, 0, 320, 240));
+    EXPECT_TRUE(r.found);
+    EXPECT_NEAR(r.position.x, away.x, 2.0);
+    EXPECT_NEAR(r.position.y, away.y, 2.0);
+  }
+}
+
 TEST(TrackerStored, StoredTemplateIsFoundByWholeFrameSearch) {
   SyntheticScene scene(3, {320, 240}, 32);
   const cv::Point2d at(200, 90);
