@@ -13,12 +13,14 @@ void zncc_map(const cv::Mat& image, const cv::Mat& templ, cv::Mat& result) {
   cv::matchTemplate(image, templ, result, cv::TM_CCOEFF_NORMED);
 }
 
-void BlockZncc::configure(cv::Size window, cv::Size templ, int n) {
+void BlockZncc::configure(cv::Size window, cv::Size templ, int n, int slots) {
   n = std::clamp(n, 1, std::max(1, std::min(templ.width, templ.height) / 2));
-  if (window == window_ && templ == templ_ && n == n_) return;
+  slots = std::max(1, slots);
+  if (window == window_ && templ == templ_ && n == n_ && static_cast<std::size_t>(slots) == slots_.size()) return;
   window_ = window;
   templ_ = templ;
   n_ = n;
+  slots_.resize(static_cast<std::size_t>(slots));
   dft_ = {cv::getOptimalDFTSize(window.width), cv::getOptimalDFTSize(window.height)};
   rects_.clear();
   for (int by = 0; by < n; ++by)
@@ -31,8 +33,16 @@ void BlockZncc::configure(cv::Size window, cv::Size templ, int n) {
   padded_.create(dft_, CV_32FC1);
 }
 
+std::size_t BlockZncc::spectra_bytes(cv::Size window, int n, int slots) {
+  const std::size_t dft_area = static_cast<std::size_t>(cv::getOptimalDFTSize(window.width)) *
+                               static_cast<std::size_t>(cv::getOptimalDFTSize(window.height));
+  return dft_area * sizeof(float) * static_cast<std::size_t>(n) * static_cast<std::size_t>(n) *
+         static_cast<std::size_t>(std::max(1, slots));
+}
+
 void BlockZncc::set_template(int slot_index, const cv::Mat& templ, std::uint64_t version) {
-  Slot& slot = slots_[std::clamp(slot_index, 0, kSlots - 1)];
+  if (slots_.empty()) return;
+  Slot& slot = slots_[static_cast<std::size_t>(std::clamp(slot_index, 0, static_cast<int>(slots_.size()) - 1))];
   if (slot.valid && slot.version == version) return;
   slot.spectra.resize(rects_.size());
   slot.blocks.resize(rects_.size());
@@ -57,13 +67,39 @@ void BlockZncc::set_window(const cv::Mat& window) {
   window.convertTo(inside, CV_32F);
   cv::dft(padded_, window_spec_, 0, window.rows);
   cv::integral(window, sum_, sqsum_, CV_64F, CV_64F);
+  // 1 / sqrt(Σ (W − μ_W)²) under each block at each position: the window's part of every template's
+  // ZNCC, made once here rather than once a template in map(). 0 where the window is flat there.
+  const cv::Size rsize(window_.width - templ_.width + 1, window_.height - templ_.height + 1);
+  inv_norm_.resize(rects_.size());
+  for (std::size_t b = 0; b < rects_.size(); ++b) {
+    const cv::Rect& r = rects_[b];
+    const double area = r.area();
+    inv_norm_[b].create(rsize, CV_32FC1);
+    for (int y = 0; y < rsize.height; ++y) {
+      const int wy = y + r.y;
+      const double* s0 = sum_.ptr<double>(wy);
+      const double* s1 = sum_.ptr<double>(wy + r.height);
+      const double* q0 = sqsum_.ptr<double>(wy);
+      const double* q1 = sqsum_.ptr<double>(wy + r.height);
+      float* out = inv_norm_[b].ptr<float>(y);
+      for (int x = 0; x < rsize.width; ++x) {
+        const int x0 = x + r.x;
+        const int x1 = x0 + r.width;
+        const double s = s1[x1] - s1[x0] - s0[x1] + s0[x0];
+        const double q = q1[x1] - q1[x0] - q0[x1] + q0[x0];
+        const double var = q - s * s / area;
+        out[x] = var > 1e-6 * area ? static_cast<float>(1.0 / std::sqrt(var)) : 0.0F;
+      }
+    }
+  }
 }
 
 void BlockZncc::map(int slot_index, cv::Mat& result) {
-  const Slot& slot = slots_[std::clamp(slot_index, 0, kSlots - 1)];
   const cv::Size rsize(window_.width - templ_.width + 1, window_.height - templ_.height + 1);
   result.create(rsize, CV_32FC1);
   result.setTo(0.0F);
+  if (slots_.empty()) return;
+  const Slot& slot = slots_[static_cast<std::size_t>(std::clamp(slot_index, 0, static_cast<int>(slots_.size()) - 1))];
   if (!slot.valid) return;
   const float scale = 1.0F / static_cast<float>(slot.blocks.size());
   for (std::size_t b = 0; b < slot.blocks.size(); ++b) {
@@ -73,26 +109,12 @@ void BlockZncc::map(int slot_index, cv::Mat& result) {
     cv::mulSpectrums(window_spec_, slot.spectra[b], product_, 0, true);
     cv::dft(product_, corr_, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT,
             block.rect.y + rsize.height);
-    const double area = block.rect.area();
+    const float inv_t = static_cast<float>(1.0 / block.norm);
     for (int y = 0; y < rsize.height; ++y) {
-      const int wy = y + block.rect.y;
-      const float* c = corr_.ptr<float>(wy) + block.rect.x;
-      const double* s0 = sum_.ptr<double>(wy);
-      const double* s1 = sum_.ptr<double>(wy + block.rect.height);
-      const double* q0 = sqsum_.ptr<double>(wy);
-      const double* q1 = sqsum_.ptr<double>(wy + block.rect.height);
+      const float* c = corr_.ptr<float>(y + block.rect.y) + block.rect.x;
+      const float* inv_w = inv_norm_[b].ptr<float>(y);
       float* out = result.ptr<float>(y);
-      for (int x = 0; x < rsize.width; ++x) {
-        const int x0 = x + block.rect.x;
-        const int x1 = x0 + block.rect.width;
-        const double s = s1[x1] - s1[x0] - s0[x1] + s0[x0];
-        const double q = q1[x1] - q1[x0] - q0[x1] + q0[x0];
-        const double var = q - s * s / area;  // Σ (W − μ_W)² over the block at p
-        if (var > 1e-6 * area) {
-          const double z = c[x] / (std::sqrt(var) * block.norm);
-          out[x] += scale * static_cast<float>(std::clamp(z, -1.0, 1.0));
-        }
-      }
+      for (int x = 0; x < rsize.width; ++x) out[x] += scale * std::clamp(c[x] * inv_w[x] * inv_t, -1.0F, 1.0F);
     }
   }
 }

@@ -14,6 +14,11 @@ namespace skytrack::tracking::detail {
 
 namespace {
 
+// The whole-frame search keeps the spectra of its rotated copies while it is LOST: 36 of the coarse
+// frame's size (about 5 MiB for a 50x59 target in a 1280x720 frame: a 240x135 coarse frame). A small
+// target in a large frame makes a large coarse frame; past this the copies go one cv::matchTemplate each.
+constexpr std::size_t kMaxCoarseSpectraBytes = std::size_t{32} << 20;
+
 // Continuous coordinates one pyramid level down/up (pyrDown puts dst pixel i on src pixel 2i).
 cv::Point2d down_levels(cv::Point2d p, int levels) {
   for (int i = 0; i < levels; ++i) p = {(p.x + 0.5) * 0.5, (p.y + 0.5) * 0.5};
@@ -227,9 +232,21 @@ Detection TrackerImpl::redetect_whole_frame(std::vector<Detection>* refined) {
   const int n = static_cast<int>(bank.size());
   const cv::Size rsize(csize.width - tsize.width + 1, csize.height - tsize.height + 1);
   const double min_dist2 = 0.25 * (tsize.width * tsize.width + tsize.height * tsize.height);
+  // One coarse frame, n templates: its spectrum and integral images once, each copy's spectrum once per
+  // bank and frame size (a LOST target is searched for frame after frame), unless that cache would be large.
+  const bool shared = BlockZncc::spectra_bytes(csize, 1, n) <= kMaxCoarseSpectraBytes;
+  if (shared) {
+    coarse_bank_.configure(csize, tsize, 1, n);
+    for (int i = 0; i < n; ++i) coarse_bank_.set_template(i, bank[static_cast<std::size_t>(i)], bank_version_);
+    coarse_bank_.set_window(coarse);
+  }
   for (int i = 0; i < n; ++i) {
     cv::Mat result = view(coarse_result_buf_, rsize, CV_32FC1);
-    zncc_map(coarse, bank[static_cast<std::size_t>(i)], result);
+    if (shared) {
+      coarse_bank_.map(i, result);
+    } else {
+      zncc_map(coarse, bank[static_cast<std::size_t>(i)], result);
+    }
     const Peak peak = find_peak(result, false, false);
     const Candidate c{peak.score, peak.location + cv::Point2d(0.5 * tsize.width, 0.5 * tsize.height), 360.0 * i / n};
     // Keep the best few, one per place (a place found at several angles keeps its best angle).

@@ -97,6 +97,7 @@ void TrackerImpl::build_banks(const cv::Mat& grey, cv::Point2d centre, const cv:
     }
     bank_ = rotated_copies_zero_corners(full, n);
   }
+  ++bank_version_;
   bank_pyramid_.clear();
   for (int j = 1; j <= params.pyramid_levels; ++j) {
     const cv::Size s(std::max(2, bank_size_.width >> j), std::max(2, bank_size_.height >> j));

@@ -133,6 +133,7 @@ class TrackerImpl {
   cv::Mat anchor_;               // the original template
   std::vector<cv::Mat> bank_;    // rotated copies (paper: zero corners; default: context)
   std::vector<std::vector<cv::Mat>> bank_pyramid_;  // bank_ halved j times, j = 1..levels
+  std::uint64_t bank_version_ = 0;  // bumped by build_banks (coarse_bank_'s cache key)
 
   double angle_deg_ = 0.0;
   double scale_ = 1.0;
@@ -146,6 +147,7 @@ class TrackerImpl {
   cv::Mat window_buf_;           // preallocated sample/result buffers (ROI headers are used per frame)
   cv::Mat result_buf_;
   cv::Mat anchor_result_buf_;
+  BlockZncc coarse_bank_;        // the whole-frame search's ZNCC: one coarse frame, every rotated copy
   BlockZncc blocks_;             // the warp search's ZNCC (Params::zncc_blocks), spectra shared across windows
   std::uint64_t templ_version_ = 0;   // bumped whenever templ_ / anchor_ change (BlockZncc's cache key)
   std::uint64_t anchor_version_ = 0;

@@ -83,6 +83,48 @@ void BM_WindowScoreBlocks(benchmark::State& state) {
 }
 BENCHMARK(BM_WindowScoreBlocks)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
+// The whole-frame search's coarse step: 36 rotated copies of a 12x12 coarse template over one coarse
+// frame (1280x720 and 640x480 frames at a quarter and a third). MatchTemplate: one cv::matchTemplate a copy
+// (frame spectrum and integral images 36 times). Shared: BlockZncc with 36 slots, the copies' spectra made
+// once (as while LOST, frame after frame), the frame's once, then one inverse DFT a copy.
+struct CoarseBank {
+  cv::Mat frame;
+  std::vector<cv::Mat> bank;
+  cv::Mat result;
+  explicit CoarseBank(const benchmark::State& state)
+      : frame(ground({static_cast<int>(state.range(0)), static_cast<int>(state.range(1))}, 7)),
+        result(frame.rows - 11, frame.cols - 11, CV_32FC1) {
+    const cv::Mat t = ground({12, 12}, 8);
+    for (int i = 0; i < 36; ++i) {
+      cv::Mat turned;
+      cv::warpAffine(t, turned, cv::getRotationMatrix2D({5.5f, 5.5f}, 10.0 * i, 1.0), t.size());
+      bank.push_back(turned);
+    }
+  }
+};
+
+void BM_CoarseBank36_MatchTemplate(benchmark::State& state) {
+  CoarseBank b(state);
+  for (auto _ : state) {
+    for (const cv::Mat& t : b.bank) skytrack::tracking::detail::zncc_map(b.frame, t, b.result);
+    benchmark::DoNotOptimize(b.result.data);
+  }
+}
+BENCHMARK(BM_CoarseBank36_MatchTemplate)->Args({320, 180})->Args({213, 160})->Unit(benchmark::kMillisecond);
+
+void BM_CoarseBank36_Shared(benchmark::State& state) {
+  CoarseBank b(state);
+  skytrack::tracking::detail::BlockZncc z;
+  z.configure(b.frame.size(), {12, 12}, 1, 36);
+  for (int i = 0; i < 36; ++i) z.set_template(i, b.bank[static_cast<std::size_t>(i)], 1);
+  for (auto _ : state) {
+    z.set_window(b.frame);
+    for (int i = 0; i < 36; ++i) z.map(i, b.result);
+    benchmark::DoNotOptimize(b.result.data);
+  }
+}
+BENCHMARK(BM_CoarseBank36_Shared)->Args({320, 180})->Args({213, 160})->Unit(benchmark::kMillisecond);
+
 // A 640x480 frame with the stored 22x36 template somewhere in it, turned by 130°: every update() right
 // after init_from_template() is a whole-frame search with all 36 rotations.
 struct RedetectScene {
@@ -125,6 +167,27 @@ BENCHMARK(BM_Redetect36_Pyramid)->Unit(benchmark::kMillisecond);
 
 void BM_Redetect36_DefaultPreset(benchmark::State& state) { run_redetect(state, Params::defaults()); }
 BENCHMARK(BM_Redetect36_DefaultPreset)->Unit(benchmark::kMillisecond);
+
+// The payload while LOST: a target tracked on one ground, then frames of another ground without it; once
+// LOST, every update() is a whole-frame search (the ZNCC bank's candidates, each verified by the filter)
+// whose copies' spectra were made on the first of them. Frame sizes 640x480 and 1280x720.
+void BM_UpdateWhileLost_Default(benchmark::State& state) {
+  const cv::Size size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const cv::Mat seen = ground(size, 3);
+  const cv::Mat empty = ground(size, 9);
+  Tracker tracker(Params::defaults());
+  double t = 0.0;
+  if (!tracker.init(seen, cv::Rect(400, 300, 50, 59), t)) state.SkipWithError("init failed");
+  for (int i = 0; i < 30; ++i) (void)tracker.update(seen, t += 1.0 / 30.0);
+  bool lost = false;
+  for (int i = 0; i < 300 && !lost; ++i) {
+    const auto r = tracker.update(empty, t += 1.0 / 30.0);
+    lost = r && r->state == skytrack::tracking::TrackState::Lost;
+  }
+  if (!lost) state.SkipWithError("never LOST");
+  for (auto _ : state) benchmark::DoNotOptimize(tracker.update(empty, t += 1.0 / 30.0));
+}
+BENCHMARK(BM_UpdateWhileLost_Default)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond);
 
 // update() per frame while tracking a 40x40 object moving 1.5 px a frame over ground of `size`.
 void run_tracking(benchmark::State& state, const Params& params, cv::Size size = {640, 480}) {

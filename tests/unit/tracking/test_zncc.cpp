@@ -136,6 +136,32 @@ TEST(ZnccBlocks, ReuseAcrossWindowsTemplatesAndSizesGivesFreshResults) {
   }
 }
 
+// The whole-frame search: 36 templates (slots) over one window, each map the plain ZNCC of its own
+// template (cv::matchTemplate's), a flat stretch of the window scoring 0 as there.
+TEST(ZnccBlocks, ThirtySixSlotsOverOneWindowEachGiveTheirOwnTemplatesZncc) {
+  cv::RNG rng(36);
+  cv::Mat window(90, 120, CV_8UC1);
+  rng.fill(window, cv::RNG::UNIFORM, 0, 256);
+  window(cv::Rect(0, 0, 40, 30)).setTo(128);
+  std::vector<cv::Mat> bank(36);
+  BlockZncc z;
+  z.configure(window.size(), {12, 12}, 1, 36);
+  for (int i = 0; i < 36; ++i) {
+    bank[static_cast<std::size_t>(i)].create(12, 12, CV_8UC1);
+    rng.fill(bank[static_cast<std::size_t>(i)], cv::RNG::UNIFORM, 0, 256);
+    z.set_template(i, bank[static_cast<std::size_t>(i)], 1);
+  }
+  z.set_window(window);
+  for (int i = 0; i < 36; ++i) {
+    cv::Mat shared;
+    cv::Mat plain;
+    z.map(i, shared);
+    zncc_map(window, bank[static_cast<std::size_t>(i)], plain);
+    EXPECT_LT(cv::norm(shared, plain, cv::NORM_INF), 1e-4) << "slot " << i;
+    EXPECT_EQ(shared.at<float>(5, 5), 0.0F) << "slot " << i << ": a flat stretch of the window scores 0";
+  }
+}
+
 // A shadow over half the target (its left half at 35 % brightness): each 2x2 block is an affine copy
 // of the template's, so block ZNCC stays at 1, where the whole-template ZNCC falls.
 TEST(ZnccBlocks, AShadowOverHalfTheTargetLeavesTheBlockScoreAtOne) {

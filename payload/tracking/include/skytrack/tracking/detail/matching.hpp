@@ -8,6 +8,7 @@
 // per model pixel. α > 0 turns the picture counter-clockwise on screen (y down), as cv::getRotationMatrix2D.
 #include <opencv2/core.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -20,16 +21,18 @@ void zncc_map(const cv::Mat& image, const cv::Mat& templ, cv::Mat& result);
 // mean and norm) at the block's offset, averaged. A shadow edge or glare across part of the target lowers
 // only the blocks it crosses, where one whole-template ZNCC can fall to nothing.
 //
-// BlockZncc does it for a few templates of one size over many windows of one size (the warp-window search:
-// the running template and the anchor over each angle and scale), sharing the work through the DFT: each
-// template block's spectrum is made once per template, each window's spectrum and integral images once
-// per window, then one inverse DFT per block. cv::matchTemplate would redo all three for every block.
+// BlockZncc does it for several templates of one size over many windows of one size (the warp-window
+// search: the running template and the anchor over each angle and scale; the whole-frame search: the 36
+// rotated copies over one coarse frame), sharing the work through the DFT: each template block's spectrum
+// is made once per template, each window's spectrum and integral images once per window, then one inverse
+// DFT per block. cv::matchTemplate would redo all three for every block and every template.
 // No allocation once the sizes have been seen. n = 1 is plain ZNCC (zncc_map) through the same path.
 class BlockZncc {
  public:
-  static constexpr int kSlots = 2;
-  // Sizes of what follows; a change of any of them drops the templates' spectra.
-  void configure(cv::Size window, cv::Size templ, int n);
+  // Sizes of what follows and how many templates (slots); a change of any of them drops the spectra.
+  void configure(cv::Size window, cv::Size templ, int n, int slots = 2);
+  // Bytes the spectra of `slots` templates take for this window and template size (n blocks a side).
+  [[nodiscard]] static std::size_t spectra_bytes(cv::Size window, int n, int slots);
   // Template `slot` (CV_8UC1, the configured size). `version` says when it changed: the spectra are
   // recomputed only when it differs from the last call's for that slot (or after configure()).
   void set_template(int slot, const cv::Mat& templ, std::uint64_t version);
@@ -55,13 +58,14 @@ class BlockZncc {
     std::uint64_t version = 0;
     bool valid = false;
   };
-  Slot slots_[kSlots];
+  std::vector<Slot> slots_;
   cv::Mat padded_;       // CV_32FC1, dft_
   cv::Mat window_spec_;  // DFT of the padded window
   cv::Mat product_;
   cv::Mat corr_;
   cv::Mat sum_;          // integral images of the window (CV_64F)
   cv::Mat sqsum_;
+  std::vector<cv::Mat> inv_norm_;  // per block: 1 / the window's norm under it at each position (0: flat)
 };
 
 // The same for one template and one image (tests, callers without reuse).
