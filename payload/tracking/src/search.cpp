@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace skytrack::tracking::detail {
@@ -18,6 +19,26 @@ namespace {
 // frame's size (about 5 MiB for a 50x59 target in a 1280x720 frame: a 240x135 coarse frame). A small
 // target in a large frame makes a large coarse frame; past this the copies go one cv::matchTemplate each.
 constexpr std::size_t kMaxCoarseSpectraBytes = std::size_t{32} << 20;
+
+// A place the whole-frame search's coarse step found, at the angle of the copy that found it.
+struct Candidate {
+  double score;
+  cv::Point2d at;  // coarse continuous centre
+  double angle_deg;
+};
+using Candidates = std::array<Candidate, 64>;
+
+// Keep the best few, one per place (a place found at several angles keeps its best angle).
+void keep_candidate(Candidates& found, int& n_found, const Candidate& c, double min_dist2) {
+  for (int f = 0; f < n_found; ++f) {
+    const cv::Point2d d = found[static_cast<std::size_t>(f)].at - c.at;
+    if (d.dot(d) < min_dist2) {
+      if (c.score > found[static_cast<std::size_t>(f)].score) found[static_cast<std::size_t>(f)] = c;
+      return;
+    }
+  }
+  if (n_found < static_cast<int>(found.size())) found[static_cast<std::size_t>(n_found++)] = c;
+}
 
 // Continuous coordinates one pyramid level down/up (pyrDown puts dst pixel i on src pixel 2i).
 cv::Point2d down_levels(cv::Point2d p, int levels) {
@@ -222,12 +243,7 @@ Detection TrackerImpl::redetect_whole_frame(std::vector<Detection>* refined) {
   const double gx = static_cast<double>(csize.width) / src.cols;
   const double gy = static_cast<double>(csize.height) / src.rows;
 
-  struct Candidate {
-    double score;
-    cv::Point2d at;  // coarse continuous centre
-    double angle_deg;
-  };
-  std::array<Candidate, 64> found{};
+  Candidates found{};
   int n_found = 0;
   const int n = static_cast<int>(bank.size());
   const cv::Size rsize(csize.width - tsize.width + 1, csize.height - tsize.height + 1);
@@ -249,17 +265,7 @@ Detection TrackerImpl::redetect_whole_frame(std::vector<Detection>* refined) {
     }
     const Peak peak = find_peak(result, false, false);
     const Candidate c{peak.score, peak.location + cv::Point2d(0.5 * tsize.width, 0.5 * tsize.height), 360.0 * i / n};
-    // Keep the best few, one per place (a place found at several angles keeps its best angle).
-    bool merged = false;
-    for (int f = 0; f < n_found; ++f) {
-      const cv::Point2d d = found[static_cast<std::size_t>(f)].at - c.at;
-      if (d.dot(d) < min_dist2) {
-        if (c.score > found[static_cast<std::size_t>(f)].score) found[static_cast<std::size_t>(f)] = c;
-        merged = true;
-        break;
-      }
-    }
-    if (!merged && n_found < static_cast<int>(found.size())) found[static_cast<std::size_t>(n_found++)] = c;
+    keep_candidate(found, n_found, c, min_dist2);
   }
   std::sort(found.begin(), found.begin() + n_found, [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   Detection best;
