@@ -9,7 +9,6 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -20,12 +19,7 @@
 
 namespace skytrack::gcs::test {
 
-inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in{p};
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using skytrack::test::slurp;
 
 // How many received frames a session folder holds (frames/*.jpg).
 inline std::size_t jpegs_in(const std::filesystem::path& frames_folder) {

@@ -12,10 +12,6 @@ namespace skytrack::gcs::test {
 namespace {
 using namespace std::chrono_literals;
 
-bool have(const std::string& program) {
-  return skytrack::test::run({"/bin/sh", "-c", "command -v " + program}, 10s).exit_code == 0;
-}
-
 struct Selection {
   std::uint64_t frame = 0;
   int x = 0, y = 0, w = 0, h = 0, fw = 0, fh = 0;
@@ -109,7 +105,7 @@ std::optional<Selection> drag_in_view(PeerHarness& h, const std::vector<std::str
 
 bool have_x_tools() {
   for (const char* p : {"Xvfb", "xdotool", "tmux"}) {
-    if (!have(p)) return false;
+    if (!skytrack::test::find_on_path(p)) return false;
   }
   return true;
 }

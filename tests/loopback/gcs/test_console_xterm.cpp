@@ -14,10 +14,6 @@ namespace skytrack::gcs::test {
 namespace {
 using namespace std::chrono_literals;
 
-bool have(const std::string& program) {
-  return skytrack::test::run({"/bin/sh", "-c", "command -v " + program}, 10s).exit_code == 0;
-}
-
 struct Shot {
   std::size_t frame_pixels = 0;  // pixels with the colours of the payload's frame
   cv::Rect box;                  // where they are
@@ -83,7 +79,7 @@ class XtermRun {
 
 TEST(ConsoleXterm, AVt340XtermGetsTheFrameAsASixelImageInThePane) {
   for (const char* p : {"Xvfb", "xterm", "xdotool", "convert-im6.q16"}) {
-    if (!have(p)) GTEST_SKIP() << "skipped: " << p << " not installed (apt-get install xvfb xterm xdotool imagemagick)";
+    if (!skytrack::test::find_on_path(p)) GTEST_SKIP() << "skipped: " << p << " not installed (apt-get install xvfb xterm xdotool imagemagick)";
   }
   skytrack::test::TempDir xdir{"skytrack-gcs-xterm"};
   const std::string display = ":" + std::to_string(500 + ::getpid() % 400);

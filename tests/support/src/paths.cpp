@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <system_error>
 
 namespace skytrack::test {
@@ -32,6 +34,13 @@ std::optional<std::filesystem::path> find_on_path(const std::string& name) {
     start = end + 1;
   }
   return std::nullopt;
+}
+
+std::string slurp(const std::filesystem::path& file) {
+  std::ifstream in{file, std::ios::binary};
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 std::optional<std::filesystem::path> shared_data(const std::string& relative) {

@@ -8,7 +8,6 @@
 
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -19,12 +18,23 @@ extern char** environ;
 namespace skytrack::test {
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in{p, std::ios::binary};
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+// An open file descriptor, closed when it goes out of scope: the child has its own copies once spawned,
+// and nothing leaks when opening or spawning fails half way.
+class Fd {
+ public:
+  explicit Fd(int fd) : fd_{fd} {}
+  ~Fd() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  [[nodiscard]] int get() const { return fd_; }
+
+ private:
+  int fd_;
+};
+
+Fd open_output(const std::filesystem::path& p) { return Fd{::open(p.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644)}; }
 
 int decode_status(int status) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
@@ -68,21 +78,11 @@ pid_t spawn(const std::vector<std::string>& argv, const std::vector<std::string>
 Process::Process(std::string name, std::vector<std::string> argv, const std::filesystem::path& log_dir,
                  std::vector<std::string> env)
     : name_{std::move(name)}, out_path_{log_dir / (name_ + ".out")}, err_path_{log_dir / (name_ + ".err")} {
-  const int out_fd = ::open(out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  const int err_fd = ::open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
-  if (out_fd < 0 || err_fd < 0 || null_fd < 0) throw std::runtime_error("Process: cannot open log files in " + log_dir.string());
-  try {
-    pid_ = spawn(argv, env, null_fd, out_fd, err_fd);
-  } catch (...) {
-    ::close(out_fd);
-    ::close(err_fd);
-    ::close(null_fd);
-    throw;
-  }
-  ::close(out_fd);
-  ::close(err_fd);
-  ::close(null_fd);
+  const Fd out = open_output(out_path_);
+  const Fd err = open_output(err_path_);
+  const Fd null_in{::open("/dev/null", O_RDONLY | O_CLOEXEC)};
+  if (out.get() < 0 || err.get() < 0 || null_in.get() < 0) throw std::runtime_error("Process: cannot open log files in " + log_dir.string());
+  pid_ = spawn(argv, env, null_in.get(), out.get(), err.get());
 }
 
 Process::~Process() {
@@ -143,22 +143,15 @@ RunResult run(std::vector<std::string> argv, std::chrono::milliseconds timeout, 
   TempDir dir{"skytrack-run"};
   const auto in_path = dir / "stdin";
   { std::ofstream{in_path, std::ios::binary} << stdin_text; }
-  const int in_fd = ::open(in_path.c_str(), O_RDONLY | O_CLOEXEC);
-  const int out_fd = ::open((dir / "out").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  const int err_fd = ::open((dir / "err").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   RunResult result;
   pid_t pid = -1;
-  try {
-    pid = spawn(argv, {}, in_fd, out_fd, err_fd);
-  } catch (...) {
-    ::close(in_fd);
-    ::close(out_fd);
-    ::close(err_fd);
-    throw;
+  {
+    const Fd in{::open(in_path.c_str(), O_RDONLY | O_CLOEXEC)};
+    const Fd out = open_output(dir / "out");
+    const Fd err = open_output(dir / "err");
+    if (in.get() < 0 || out.get() < 0 || err.get() < 0) throw std::runtime_error("run: cannot open files in " + dir.path().string());
+    pid = spawn(argv, {}, in.get(), out.get(), err.get());
   }
-  ::close(in_fd);
-  ::close(out_fd);
-  ::close(err_fd);
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   int status = 0;
   for (;;) {

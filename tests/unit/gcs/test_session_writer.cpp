@@ -2,7 +2,6 @@
 
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
-#include <sstream>
 
 #include "skytrack/gcs/session/session_writer.hpp"
 #include "skytrack/test/paths.hpp"
@@ -10,12 +9,7 @@
 namespace skytrack::gcs {
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in{p, std::ios::binary};
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using skytrack::test::slurp;
 
 // HEARTBEAT sys=1 comp=154 (mavlink-and-gcs.md 1.3), unsigned and signed.
 const std::vector<std::uint8_t> kHeartbeat{0xfd, 0x09, 0x00, 0x00, 0x00, 0x01, 0x9a, 0x00, 0x00, 0x00, 0x00,

@@ -14,6 +14,9 @@ namespace skytrack::test {
 // An executable of that name on $PATH (e.g. "node" for the conformance peers), or nullopt.
 [[nodiscard]] std::optional<std::filesystem::path> find_on_path(const std::string& name);
 
+// The whole content of a file (bytes as they are); empty when it cannot be read.
+[[nodiscard]] std::string slurp(const std::filesystem::path& file);
+
 // ../shared/data/<relative>, or nullopt when it is absent (the caller then GTEST_SKIP()s with a message).
 [[nodiscard]] std::optional<std::filesystem::path> shared_data(const std::string& relative);
 
