@@ -1,5 +1,5 @@
-# skytrack::testsupport — what tests share: where things are, free ports, child processes.
-add_library(skytrack_testsupport STATIC src/paths.cpp src/process.cpp src/ports.cpp)
+# skytrack::testsupport — what tests share: where things are, free ports, loopback sockets, child processes.
+add_library(skytrack_testsupport STATIC src/paths.cpp src/process.cpp src/ports.cpp src/udp.cpp)
 add_library(skytrack::testsupport ALIAS skytrack_testsupport)
 target_include_directories(skytrack_testsupport PUBLIC include)
 target_link_libraries(skytrack_testsupport PUBLIC skytrack::shared GTest::gtest)

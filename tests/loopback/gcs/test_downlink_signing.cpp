@@ -12,6 +12,7 @@
 #include "skytrack/protocol/frame.hpp"
 #include "skytrack/protocol/signing.hpp"
 #include "skytrack/shared/udp.hpp"
+#include "skytrack/test/udp.hpp"
 
 namespace skytrack::gcs::test {
 namespace {
@@ -28,12 +29,7 @@ std::filesystem::path make_key(const skytrack::test::TempDir& dir) {
   return key;
 }
 
-std::unique_ptr<link::UdpTransport> socket_to(std::uint16_t port) {
-  link::UdpOptions o;
-  o.bind = *link::resolve_ipv4("127.0.0.1", 0);
-  o.remote = *link::resolve_ipv4("127.0.0.1", port);
-  return std::move(*link::UdpTransport::open(o));
-}
+std::unique_ptr<link::UdpTransport> socket_to(std::uint16_t port) { return skytrack::test::loopback_udp(0, port); }
 
 // A telemetry picture nothing genuine sends: LOST at 99 fps on frame 999999, the gimbal at yaw 90 deg,
 // and a warning in the event log.

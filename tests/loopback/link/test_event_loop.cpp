@@ -7,48 +7,41 @@
 
 #include "skytrack/shared/clock.hpp"
 #include "skytrack/shared/event_loop.hpp"
-#include "skytrack/shared/udp.hpp"
+#include "skytrack/test/event_loop.hpp"
+#include "skytrack/test/udp.hpp"
 
 using namespace std::chrono_literals;
+using skytrack::test::loopback_udp_pair;
+using skytrack::test::make_event_loop;
 
 namespace skytrack::link {
-namespace {
-constexpr std::uint32_t kLoopback = 0x7F000001;
-std::unique_ptr<EventLoop> make_loop(const skytrack::Clock& clock) {
-  auto loop = EventLoop::create(clock);
-  EXPECT_TRUE(loop) << loop.error().message();
-  return std::move(*loop);
-}
-}  // namespace
 
 TEST(EventLoop, ReadableFdsCallBackAndTimersStopTheLoop) {
   SystemClock clock;
-  auto loop = make_loop(clock);
-  auto rx = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, std::nullopt, 0});
-  auto tx = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, (*rx)->local_address(), 0});
-  ASSERT_TRUE(rx && tx);
+  auto loop = make_event_loop(clock);
+  const auto p = loopback_udp_pair();
   std::vector<std::uint8_t> got;
-  ASSERT_TRUE(loop->watch((*rx)->fd(), IoEvents::readable, [&](IoEvents ev) {
+  ASSERT_TRUE(loop->watch(p.rx->fd(), IoEvents::readable, [&](IoEvents ev) {
     EXPECT_TRUE(any(ev, IoEvents::readable));
     std::vector<std::uint8_t> buf(100);
-    auto n = (*rx)->read(buf);
+    auto n = p.rx->read(buf);
     ASSERT_TRUE(n);
     got.insert(got.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(*n));
     loop->stop();
   }));
   loop->call_after(20ms, [&] {
     const std::vector<std::uint8_t> hello{7, 8, 9};
-    ASSERT_TRUE((*tx)->write(hello));
+    ASSERT_TRUE(p.tx->write(hello));
   });
   loop->call_after(30s, [&] { loop->stop(); });  // a safety net, never the expected path
   loop->run();
   EXPECT_EQ(got, (std::vector<std::uint8_t>{7, 8, 9}));
-  loop->unwatch((*rx)->fd());
+  loop->unwatch(p.rx->fd());
 }
 
 TEST(EventLoop, TimersFireNoEarlierThanAskedAndPeriodicOnesRepeat) {
   SystemClock clock;
-  auto loop = make_loop(clock);
+  auto loop = make_event_loop(clock);
   const auto start = clock.now();
   skytrack::MonoTime one_shot_at{};
   int ticks = 0;
@@ -68,7 +61,7 @@ TEST(EventLoop, TimersFireNoEarlierThanAskedAndPeriodicOnesRepeat) {
 
 TEST(EventLoop, StopAndPostWorkFromAnotherThread) {
   SystemClock clock;
-  auto loop = make_loop(clock);
+  auto loop = make_event_loop(clock);
   std::atomic<int> posted_ran{0};
   std::thread::id ran_on;
   std::thread other{[&] {
@@ -90,7 +83,7 @@ TEST(EventLoop, StopAndPostWorkFromAnotherThread) {
 
 TEST(EventLoop, RunForReturnsAfterItsDuration) {
   SystemClock clock;
-  auto loop = make_loop(clock);
+  auto loop = make_event_loop(clock);
   const auto start = clock.now();
   loop->run_for(100ms);
   EXPECT_GE(clock.now() - start, 100ms);
@@ -98,7 +91,7 @@ TEST(EventLoop, RunForReturnsAfterItsDuration) {
 
 TEST(EventLoop, StopFromAThreadWakesAnIdleLoop) {
   SystemClock clock;
-  auto loop = make_loop(clock);
+  auto loop = make_event_loop(clock);
   std::thread stopper{[&] {
     std::this_thread::sleep_for(50ms);
     loop->stop();
@@ -112,24 +105,22 @@ TEST(EventLoop, StopFromAThreadWakesAnIdleLoop) {
 
 TEST(EventLoop, ACallbackMayUnwatchItsOwnFd) {
   SystemClock clock;
-  auto loop = make_loop(clock);
-  auto rx = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, std::nullopt, 0});
-  auto tx = UdpTransport::open(UdpOptions{UdpAddress{kLoopback, 0}, (*rx)->local_address(), 0});
-  ASSERT_TRUE(rx && tx);
+  auto loop = make_event_loop(clock);
+  const auto p = loopback_udp_pair();
   int calls = 0;
-  ASSERT_TRUE(loop->watch((*rx)->fd(), IoEvents::readable, [&](IoEvents) {
+  ASSERT_TRUE(loop->watch(p.rx->fd(), IoEvents::readable, [&](IoEvents) {
     ++calls;
-    loop->unwatch((*rx)->fd());
+    loop->unwatch(p.rx->fd());
   }));
   const std::vector<std::uint8_t> data{1};
-  ASSERT_TRUE((*tx)->write(data));
+  ASSERT_TRUE(p.tx->write(data));
   loop->run_for(200ms);  // the datagram stays unread: a level-triggered fd would fire again if still watched
   EXPECT_EQ(calls, 1);
 }
 
 TEST(SignalWatcher, DeliversSignalsAsLoopCallbacks) {
   SystemClock clock;
-  auto loop = make_loop(clock);
+  auto loop = make_event_loop(clock);
   int got = 0;
   auto watcher = SignalWatcher::create(*loop, {SIGUSR2}, [&](int sig) {
     got = sig;

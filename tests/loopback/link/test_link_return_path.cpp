@@ -17,35 +17,27 @@
 #include "skytrack/test/ports.hpp"
 #include "skytrack/test/process.hpp"
 #include "skytrack/test/transport_wait.hpp"
+#include "skytrack/test/udp.hpp"
 
 using namespace std::chrono_literals;
-using skytrack::link::UdpAddress;
-using skytrack::link::UdpOptions;
 using skytrack::link::UdpTransport;
+using skytrack::test::loopback_udp;
 using skytrack::test::read_some;
 namespace protocol = skytrack::protocol;
 namespace msg = skytrack::protocol::msg;
 
 namespace {
 
-constexpr std::uint32_t kLoopback = 0x7F000001;
 constexpr std::uint32_t kSeed = 1111;
-
-std::unique_ptr<UdpTransport> udp(std::optional<std::uint16_t> to) {
-  UdpOptions o{UdpAddress{kLoopback, 0}, std::nullopt, 1 << 20};
-  if (to) o.remote = UdpAddress{kLoopback, *to};
-  auto t = UdpTransport::open(o);
-  EXPECT_TRUE(t);
-  return std::move(*t);
-}
+constexpr int kReceiveBufferBytes = 1 << 20;
 
 // The relay between a ground station and an attacker (both sending to A) and a payload (B's target).
 struct Rig {
   skytrack::test::TempDir dir{"skytrack-link-return"};
   std::uint16_t a_port = skytrack::test::free_udp_port();
-  std::unique_ptr<UdpTransport> payload = udp(std::nullopt);
-  std::unique_ptr<UdpTransport> ground = udp(a_port);
-  std::unique_ptr<UdpTransport> attacker = udp(a_port);
+  std::unique_ptr<UdpTransport> payload = loopback_udp(0, std::nullopt, kReceiveBufferBytes);
+  std::unique_ptr<UdpTransport> ground = loopback_udp(0, a_port, kReceiveBufferBytes);
+  std::unique_ptr<UdpTransport> attacker = loopback_udp(0, a_port, kReceiveBufferBytes);
   std::unique_ptr<skytrack::test::Process> link;
 
   explicit Rig(const std::vector<std::string>& extra) {

@@ -17,6 +17,8 @@
 #include "skytrack/shared/clock.hpp"
 #include "skytrack/shared/link_sender.hpp"
 #include "skytrack/shared/udp.hpp"
+#include "skytrack/test/event_loop.hpp"
+#include "skytrack/test/udp.hpp"
 
 using namespace std::chrono_literals;
 using skytrack::FakeClock;
@@ -27,7 +29,6 @@ namespace msg = skytrack::protocol::msg;
 
 namespace {
 
-constexpr std::uint32_t kLoopback = 0x7F000001;
 constexpr std::uint8_t kSystem = 255;
 constexpr std::uint8_t kComponent = 190;
 
@@ -104,18 +105,6 @@ Received run(FakeClock& clock, sl::EventLoop& loop, sl::UdpTransport& rx, const 
   return out;
 }
 
-struct Link {
-  std::unique_ptr<sl::UdpTransport> rx;
-  std::unique_ptr<sl::UdpTransport> tx;
-};
-Link udp_pair() {
-  auto rx = sl::UdpTransport::open(sl::UdpOptions{sl::UdpAddress{kLoopback, 0}, std::nullopt, 1 << 20});
-  EXPECT_TRUE(rx);
-  auto tx = sl::UdpTransport::open(sl::UdpOptions{sl::UdpAddress{kLoopback, 0}, (*rx)->local_address(), 0});
-  EXPECT_TRUE(tx);
-  return Link{std::move(*rx), std::move(*tx)};
-}
-
 sl::RateLimiterConfig slow_link() {
   sl::RateLimiterConfig rl;
   rl.bits_per_second = 57600;
@@ -128,8 +117,8 @@ sl::RateLimiterConfig slow_link() {
 class PacedSenderTest : public ::testing::Test {
  protected:
   FakeClock clock;
-  std::unique_ptr<sl::EventLoop> loop = std::move(*sl::EventLoop::create(clock));
-  Link pair = udp_pair();
+  std::unique_ptr<sl::EventLoop> loop = skytrack::test::make_event_loop(clock);
+  skytrack::test::UdpPair pair = skytrack::test::loopback_udp_pair(1 << 20);
   protocol::SigningKey key = protocol::SigningKey::from_passphrase("paced sender");
   protocol::Signer signer = std::move(*protocol::Signer::create(key, 1, clock));
   Traffic traffic{20261101};

@@ -15,6 +15,7 @@
 #include <skytrack/protocol/signing.hpp>
 #include <skytrack/shared/clock.hpp>
 #include <skytrack/shared/udp.hpp>
+#include <skytrack/test/udp.hpp>
 
 namespace skytrack::test {
 
@@ -29,13 +30,8 @@ class MavPeer {
   // down_port: where the payload sends telemetry (we listen); up_port: the payload's uplink.
   MavPeer(std::uint16_t down_port, std::uint16_t up_port, std::optional<protocol::SigningKey> key)
       : clock_{}, up_port_{up_port} {
-    link::UdpOptions d;
-    d.bind = *link::resolve_ipv4("127.0.0.1", down_port);
-    down_ = std::move(*link::UdpTransport::open(d));
-    link::UdpOptions u;
-    u.bind = *link::resolve_ipv4("127.0.0.1", 0);
-    u.remote = *link::resolve_ipv4("127.0.0.1", up_port);
-    up_ = std::move(*link::UdpTransport::open(u));
+    down_ = loopback_udp(down_port);
+    up_ = loopback_udp(0, up_port);
     if (key) {
       key_ = key;
       signer_.emplace(std::move(*protocol::Signer::create(*key, 1, clock_)));

@@ -7,32 +7,17 @@
 
 #include "skytrack/protocol/frame.hpp"
 #include "skytrack/protocol/parser.hpp"
-#include "skytrack/shared/event_loop.hpp"
 #include "skytrack/shared/link_sender.hpp"
-#include "skytrack/shared/udp.hpp"
+#include "skytrack/test/event_loop.hpp"
 #include "skytrack/test/paths.hpp"
 #include "skytrack/test/ports.hpp"
 #include "skytrack/test/process.hpp"
+#include "skytrack/test/udp.hpp"
 #include "skytrack/transfer/frame_transfer.hpp"
 
 using namespace std::chrono_literals;
 using namespace skytrack;
-
-namespace {
-
-// A UDP socket on 127.0.0.1 (port 0: any), sending to `remote` when given.
-std::unique_ptr<link::UdpTransport> loopback_udp(std::uint16_t port, std::optional<std::uint16_t> remote,
-                                                 int receive_buffer_bytes = 0) {
-  link::UdpOptions o;
-  o.bind = link::UdpAddress{0x7F000001, port};
-  if (remote) o.remote = link::UdpAddress{0x7F000001, *remote};
-  o.receive_buffer_bytes = receive_buffer_bytes;  // SO_RCVBUF when > 0
-  auto t = link::UdpTransport::open(o);
-  if (!t) throw std::runtime_error("udp open: " + t.error().message());
-  return std::move(*t);
-}
-
-}  // namespace
+using skytrack::test::loopback_udp;
 
 TEST(FramesOverUdp, TenPercentLossDropsIncompleteFramesAndKeepsMemoryBounded) {
   test::TempDir dir;
@@ -50,7 +35,7 @@ TEST(FramesOverUdp, TenPercentLossDropsIncompleteFramesAndKeepsMemoryBounded) {
   ASSERT_TRUE(link_process.wait_for_output("skytrack-link ready", 10s)) << link_process.stderr_text();
 
   SystemClock clock;
-  auto loop = std::move(*link::EventLoop::create(clock));
+  auto loop = test::make_event_loop(clock);
   auto payload = loopback_udp(0, link_in);
   link::BatchingTransport batched{*loop, *payload, link::BatchConfig{}};
   auto ground = loopback_udp(ground_port, std::nullopt, 4 << 20);

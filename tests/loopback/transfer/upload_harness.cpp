@@ -6,17 +6,19 @@
 #include <random>
 #include <set>
 #include <tuple>
+#include <utility>
 
 #include "skytrack/protocol/frame.hpp"
 #include "skytrack/protocol/messages.hpp"
 #include "skytrack/protocol/paced_sender.hpp"
 #include "skytrack/protocol/parser.hpp"
 #include "skytrack/protocol/signing.hpp"
-#include "skytrack/shared/event_loop.hpp"
-#include "skytrack/shared/udp.hpp"
+#include "skytrack/test/event_loop.hpp"
+#include "skytrack/test/mav_messages.hpp"
 #include "skytrack/test/paths.hpp"
 #include "skytrack/test/ports.hpp"
 #include "skytrack/test/process.hpp"
+#include "skytrack/test/udp.hpp"
 
 namespace skytrack::test {
 namespace {
@@ -24,20 +26,9 @@ namespace {
 using namespace std::chrono_literals;
 namespace msg = protocol::msg;
 
-constexpr std::uint8_t kGcsSystem = 255;
-constexpr std::uint8_t kGcsComponent = 190;
 constexpr std::uint8_t kPayloadSystem = 1;
-constexpr std::uint8_t kCameraComponent = 100;
-constexpr std::uint8_t kGimbalComponent = 154;
-
-std::unique_ptr<link::UdpTransport> udp(std::uint16_t local_port, std::optional<std::uint16_t> remote_port) {
-  link::UdpOptions o;
-  o.bind = link::UdpAddress{0x7F000001, local_port};
-  if (remote_port) o.remote = link::UdpAddress{0x7F000001, *remote_port};
-  auto t = link::UdpTransport::open(o);
-  if (!t) throw std::runtime_error("udp open: " + t.error().message());
-  return std::move(*t);
-}
+constexpr std::uint8_t kCameraComponent = std::to_underlying(protocol::MavComponent::CAMERA);
+constexpr std::uint8_t kGimbalComponent = std::to_underlying(protocol::MavComponent::GIMBAL);
 
 // A strict receiving end: parser and verifier, telling a refused replay that is a copy of a frame it
 // accepted before (the link duplicated it) from one it never saw (a frame that left out of order).
@@ -95,8 +86,8 @@ struct Ports {
 // strict receiver and paced sender at the line rate.
 struct SignedEnds {
   SignedEnds(const UploadRun& run, link::EventLoop& loop, const Clock& clock, Ports ports)
-      : ground{udp(ports.ground, ports.link_a)},
-        payload{udp(ports.payload, std::nullopt)},
+      : ground{loopback_udp(ports.ground, ports.link_a)},
+        payload{loopback_udp(ports.payload, std::nullopt)},
         key{protocol::SigningKey::from_passphrase("skytrack loopback " + std::to_string(run.seed))},
         ground_signer{signer(key, 1, clock)},
         payload_signer{signer(key, 2, clock)},
@@ -198,9 +189,8 @@ UploadOutcome run_upload(const UploadRun& run) {
   Process link_process{"skytrack-link-" + std::to_string(run.seed), argv, run.work_dir};
   if (!link_process.wait_for_output("skytrack-link ready", 10s)) throw std::runtime_error("skytrack-link did not start: " + link_process.stderr_text());
 
-  auto loop_or = link::EventLoop::create(clock);
-  if (!loop_or) throw std::runtime_error("event loop: " + loop_or.error().message());
-  auto& loop = **loop_or;
+  const auto loop_owner = make_event_loop(clock);
+  auto& loop = *loop_owner;
   SignedEnds ends{run, loop, clock, {ground_port, link_a, payload_port}};
   auto& [ground, payload, key, ground_signer, payload_signer, at_payload, at_ground, uplink, downlink] = ends;
 

@@ -4,23 +4,15 @@
 #include <vector>
 
 #include "skytrack/shared/clock.hpp"
-#include "skytrack/shared/event_loop.hpp"
+#include "skytrack/test/event_loop.hpp"
 
 using namespace std::chrono_literals;
 using skytrack::FakeClock;
-using skytrack::link::EventLoop;
-
-namespace {
-std::unique_ptr<EventLoop> make_loop(const skytrack::Clock& clock) {
-  auto loop = EventLoop::create(clock);
-  EXPECT_TRUE(loop) << loop.error().message();
-  return std::move(*loop);
-}
-}  // namespace
+using skytrack::test::make_event_loop;
 
 TEST(EventLoopFakeClock, OneShotTimersFireInTimeOrderWhenDue) {
   FakeClock clock;
-  auto loop = make_loop(clock);
+  auto loop = make_event_loop(clock);
   std::vector<int> fired;
   loop->call_after(30ms, [&] { fired.push_back(30); });
   loop->call_after(10ms, [&] { fired.push_back(10); });
@@ -38,7 +30,7 @@ TEST(EventLoopFakeClock, OneShotTimersFireInTimeOrderWhenDue) {
 
 TEST(EventLoopFakeClock, PeriodicTimerTicksEveryPeriodAndCanBeCancelled) {
   FakeClock clock;
-  auto loop = make_loop(clock);
+  auto loop = make_event_loop(clock);
   int ticks = 0;
   const auto id = loop->call_every(10ms, [&] { ++ticks; });
   for (int i = 0; i < 50; ++i) {
@@ -55,7 +47,7 @@ TEST(EventLoopFakeClock, PeriodicTimerTicksEveryPeriodAndCanBeCancelled) {
 
 TEST(EventLoopFakeClock, ATimerMayCancelAnotherDueInTheSamePass) {
   FakeClock clock;
-  auto loop = make_loop(clock);
+  auto loop = make_event_loop(clock);
   bool second_ran = false;
   skytrack::link::TimerId second{};
   loop->call_after(1ms, [&] { loop->cancel(second); });
@@ -67,7 +59,7 @@ TEST(EventLoopFakeClock, ATimerMayCancelAnotherDueInTheSamePass) {
 
 TEST(EventLoopFakeClock, ATimerReArmingForNowDoesNotSpin) {
   FakeClock clock;
-  auto loop = make_loop(clock);
+  auto loop = make_event_loop(clock);
   int runs = 0;
   std::function<void()> again = [&] {
     ++runs;

@@ -14,6 +14,7 @@
 #include <skytrack/payload/station.hpp>
 #include <skytrack/payload/tunables.hpp>
 #include <skytrack/protocol/wire.hpp>
+#include <skytrack/test/mav_messages.hpp>
 #include <skytrack/transfer/template_upload.hpp>
 
 namespace skytrack::payload {
@@ -22,8 +23,8 @@ namespace {
 using namespace std::chrono_literals;
 namespace msg = protocol::msg;
 
-constexpr std::uint8_t kGcsSystem = 255;
-constexpr std::uint8_t kGcsComponent = 190;
+using skytrack::test::kGcsComponent;
+using skytrack::test::kGcsSystem;
 const ReplyTo kFromUplink{LinkId::uplink, kGcsSystem, kGcsComponent};
 
 struct Sent {

@@ -8,6 +8,11 @@
 
 namespace skytrack::test {
 
+// The ground station's address as the payload sees it: skytrack-gcs's defaults (gcs/client config.hpp),
+// system 255 and MAV_COMP_ID_MISSIONPLANNER.
+inline constexpr std::uint8_t kGcsSystem = 255;
+inline constexpr std::uint8_t kGcsComponent = std::to_underlying(protocol::MavComponent::MISSIONPLANNER);
+
 // A ground station's heartbeat: MAV_TYPE_GCS, no autopilot.
 inline protocol::msg::Heartbeat gcs_heartbeat() {
   protocol::msg::Heartbeat hb{};
