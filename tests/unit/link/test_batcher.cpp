@@ -9,15 +9,22 @@ using skytrack::link::BatchConfig;
 using skytrack::link::DatagramBatcher;
 
 namespace {
-std::vector<std::uint8_t> frame(std::size_t n, std::uint8_t fill) { return std::vector<std::uint8_t>(n, fill); }
-}  // namespace
-
-TEST(DatagramBatcher, PacksSmallFramesUntilTheMtu) {
+// A batcher for a 100-byte MTU that holds a frame 5 ms at most, on a fake clock.
+class DatagramBatcherTest : public ::testing::Test {
+ protected:
+  // Adds a frame of n bytes, each `fill`; the datagrams that had to leave.
+  std::vector<std::vector<std::uint8_t>> add(std::size_t n, std::uint8_t fill) {
+    return b.add(std::vector<std::uint8_t>(n, fill), clock.now());
+  }
   FakeClock clock;
   DatagramBatcher b{BatchConfig{100, 5ms}};
-  EXPECT_TRUE(b.add(frame(40, 1), clock.now()).empty());
-  EXPECT_TRUE(b.add(frame(40, 2), clock.now()).empty());
-  const auto out = b.add(frame(40, 3), clock.now());  // 120 > 100: the first two leave together
+};
+}  // namespace
+
+TEST_F(DatagramBatcherTest, PacksSmallFramesUntilTheMtu) {
+  EXPECT_TRUE(add(40, 1).empty());
+  EXPECT_TRUE(add(40, 2).empty());
+  const auto out = add(40, 3);  // 120 > 100: the first two leave together
   ASSERT_EQ(out.size(), 1U);
   EXPECT_EQ(out[0].size(), 80U);
   EXPECT_EQ(out[0][0], 1);
@@ -25,12 +32,10 @@ TEST(DatagramBatcher, PacksSmallFramesUntilTheMtu) {
   EXPECT_EQ(b.pending_bytes(), 40U);
 }
 
-TEST(DatagramBatcher, FlushesAtTheDeadlineOfTheOldestFrame) {
-  FakeClock clock;
-  DatagramBatcher b{BatchConfig{100, 5ms}};
-  (void)b.add(frame(10, 1), clock.now());
+TEST_F(DatagramBatcherTest, FlushesAtTheDeadlineOfTheOldestFrame) {
+  (void)add(10, 1);
   clock.advance(3ms);
-  (void)b.add(frame(10, 2), clock.now());
+  (void)add(10, 2);
   ASSERT_TRUE(b.deadline());
   EXPECT_FALSE(b.flush_if_due(clock.now()));
   clock.advance(2ms);
@@ -40,22 +45,18 @@ TEST(DatagramBatcher, FlushesAtTheDeadlineOfTheOldestFrame) {
   EXPECT_FALSE(b.deadline());
 }
 
-TEST(DatagramBatcher, AFrameAsLargeAsTheMtuGoesAloneAndWhole) {
-  FakeClock clock;
-  DatagramBatcher b{BatchConfig{100, 5ms}};
-  (void)b.add(frame(10, 1), clock.now());
-  const auto out = b.add(frame(150, 2), clock.now());
+TEST_F(DatagramBatcherTest, AFrameAsLargeAsTheMtuGoesAloneAndWhole) {
+  (void)add(10, 1);
+  const auto out = add(150, 2);
   ASSERT_EQ(out.size(), 2U);
   EXPECT_EQ(out[0].size(), 10U);
   EXPECT_EQ(out[1].size(), 150U);
   EXPECT_EQ(b.pending_bytes(), 0U);
 }
 
-TEST(DatagramBatcher, ExactlyFullIsSentAtOnce) {
-  FakeClock clock;
-  DatagramBatcher b{BatchConfig{100, 5ms}};
-  (void)b.add(frame(50, 1), clock.now());
-  const auto out = b.add(frame(50, 2), clock.now());
+TEST_F(DatagramBatcherTest, ExactlyFullIsSentAtOnce) {
+  (void)add(50, 1);
+  const auto out = add(50, 2);
   ASSERT_EQ(out.size(), 1U);
   EXPECT_EQ(out[0].size(), 100U);
 }

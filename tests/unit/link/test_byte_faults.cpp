@@ -3,42 +3,34 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <iostream>
 
+#include "direction_test.hpp"
 #include "frames.hpp"
 #include "skytrack/linkemu/byte_faults.hpp"
 #include "skytrack/linkemu/emulator_config.hpp"
 #include "skytrack/linkemu/fault_model.hpp"
-#include "skytrack/shared/clock.hpp"
 
-using skytrack::FakeClock;
-using skytrack::link::emu::apply_byte_faults;
-using skytrack::link::emu::Dice;
-using skytrack::link::emu::Direction;
-using skytrack::link::emu::DirectionConfig;
-using skytrack::link::emu::DropReason;
-using skytrack::link::emu::EmulatorConfig;
-using skytrack::link::emu::Framing;
-using skytrack::link::test::v2_frame;
-
+namespace skytrack::link::emu {
 namespace {
 
-constexpr std::uint64_t kSeed = 20261216;
+using test::v2_frame;
+
+class ByteFaults : public test::DirectionTest {
+ protected:
+  ByteFaults() : DirectionTest{20261216} {}
+
+  // Everything a Direction delivers, as one stream.
+  std::vector<std::uint8_t> drain(Direction& d) const {
+    std::vector<std::uint8_t> out;
+    for (const auto& del : deliver_due(d)) out.insert(out.end(), del.bytes.begin(), del.bytes.end());
+    return out;
+  }
+};
 
 std::vector<std::uint8_t> numbered_bytes(std::size_t n) {
   std::vector<std::uint8_t> v(n);
   for (std::size_t i = 0; i < n; ++i) v[i] = static_cast<std::uint8_t>(i * 31 + 7);
   return v;
-}
-
-// Everything a Direction delivers, as one stream.
-std::vector<std::uint8_t> drain(Direction& d, FakeClock& clock) {
-  std::vector<std::uint8_t> out;
-  for (auto& del : d.take_due(clock.now())) {
-    d.delivered(del);
-    out.insert(out.end(), del.bytes.begin(), del.bytes.end());
-  }
-  return out;
 }
 
 // True when `sub` is `whole` with some bytes taken out (order kept, nothing added or repeated).
@@ -48,21 +40,17 @@ bool is_subsequence(const std::vector<std::uint8_t>& sub, const std::vector<std:
   return j == sub.size();
 }
 
-}  // namespace
-
-TEST(ByteFaults, RandomLossTakesSingleBytesOutOfTheMiddleOfFrames) {
-  std::cout << "seed=" << kSeed << '\n';
-  FakeClock clock;
+TEST_F(ByteFaults, RandomLossTakesSingleBytesOutOfTheMiddleOfFrames) {
   DirectionConfig c;
   c.loss.random_pct = 0.5;
-  Direction d{c, Framing::bytes, kSeed, clock.now()};
+  auto d = direction(c, Framing::bytes);
   std::vector<std::uint8_t> sent;
   for (int i = 0; i < 500; ++i) {
     const auto f = v2_frame(36, static_cast<std::uint8_t>(i));
     sent.insert(sent.end(), f.begin(), f.end());
     d.input(f, true, clock.now());
   }
-  const auto got = drain(d, clock);
+  const auto got = drain(d);
   const auto& k = d.counters();
   EXPECT_EQ(k.frames_in, 500U);
   EXPECT_EQ(k.bytes_in, sent.size());
@@ -77,13 +65,12 @@ TEST(ByteFaults, RandomLossTakesSingleBytesOutOfTheMiddleOfFrames) {
   EXPECT_GE(static_cast<double>(runs), 0.95 * static_cast<double>(k.lost_bytes)) << "at 0.5 % single bytes go, rarely two in a row";
 }
 
-TEST(ByteFaults, BurstsLoseRunsOfBytesAtTheGilbertElliottRate) {
-  std::cout << "seed=" << kSeed << '\n';
+TEST_F(ByteFaults, BurstsLoseRunsOfBytesAtTheGilbertElliottRate) {
   DirectionConfig c;
   c.loss.burst.good_to_bad_pct = 0.2;
   c.loss.burst.bad_to_good_pct = 5;  // mean run 20 bytes
   c.loss.burst.loss_in_bad_pct = 100;
-  Dice dice{kSeed};
+  Dice dice = seeded_dice();
   bool bad = false;
   const auto in = numbered_bytes(400000);
   const auto r = apply_byte_faults(in, c, dice, bad);
@@ -95,11 +82,10 @@ TEST(ByteFaults, BurstsLoseRunsOfBytesAtTheGilbertElliottRate) {
   EXPECT_NEAR(static_cast<double>(r.burst_bytes) / static_cast<double>(r.burst_runs), 20.0, 2.5);
 }
 
-TEST(ByteFaults, CorruptionChangesAndInsertionAddsSingleBytes) {
-  std::cout << "seed=" << kSeed << '\n';
+TEST_F(ByteFaults, CorruptionChangesAndInsertionAddsSingleBytes) {
   DirectionConfig c;
   c.corrupt_pct = 1;
-  Dice dice{kSeed};
+  Dice dice = seeded_dice();
   bool bad = false;
   const auto in = numbered_bytes(100000);
   const auto changed = apply_byte_faults(in, c, dice, bad);
@@ -117,7 +103,7 @@ TEST(ByteFaults, CorruptionChangesAndInsertionAddsSingleBytes) {
   EXPECT_TRUE(is_subsequence(in, added.bytes)) << "the original bytes all still there, in order";
 }
 
-TEST(ByteFaults, TheSameSeedReplaysTheSameDamage) {
+TEST_F(ByteFaults, TheSameSeedReplaysTheSameDamage) {
   DirectionConfig c;
   c.loss.random_pct = 1;
   c.corrupt_pct = 0.5;
@@ -131,7 +117,7 @@ TEST(ByteFaults, TheSameSeedReplaysTheSameDamage) {
   EXPECT_NE(run(3), run(4));
 }
 
-TEST(ByteFaults, SerialModeRefusesDuplicationAndReorderingAndOnlyItInserts) {
+TEST_F(ByteFaults, SerialModeRefusesDuplicationAndReorderingAndOnlyItInserts) {
   EmulatorConfig e;
   e.a = "udpin:127.0.0.1:14600";
   e.b = "udp:127.0.0.1:14601";
@@ -150,3 +136,6 @@ TEST(ByteFaults, SerialModeRefusesDuplicationAndReorderingAndOnlyItInserts) {
   for (const auto& err : frames.validate()) fields.push_back(err.field);
   EXPECT_EQ(fields, (std::vector<std::string>{"a_to_b.insert_pct"}));
 }
+
+}  // namespace
+}  // namespace skytrack::link::emu

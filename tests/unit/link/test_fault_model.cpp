@@ -1,66 +1,57 @@
 // The emulator's fault model on fake time with fixed seeds (printed, STYLE.md 14).
 #include <gtest/gtest.h>
 
-#include <iostream>
 #include <map>
 
+#include "direction_test.hpp"
 #include "frames.hpp"
 #include "skytrack/linkemu/fault_model.hpp"
 #include "skytrack/shared/clock.hpp"
 
 using namespace std::chrono_literals;
-using skytrack::FakeClock;
-using skytrack::MonoTime;
-using skytrack::link::emu::Delivery;
-using skytrack::link::emu::Direction;
-using skytrack::link::emu::DirectionConfig;
-using skytrack::link::emu::DropReason;
-using skytrack::link::emu::Framing;
-using skytrack::link::test::v2_frame;
 
+namespace skytrack::link::emu {
 namespace {
 
-constexpr std::uint64_t kSeed = 20261214;
+using test::v2_frame;
 
 struct Received {
   std::vector<std::uint8_t> bytes;
   MonoTime at;
 };
 
-// Feeds `count` frames (seq in payload byte 4 = index) `every` apart, collecting deliveries at 1 ms
-// steps until everything is out.
-std::vector<Received> run(Direction& d, FakeClock& clock, int count, std::chrono::nanoseconds every,
-                          std::uint8_t payload_len = 20) {
-  std::vector<Received> got;
-  auto collect = [&] {
-    for (auto& del : d.take_due(clock.now())) {
-      d.delivered(del);
-      got.push_back(Received{std::move(del.bytes), clock.now()});
-    }
-  };
-  MonoTime next_input = clock.now();
-  int sent = 0;
-  while (sent < count || d.next_event()) {
-    if (sent < count && clock.now() >= next_input) {
-      d.input(v2_frame(payload_len, static_cast<std::uint8_t>(sent)), true, clock.now());
-      ++sent;
-      next_input += every;
-      continue;
+class FaultModel : public test::DirectionTest {
+ protected:
+  FaultModel() : DirectionTest{20261214} {}
+
+  // Feeds `count` frames (seq in payload byte 4 = index) `every` apart, collecting deliveries at 1 ms
+  // steps until everything is out.
+  std::vector<Received> run(Direction& d, int count, std::chrono::nanoseconds every, std::uint8_t payload_len = 20) {
+    std::vector<Received> got;
+    auto collect = [&] {
+      for (auto& del : deliver_due(d)) got.push_back(Received{std::move(del.bytes), clock.now()});
+    };
+    MonoTime next_input = clock.now();
+    int sent = 0;
+    while (sent < count || d.next_event()) {
+      if (sent < count && clock.now() >= next_input) {
+        d.input(v2_frame(payload_len, static_cast<std::uint8_t>(sent)), true, clock.now());
+        ++sent;
+        next_input += every;
+        continue;
+      }
+      collect();
+      clock.advance(every > 0ns && every < 1ms ? every : std::chrono::nanoseconds{1ms});
     }
     collect();
-    clock.advance(every > 0ns && every < 1ms ? every : std::chrono::nanoseconds{1ms});
+    return got;
   }
-  collect();
-  return got;
-}
+};
 
 std::uint64_t dropped(const Direction& d, DropReason r) { return d.counters().dropped_units[static_cast<std::size_t>(r)]; }
 
-}  // namespace
-
-TEST(FaultModel, AllOffDeliversEveryFrameWholeInOrderAtOnce) {
-  FakeClock clock;
-  Direction d{DirectionConfig{}, Framing::automatic, kSeed, clock.now()};
+TEST_F(FaultModel, AllOffDeliversEveryFrameWholeInOrderAtOnce) {
+  auto d = direction(DirectionConfig{});
   const auto f = v2_frame(30, 1);
   d.input(f, false, clock.now());
   const auto out = d.take_due(clock.now());
@@ -70,12 +61,10 @@ TEST(FaultModel, AllOffDeliversEveryFrameWholeInOrderAtOnce) {
   EXPECT_EQ(d.counters().frames_in, 1U);
 }
 
-TEST(FaultModel, RandomLossFractionIsNearTheConfiguredOne) {
-  std::cout << "seed=" << kSeed << '\n';
-  FakeClock clock;
+TEST_F(FaultModel, RandomLossFractionIsNearTheConfiguredOne) {
   DirectionConfig c;
   c.loss.random_pct = 20;
-  Direction d{c, Framing::automatic, kSeed, clock.now()};
+  auto d = direction(c);
   const int n = 20000;
   for (int i = 0; i < n; ++i) d.input(v2_frame(10, static_cast<std::uint8_t>(i)), true, clock.now());
   const double lost = static_cast<double>(dropped(d, DropReason::random_loss)) / n;
@@ -83,14 +72,12 @@ TEST(FaultModel, RandomLossFractionIsNearTheConfiguredOne) {
   EXPECT_EQ(d.counters().frames_in, static_cast<std::uint64_t>(n));
 }
 
-TEST(FaultModel, BurstLossComesInRunsAtTheGilbertElliottRate) {
-  std::cout << "seed=" << kSeed << '\n';
-  FakeClock clock;
+TEST_F(FaultModel, BurstLossComesInRunsAtTheGilbertElliottRate) {
   DirectionConfig c;
   c.loss.burst.good_to_bad_pct = 2;
   c.loss.burst.bad_to_good_pct = 25;
   c.loss.burst.loss_in_bad_pct = 100;
-  Direction d{c, Framing::automatic, kSeed, clock.now()};
+  auto d = direction(c);
   const int n = 50000;
   std::vector<bool> lost;
   for (int i = 0; i < n; ++i) {
@@ -107,11 +94,10 @@ TEST(FaultModel, BurstLossComesInRunsAtTheGilbertElliottRate) {
   EXPECT_NEAR(mean_run, 4.0, 0.6);
 }
 
-TEST(FaultModel, OutageWindowsDropExactlyWhatArrivesInThem) {
-  FakeClock clock;
+TEST_F(FaultModel, OutageWindowsDropExactlyWhatArrivesInThem) {
   DirectionConfig c;
   c.outages = {{1.0, 2.0}, {3.0, 3.5}};
-  Direction d{c, Framing::automatic, kSeed, clock.now()};
+  auto d = direction(c);
   const MonoTime start = clock.now();
   std::vector<int> delivered_ms;
   for (int ms = 0; ms < 5000; ms += 10) {
@@ -131,13 +117,12 @@ TEST(FaultModel, OutageWindowsDropExactlyWhatArrivesInThem) {
   EXPECT_NE(std::find(delivered_ms.begin(), delivered_ms.end(), 3500), delivered_ms.end());
 }
 
-TEST(FaultModel, BitRateSerialisesBytesAtTenBitsEach) {
-  FakeClock clock;
+TEST_F(FaultModel, BitRateSerialisesBytesAtTenBitsEach) {
   DirectionConfig c;
   c.rate_bps = 57600;
-  Direction d{c, Framing::automatic, kSeed, clock.now()};
+  auto d = direction(c);
   const MonoTime start = clock.now();
-  const auto got = run(d, clock, 100, 0ns, 36);  // 100 frames of 48 bytes offered at once
+  const auto got = run(d, 100, 0ns, 36);  // 100 frames of 48 bytes offered at once
   ASSERT_EQ(got.size(), 100U);
   // Frame k is out when (k + 1) * 48 bytes * 10 bits have crossed at 57600 bit/s.
   for (std::size_t k = 0; k < got.size(); ++k) {
@@ -148,15 +133,13 @@ TEST(FaultModel, BitRateSerialisesBytesAtTenBitsEach) {
   }
 }
 
-TEST(FaultModel, LatencyAndJitterDelayButKeepOrder) {
-  std::cout << "seed=" << kSeed << '\n';
-  FakeClock clock;
+TEST_F(FaultModel, LatencyAndJitterDelayButKeepOrder) {
   DirectionConfig c;
   c.latency_ms = 100;
   c.jitter_ms = 50;
-  Direction d{c, Framing::automatic, kSeed, clock.now()};
+  auto d = direction(c);
   const MonoTime start = clock.now();
-  const auto got = run(d, clock, 200, 5ms);
+  const auto got = run(d, 200, 5ms);
   ASSERT_EQ(got.size(), 200U);
   for (std::size_t k = 0; k < got.size(); ++k) {
     EXPECT_EQ(got[k].bytes[4], static_cast<std::uint8_t>(k));
@@ -167,25 +150,21 @@ TEST(FaultModel, LatencyAndJitterDelayButKeepOrder) {
   }
 }
 
-TEST(FaultModel, DuplicatesAreCountedAndDelivered) {
-  std::cout << "seed=" << kSeed << '\n';
-  FakeClock clock;
+TEST_F(FaultModel, DuplicatesAreCountedAndDelivered) {
   DirectionConfig c;
   c.duplicate_pct = 10;
-  Direction d{c, Framing::automatic, kSeed, clock.now()};
-  const auto got = run(d, clock, 5000, 1ms);
+  auto d = direction(c);
+  const auto got = run(d, 5000, 1ms);
   const auto dup = d.counters().duplicated;
   EXPECT_NEAR(static_cast<double>(dup) / 5000.0, 0.10, 0.015);
   EXPECT_EQ(got.size(), 5000U + dup);
 }
 
-TEST(FaultModel, ReorderingSwapsNeighboursAsOftenAsCounted) {
-  std::cout << "seed=" << kSeed << '\n';
-  FakeClock clock;
+TEST_F(FaultModel, ReorderingSwapsNeighboursAsOftenAsCounted) {
   DirectionConfig c;
   c.reorder_pct = 10;
-  Direction d{c, Framing::automatic, kSeed, clock.now()};
-  const auto got = run(d, clock, 5000, 1ms);
+  auto d = direction(c);
+  const auto got = run(d, 5000, 1ms);
   ASSERT_EQ(got.size(), 5000U);
   std::uint64_t inversions = 0;
   for (std::size_t k = 1; k < got.size(); ++k) {
@@ -195,13 +174,11 @@ TEST(FaultModel, ReorderingSwapsNeighboursAsOftenAsCounted) {
   EXPECT_NEAR(static_cast<double>(d.counters().reordered) / 5000.0, 0.10 * 0.9, 0.02);
 }
 
-TEST(FaultModel, CorruptionChangesExactlyOneByte) {
-  std::cout << "seed=" << kSeed << '\n';
-  FakeClock clock;
+TEST_F(FaultModel, CorruptionChangesExactlyOneByte) {
   DirectionConfig c;
   c.corrupt_pct = 100;
-  Direction d{c, Framing::automatic, kSeed, clock.now()};
-  const auto got = run(d, clock, 500, 1ms);
+  auto d = direction(c);
+  const auto got = run(d, 500, 1ms);
   ASSERT_EQ(got.size(), 500U);
   EXPECT_EQ(d.counters().corrupted, 500U);
   for (std::size_t k = 0; k < got.size(); ++k) {
@@ -213,25 +190,23 @@ TEST(FaultModel, CorruptionChangesExactlyOneByte) {
   }
 }
 
-TEST(FaultModel, MemoryStaysBoundedUnderOverload) {
-  FakeClock clock;
+TEST_F(FaultModel, MemoryStaysBoundedUnderOverload) {
   DirectionConfig c;
   c.rate_bps = 1000;
   c.queue_limit_bytes = 1000;
-  Direction d{c, Framing::automatic, kSeed, clock.now()};
+  auto d = direction(c);
   for (int i = 0; i < 10000; ++i) d.input(v2_frame(38, 0), true, clock.now());  // 500 kB at once
   EXPECT_LE(d.counters().queued_bytes, 1000U);
   EXPECT_LE(d.counters().queue_high_water_bytes, 1000U);
   EXPECT_EQ(dropped(d, DropReason::queue_full), 10000U - d.counters().queued_units);
 }
 
-TEST(FaultModel, PollingDeliversOnlyAtPollTicks) {
-  FakeClock clock;
+TEST_F(FaultModel, PollingDeliversOnlyAtPollTicks) {
   DirectionConfig c;
   c.poll_interval_ms = 50;
-  Direction d{c, Framing::automatic, kSeed, clock.now()};
+  auto d = direction(c);
   const MonoTime start = clock.now();
-  const auto got = run(d, clock, 100, 3ms);
+  const auto got = run(d, 100, 3ms);
   ASSERT_EQ(got.size(), 100U);
   std::map<long, int> per_tick;
   for (const auto& r : got) {
@@ -244,11 +219,10 @@ TEST(FaultModel, PollingDeliversOnlyAtPollTicks) {
   EXPECT_GE(biggest, 16);  // a burst of ~16 frames per 50 ms poll
 }
 
-TEST(FaultModel, MtuGroupsFramesIntoWritesNoLargerThanIt) {
-  FakeClock clock;
+TEST_F(FaultModel, MtuGroupsFramesIntoWritesNoLargerThanIt) {
   DirectionConfig c;
   c.mtu_bytes = 100;
-  Direction d{c, Framing::automatic, kSeed, clock.now()};
+  auto d = direction(c);
   for (int i = 0; i < 10; ++i) d.input(v2_frame(20, static_cast<std::uint8_t>(i)), false, clock.now());  // 32 B each
   const auto out = d.take_due(clock.now());
   std::size_t total = 0;
@@ -263,11 +237,10 @@ TEST(FaultModel, MtuGroupsFramesIntoWritesNoLargerThanIt) {
   EXPECT_EQ(frames, 10U);
 }
 
-TEST(FaultModel, RawFramingTreatsEachReadAsOneUnit) {
-  FakeClock clock;
+TEST_F(FaultModel, RawFramingTreatsEachReadAsOneUnit) {
   DirectionConfig c;
   c.loss.random_pct = 50;
-  Direction d{c, Framing::raw, kSeed, clock.now()};
+  auto d = direction(c, Framing::raw);
   std::vector<std::uint8_t> two_frames = v2_frame(10, 1);
   const auto second = v2_frame(10, 2);
   two_frames.insert(two_frames.end(), second.begin(), second.end());
@@ -276,12 +249,11 @@ TEST(FaultModel, RawFramingTreatsEachReadAsOneUnit) {
   EXPECT_EQ(d.counters().frames_in, 0U);
 }
 
-TEST(FaultModel, TheSameSeedReplaysTheSameLosses) {
+TEST_F(FaultModel, TheSameSeedReplaysTheSameLosses) {
   DirectionConfig c;
   c.loss.random_pct = 30;
   c.duplicate_pct = 5;
   auto pattern = [&](std::uint64_t seed) {
-    FakeClock clock;
     Direction d{c, Framing::automatic, seed, clock.now()};
     std::vector<std::size_t> out;
     for (int i = 0; i < 300; ++i) {
@@ -294,7 +266,7 @@ TEST(FaultModel, TheSameSeedReplaysTheSameLosses) {
   EXPECT_NE(pattern(1), pattern(2));
 }
 
-TEST(FaultModel, ValidateNamesEveryBadField) {
+TEST_F(FaultModel, ValidateNamesEveryBadField) {
   DirectionConfig c;
   c.rate_bps = -1;
   c.bits_per_byte = 20;
@@ -323,3 +295,6 @@ TEST(FaultModel, ValidateNamesEveryBadField) {
   EXPECT_EQ(fields, expected);
   EXPECT_TRUE(DirectionConfig{}.validate().empty());
 }
+
+}  // namespace
+}  // namespace skytrack::link::emu

@@ -19,6 +19,26 @@ RateLimiterConfig config_8000bps() {
   c.bucket_depth_bytes = 100;
   return c;
 }
+
+// A limiter on `c` (a 100-byte bucket) that a first 100-byte frame has just emptied: whatever comes next
+// waits for tokens, so the queues fill.
+RateLimiter with_empty_bucket(const RateLimiterConfig& c, MonoTime now) {
+  RateLimiter rl{c, now};
+  EXPECT_TRUE(rl.enqueue(Priority::transfer, frame(100, 0)));
+  EXPECT_TRUE(rl.pop(now));
+  return rl;
+}
+
+// Keeps bulk backlogged with 50-byte frames for `duration` of fake time in 1 ms steps; the bytes that left.
+std::size_t saturate_bulk(RateLimiter& rl, FakeClock& clock, std::chrono::milliseconds duration) {
+  std::size_t sent_bytes = 0;
+  for (auto t = 0ms; t < duration; t += 1ms) {
+    if (rl.can_accept(Priority::bulk, 50)) (void)rl.enqueue(Priority::bulk, frame(50, 0));
+    while (auto f = rl.pop(clock.now())) sent_bytes += f->bytes.size();
+    clock.advance(1ms);
+  }
+  return sent_bytes;
+}
 }  // namespace
 
 TEST(RateLimiter, CommandsLeaveBeforeTransfersBeforeSetpointsBeforeBulk) {
@@ -59,34 +79,19 @@ TEST(RateLimiter, WithoutContentionAClassUsesTheWholeRateWhateverItsShare) {
   auto c = config_8000bps();
   c.min_share[index(Priority::bulk)] = 0.1;
   RateLimiter rl{c, clock.now()};
-  std::size_t sent = 0;
-  for (int ms = 0; ms < 10000; ++ms) {
-    if (rl.can_accept(Priority::bulk, 50)) (void)rl.enqueue(Priority::bulk, frame(50, 0));
-    while (auto f = rl.pop(clock.now())) sent += f->bytes.size();
-    clock.advance(1ms);
-  }
-  EXPECT_NEAR(static_cast<double>(sent), 8100.0, 60.0);
+  EXPECT_NEAR(static_cast<double>(saturate_bulk(rl, clock, 10s)), 8100.0, 60.0);
 }
 
 TEST(RateLimiter, HoldsTheConfiguredRateOverTime) {
   FakeClock clock;
   RateLimiter rl{config_8000bps(), clock.now()};
-  std::size_t sent_bytes = 0;
-  // Offer far more than the rate for 10 s of fake time, 1 ms steps.
-  for (int ms = 0; ms < 10000; ++ms) {
-    if (rl.can_accept(Priority::bulk, 50)) (void)rl.enqueue(Priority::bulk, frame(50, 0));
-    while (auto f = rl.pop(clock.now())) sent_bytes += f->bytes.size();
-    clock.advance(1ms);
-  }
-  // 800 byte/s for 10 s, plus the initial full bucket (100 bytes), within one frame.
-  EXPECT_NEAR(static_cast<double>(sent_bytes), 8000.0 + 100.0, 50.0);
+  // Far more than the rate offered for 10 s: 800 byte/s, plus the initial full bucket (100 bytes), within one frame.
+  EXPECT_NEAR(static_cast<double>(saturate_bulk(rl, clock, 10s)), 8000.0 + 100.0, 50.0);
 }
 
 TEST(RateLimiter, ACommandWaitsForTokensAndBulkCannotOvertakeIt) {
   FakeClock clock;
-  RateLimiter rl{config_8000bps(), clock.now()};
-  ASSERT_TRUE(rl.enqueue(Priority::bulk, frame(100, 0)));
-  ASSERT_TRUE(rl.pop(clock.now()));  // empties the bucket
+  auto rl = with_empty_bucket(config_8000bps(), clock.now());
   ASSERT_TRUE(rl.enqueue(Priority::bulk, frame(10, 0)));
   ASSERT_TRUE(rl.enqueue(Priority::command, frame(40, 1)));
   EXPECT_FALSE(rl.pop(clock.now()));
@@ -106,9 +111,7 @@ TEST(RateLimiter, OnlyTheNewestSetpointsAreKept) {
   FakeClock clock;
   auto c = config_8000bps();
   c.setpoint_queue_frames = 2;
-  RateLimiter rl{c, clock.now()};
-  ASSERT_TRUE(rl.enqueue(Priority::command, frame(100, 0)));
-  ASSERT_TRUE(rl.pop(clock.now()));  // bucket empty: setpoints pile up
+  auto rl = with_empty_bucket(c, clock.now());  // setpoints pile up
   for (std::uint8_t i = 1; i <= 5; ++i) {
     const auto r = rl.enqueue(Priority::setpoint, frame(10, i));
     ASSERT_TRUE(r);
@@ -127,9 +130,7 @@ TEST(RateLimiter, BulkIsRefusedWhenFullSoTheSenderBacksOff) {
   FakeClock clock;
   auto c = config_8000bps();
   c.bulk_queue_bytes = 100;
-  RateLimiter rl{c, clock.now()};
-  ASSERT_TRUE(rl.enqueue(Priority::command, frame(100, 0)));
-  ASSERT_TRUE(rl.pop(clock.now()));
+  auto rl = with_empty_bucket(c, clock.now());
   ASSERT_TRUE(rl.enqueue(Priority::bulk, frame(60, 0)));
   EXPECT_FALSE(rl.can_accept(Priority::bulk, 60));
   const auto refused = rl.enqueue(Priority::bulk, frame(60, 0));
@@ -143,9 +144,7 @@ TEST(RateLimiter, CommandQueueIsBounded) {
   FakeClock clock;
   auto c = config_8000bps();
   c.command_queue_frames = 3;
-  RateLimiter rl{c, clock.now()};
-  ASSERT_TRUE(rl.enqueue(Priority::bulk, frame(100, 0)));
-  ASSERT_TRUE(rl.pop(clock.now()));
+  auto rl = with_empty_bucket(c, clock.now());
   for (int i = 0; i < 3; ++i) ASSERT_TRUE(rl.enqueue(Priority::command, frame(5, 0)));
   EXPECT_FALSE(rl.enqueue(Priority::command, frame(5, 0)));
 }
