@@ -8,6 +8,22 @@ namespace {
 
 std::string text_of(const config::ConfigErrors& e) { return config::to_string(e); }
 
+// `yaml` is refused with an error whose text holds `expected` (the line, the field and why).
+::testing::AssertionResult refused_naming(const std::string& yaml, const std::string& expected) {
+  const auto c = parse_gcs_config(yaml, ".");
+  if (c.has_value()) return ::testing::AssertionFailure() << "accepted:\n" << yaml;
+  const std::string text = text_of(c.error());
+  if (text.find(expected) == std::string::npos) {
+    return ::testing::AssertionFailure() << "'" << expected << "' is not in:\n" << text;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+struct Refusal {
+  std::string yaml;
+  std::string error;
+};
+
 TEST(GcsConfig, TheRepositoryFileLoadsWithTheDocumentedDefaults) {
   auto c = load_gcs_config(skytrack::test::source_dir() / "config" / "gcs.yaml");
   ASSERT_TRUE(c.has_value()) << text_of(c.error());
@@ -22,26 +38,16 @@ TEST(GcsConfig, TheRepositoryFileLoadsWithTheDocumentedDefaults) {
 }
 
 TEST(GcsConfig, ErrorsNameTheLineAndField) {
-  auto c = parse_gcs_config("links:\n  uplink: \"udp:nowhere\"\n", ".");
-  ASSERT_FALSE(c.has_value());
-  EXPECT_NE(text_of(c.error()).find("(text):2: links.uplink: endpoint 'udp:nowhere'"), std::string::npos) << text_of(c.error());
-  c = parse_gcs_config("joystick:\n  pitch: {axis: 1, deadband: 2}\n", ".");
-  ASSERT_FALSE(c.has_value());
-  EXPECT_NE(text_of(c.error()).find("(text):2: joystick.pitch.deadband: 2 not in [0, 0.9]"), std::string::npos) << text_of(c.error());
-  c = parse_gcs_config("identity:\n  system_id: 300\n", ".");
-  ASSERT_FALSE(c.has_value());
-  EXPECT_NE(text_of(c.error()).find("(text):2: identity.system_id: value 300 out of range [0, 255]"), std::string::npos)
-      << text_of(c.error());
-  c = parse_gcs_config("linkz: {}\n", ".");
-  ASSERT_FALSE(c.has_value());
-  EXPECT_NE(text_of(c.error()).find("(text):1: linkz: unknown key"), std::string::npos) << text_of(c.error());
-  c = parse_gcs_config("joystick:\n  buttons: {0: fire}\n", ".");
-  ASSERT_FALSE(c.has_value());
-  EXPECT_NE(text_of(c.error()).find("(text):2: joystick.buttons.0: unknown action 'fire'"), std::string::npos) << text_of(c.error());
-  c = parse_gcs_config("commands: {ack_timeout_ms: soon}\n", ".");
-  ASSERT_FALSE(c.has_value());
-  EXPECT_NE(text_of(c.error()).find("(text):1: commands.ack_timeout_ms: expected an integer, got 'soon'"), std::string::npos)
-      << text_of(c.error());
+  for (const auto& [yaml, error] : {
+           Refusal{"links:\n  uplink: \"udp:nowhere\"\n", "(text):2: links.uplink: endpoint 'udp:nowhere'"},
+           Refusal{"joystick:\n  pitch: {axis: 1, deadband: 2}\n", "(text):2: joystick.pitch.deadband: 2 not in [0, 0.9]"},
+           Refusal{"identity:\n  system_id: 300\n", "(text):2: identity.system_id: value 300 out of range [0, 255]"},
+           Refusal{"linkz: {}\n", "(text):1: linkz: unknown key"},
+           Refusal{"joystick:\n  buttons: {0: fire}\n", "(text):2: joystick.buttons.0: unknown action 'fire'"},
+           Refusal{"commands: {ack_timeout_ms: soon}\n", "(text):1: commands.ack_timeout_ms: expected an integer, got 'soon'"},
+       }) {
+    EXPECT_TRUE(refused_naming(yaml, error));
+  }
 }
 
 TEST(GcsConfig, DownlinkSigningPolicyAndConsoleGraphicsAreRead) {
@@ -53,15 +59,10 @@ TEST(GcsConfig, DownlinkSigningPolicyAndConsoleGraphicsAreRead) {
   ASSERT_TRUE(c.has_value()) << text_of(c.error());
   EXPECT_FALSE(c->signing.downlink_require_signed);
   EXPECT_EQ(c->console.graphics, ConsoleGraphics::sixel);
-  c = parse_gcs_config("console:\n  graphics: kitty\n", ".");
-  ASSERT_FALSE(c.has_value());
-  EXPECT_NE(text_of(c.error()).find("(text):2: console.graphics: unknown mode 'kitty' (auto, symbols, sixel)"), std::string::npos)
-      << text_of(c.error());
-  c = parse_gcs_config("signing: {downlink_require_signed: maybe}\n", ".");
-  ASSERT_FALSE(c.has_value());
-  EXPECT_NE(text_of(c.error()).find("(text):1: signing.downlink_require_signed: expected true or false, got 'maybe'"),
-            std::string::npos)
-      << text_of(c.error());
+  EXPECT_TRUE(refused_naming("console:\n  graphics: kitty\n",
+                             "(text):2: console.graphics: unknown mode 'kitty' (auto, symbols, sixel)"));
+  EXPECT_TRUE(refused_naming("signing: {downlink_require_signed: maybe}\n",
+                             "(text):1: signing.downlink_require_signed: expected true or false, got 'maybe'"));
 }
 
 TEST(GcsConfig, KeyFileIsRelativeToTheConfigFile) {
@@ -81,28 +82,18 @@ TEST(GcsConfig, VideoSourceIsReadAndBadOnesAreNamed) {
   c = parse_gcs_config("video: {source: \"rtsp://10.0.0.2:8554/skytrack\"}\n", ".");
   ASSERT_TRUE(c.has_value()) << text_of(c.error());
   EXPECT_EQ(c->video.source.rtsp_url, "rtsp://10.0.0.2:8554/skytrack");
-  for (const char* bad : {"udp:0", "udp:5600x", "rtsp://a b", "http://x", "sampled"}) {
-    c = parse_gcs_config("\nvideo:\n  source: \"" + std::string{bad} + "\"\n", ".");
-    ASSERT_FALSE(c.has_value()) << bad;
-    EXPECT_NE(text_of(c.error()).find("(text):3: video.source: video source '" + std::string{bad} + "'"),
-              std::string::npos)
-        << text_of(c.error());
+  for (const std::string bad : {"udp:0", "udp:5600x", "rtsp://a b", "http://x", "sampled"}) {
+    EXPECT_TRUE(refused_naming("\nvideo:\n  source: \"" + bad + "\"\n", "(text):3: video.source: video source '" + bad + "'"));
   }
-  c = parse_gcs_config("video: {stale_ms: 10}\n", ".");
-  ASSERT_FALSE(c.has_value());
-  EXPECT_NE(text_of(c.error()).find("video.stale_ms: not in [200, 60000]"), std::string::npos) << text_of(c.error());
-  c = parse_gcs_config("video: {listen_address: \"any\"}\n", ".");
-  ASSERT_FALSE(c.has_value());
-  EXPECT_NE(text_of(c.error()).find("video.listen_address"), std::string::npos) << text_of(c.error());
-  c = parse_gcs_config("video: {accept_from: \"payload.local\"}\n", ".");
-  ASSERT_FALSE(c.has_value());
-  EXPECT_NE(text_of(c.error()).find("video.accept_from"), std::string::npos) << text_of(c.error());
-  c = parse_gcs_config("video: {max_width_px: 100000}\n", ".");
-  ASSERT_FALSE(c.has_value());
-  EXPECT_NE(text_of(c.error()).find("video.max_width_px"), std::string::npos) << text_of(c.error());
-  c = parse_gcs_config("video: {sorce: off}\n", ".");
-  ASSERT_FALSE(c.has_value());
-  EXPECT_NE(text_of(c.error()).find("video.sorce: unknown key"), std::string::npos) << text_of(c.error());
+  for (const auto& [yaml, error] : {
+           Refusal{"video: {stale_ms: 10}\n", "video.stale_ms: not in [200, 60000]"},
+           Refusal{"video: {listen_address: \"any\"}\n", "video.listen_address"},
+           Refusal{"video: {accept_from: \"payload.local\"}\n", "video.accept_from"},
+           Refusal{"video: {max_width_px: 100000}\n", "video.max_width_px"},
+           Refusal{"video: {sorce: off}\n", "video.sorce: unknown key"},
+       }) {
+    EXPECT_TRUE(refused_naming(yaml, error));
+  }
 }
 
 }  // namespace
