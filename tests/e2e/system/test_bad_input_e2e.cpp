@@ -132,10 +132,11 @@ TEST(EndToEnd, BadFilesAtStartUpGiveAClearErrorAndANonZeroExit) {
     EXPECT_NE((r.out + r.err).find(c.must_name), std::string::npos) << c.what << ": the message does not name it:\n" << r.err;
   }
   // The ground station with a session folder it cannot write: reported at once, naming the folder; the
-  // mission still runs its link (here it finds no payload and fails at its timeout, non-zero).
+  // mission still runs its link (here it finds no payload and fails at its timeout, non-zero). A mission
+  // that waits 2 s for the payload, not the demo's 30: the wait is not what this checks.
+  const std::string mission = write("no_payload.yaml", "name: no_payload\nsteps:\n  - wait_for_payload: {timeout_s: 2}\n");
   Process gcs{"gcs-unwritable",
-              {program("skytrack-gcs").string(), "--session", "/proc/skytrack-no-such-place/session", "run",
-               (source_dir() / "config/missions/demo.yaml").string()},
+              {program("skytrack-gcs").string(), "--session", "/proc/skytrack-no-such-place/session", "run", mission},
               dir.path()};
   EXPECT_TRUE(gcs.wait_for_output("/proc/skytrack-no-such-place", 15s)) << gcs.stderr_text();
   const auto code = gcs.wait(90s);
