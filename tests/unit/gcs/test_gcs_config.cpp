@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "skytrack/gcs/client/config.hpp"
+#include "skytrack/test/config_errors.hpp"
 #include "skytrack/test/paths.hpp"
 
 namespace skytrack::gcs {
@@ -8,15 +9,9 @@ namespace {
 
 std::string text_of(const config::ConfigErrors& e) { return config::to_string(e); }
 
-// `yaml` is refused with an error whose text holds `expected` (the line, the field and why).
-::testing::AssertionResult refused_naming(const std::string& yaml, const std::string& expected) {
-  const auto c = parse_gcs_config(yaml, ".");
-  if (c.has_value()) return ::testing::AssertionFailure() << "accepted:\n" << yaml;
-  const std::string text = text_of(c.error());
-  if (text.find(expected) == std::string::npos) {
-    return ::testing::AssertionFailure() << "'" << expected << "' is not in:\n" << text;
-  }
-  return ::testing::AssertionSuccess();
+// `yaml` is refused with an error whose text holds `error` (the line, the field and why).
+::testing::AssertionResult refused_naming(const std::string& yaml, const std::string& error) {
+  return skytrack::test::refused_naming(parse_gcs_config(yaml, "."), {error}) << "\nfor:\n" << yaml;
 }
 
 struct Refusal {

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "skytrack/shared/config.hpp"
+#include "skytrack/test/config_errors.hpp"
 #include "skytrack/test/paths.hpp"
 
 namespace skytrack::config {
@@ -52,22 +53,17 @@ expected<Sample, ConfigErrors> load(const std::string& text) {
 
 TEST(ConfigReader, KeysNobodyReadAreRefusedWithTheirLineAndTheKnownKeys) {
   const auto r = load("name: a\ninner:\n  rate_hz: 2\n  rtae_hz: 3\nitems:\n  - {count: 1, cuont: 2}\nbogus: 1\n");
-  ASSERT_FALSE(r);
-  const std::string text = to_string(r.error());
-  EXPECT_NE(text.find("s.yaml:4: inner.rtae_hz: unknown key (known here: count, rate_hz)"), std::string::npos) << text;
-  EXPECT_NE(text.find("s.yaml:6: items[0].cuont: unknown key (known here: count)"), std::string::npos) << text;
-  EXPECT_NE(text.find("s.yaml:7: bogus: unknown key (known here: inner, items, name)"), std::string::npos) << text;
-  EXPECT_EQ(r.error().size(), 3U) << text;
+  ASSERT_TRUE(test::refused_naming(r, {"s.yaml:4: inner.rtae_hz: unknown key (known here: count, rate_hz)",
+                                       "s.yaml:6: items[0].cuont: unknown key (known here: count)",
+                                       "s.yaml:7: bogus: unknown key (known here: inner, items, name)"}));
+  EXPECT_EQ(r.error().size(), 3U) << to_string(r.error());
 }
 
 TEST(ConfigReader, ASectionOfTheWrongTypeIsOneErrorNotOnePerKey) {
   const auto r = load("inner: [1, 2]\nname: {a: 1, b: 2}\nitems: {count: 1}\n");
-  ASSERT_FALSE(r);
-  const std::string text = to_string(r.error());
-  EXPECT_NE(text.find("s.yaml:1: inner: expected a mapping, got a list"), std::string::npos) << text;
-  EXPECT_NE(text.find("s.yaml:2: name: expected a value, got a mapping"), std::string::npos) << text;
-  EXPECT_NE(text.find("s.yaml:3: items: must be a list"), std::string::npos) << text;
-  EXPECT_EQ(r.error().size(), 3U) << text;  // not also "items.count: unknown key"
+  ASSERT_TRUE(test::refused_naming(r, {"s.yaml:1: inner: expected a mapping, got a list",
+                                       "s.yaml:2: name: expected a value, got a mapping", "s.yaml:3: items: must be a list"}));
+  EXPECT_EQ(r.error().size(), 3U) << to_string(r.error());  // not also "items.count: unknown key"
 }
 
 TEST(ConfigReader, IntegersAreDecimalOrHexNeverOctal) {

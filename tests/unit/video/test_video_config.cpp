@@ -16,34 +16,21 @@ bool names(const VideoConfig& c, const std::string& field) {
 TEST(VideoConfig, DefaultsAreValid) { EXPECT_TRUE(VideoConfig{}.validate().empty()); }
 
 TEST(VideoConfig, EachBadFieldIsNamed) {
-  VideoConfig c;
-  c.udp_host = "ground.local";
-  EXPECT_TRUE(names(c, "udp_host"));
-  c = {};
-  c.udp_port = 0;
-  EXPECT_TRUE(names(c, "udp_port"));
-  c = {};
-  c.rtsp_path = "skytrack";
-  EXPECT_TRUE(names(c, "rtsp_path"));
-  c = {};
-  c.rtsp_path = "/a b";
-  EXPECT_TRUE(names(c, "rtsp_path"));
-  c = {};
-  c.width_px = 641;
-  c.height_px = 480;
-  EXPECT_TRUE(names(c, "width"));
-  c = {};
-  c.width_px = 640;
-  EXPECT_TRUE(names(c, "height"));
-  c = {};
-  c.fps = 0;
-  EXPECT_TRUE(names(c, "fps"));
-  c = {};
-  c.bitrate_kbps = 10;
-  EXPECT_TRUE(names(c, "bitrate_kbps"));
-  c = {};
-  c.rtsp_max_clients = 0;
-  EXPECT_TRUE(names(c, "rtsp_max_clients"));
+  // The defaults with `change` made.
+  const auto bad = [](auto change) {
+    VideoConfig c;
+    change(c);
+    return c;
+  };
+  EXPECT_TRUE(names(bad([](VideoConfig& c) { c.udp_host = "ground.local"; }), "udp_host"));
+  EXPECT_TRUE(names(bad([](VideoConfig& c) { c.udp_port = 0; }), "udp_port"));
+  EXPECT_TRUE(names(bad([](VideoConfig& c) { c.rtsp_path = "skytrack"; }), "rtsp_path"));
+  EXPECT_TRUE(names(bad([](VideoConfig& c) { c.rtsp_path = "/a b"; }), "rtsp_path"));
+  EXPECT_TRUE(names(bad([](VideoConfig& c) { c.width_px = 641; c.height_px = 480; }), "width"));
+  EXPECT_TRUE(names(bad([](VideoConfig& c) { c.width_px = 640; }), "height"));
+  EXPECT_TRUE(names(bad([](VideoConfig& c) { c.fps = 0; }), "fps"));
+  EXPECT_TRUE(names(bad([](VideoConfig& c) { c.bitrate_kbps = 10; }), "bitrate_kbps"));
+  EXPECT_TRUE(names(bad([](VideoConfig& c) { c.rtsp_max_clients = 0; }), "rtsp_max_clients"));
 }
 
 TEST(VideoConfig, UriSaysWhereViewersLook) {
