@@ -23,6 +23,21 @@ skytrack::test::RunResult eval(const std::vector<std::string>& args) {
   return skytrack::test::run(argv, 120s);
 }
 
+// skytrack-eval on dir/data with `args`, its results to dir/r.csv, is refused: exit code 1 and an error
+// that names each of `wanted`.
+::testing::AssertionResult refused(const skytrack::test::TempDir& dir, const std::vector<std::string>& args,
+                                   const std::vector<std::string>& wanted) {
+  std::vector<std::string> argv{"--dataset", (dir / "data").string()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  argv.insert(argv.end(), {"--out", (dir / "r.csv").string()});
+  const auto r = eval(argv);
+  if (r.exit_code != 1) return ::testing::AssertionFailure() << "exit code " << r.exit_code << ", not 1:\n" << r.err;
+  for (const auto& w : wanted) {
+    if (r.err.find(w) == std::string::npos) return ::testing::AssertionFailure() << "'" << w << "' is not in:\n" << r.err;
+  }
+  return ::testing::AssertionSuccess();
+}
+
 std::vector<std::string> read_lines(const fs::path& file) {
   std::ifstream in{file};
   std::vector<std::string> out;
@@ -44,32 +59,22 @@ TEST(EvalCli, MissingDatasetDirectory) {
 TEST(EvalCli, DatasetWithoutSequences) {
   skytrack::test::TempDir dir;
   fs::create_directories(dir / "data/empty_folder");
-  const auto r = eval({"--dataset", (dir / "data").string(), "--trackers", "kcf", "--out", (dir / "r.csv").string()});
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("no sequences"), std::string::npos) << r.err;
+  EXPECT_TRUE(refused(dir, {"--trackers", "kcf"}, {"no sequences"}));
 }
 
 TEST(EvalCli, BadGroundTruthLineNamesFileAndLine) {
   skytrack::test::TempDir dir;
   skytrack::eval::testing::write_synthetic_sequence(dir / "data", "Seq", 3);
   std::ofstream{dir / "data/Seq/groundtruth_rect.txt", std::ios::trunc} << "1,2,3,4\n1,2,three,4\n1,2,3,4\n";
-  const auto r = eval({"--dataset", (dir / "data").string(), "--trackers", "kcf", "--out", (dir / "r.csv").string()});
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("Seq/groundtruth_rect.txt line 2"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("'three'"), std::string::npos) << r.err;
+  EXPECT_TRUE(refused(dir, {"--trackers", "kcf"}, {"Seq/groundtruth_rect.txt line 2", "'three'"}));
 }
 
 TEST(EvalCli, UnknownTrackerAndUnknownSequence) {
   skytrack::test::TempDir dir;
   skytrack::eval::testing::write_synthetic_sequence(dir / "data", "Seq", 3);
-  const auto t = eval({"--dataset", (dir / "data").string(), "--trackers", "kcf,tld", "--out", (dir / "r.csv").string()});
-  EXPECT_EQ(t.exit_code, 1);
-  EXPECT_NE(t.err.find("unknown tracker: 'tld'"), std::string::npos) << t.err;
-  EXPECT_NE(t.err.find("csrt"), std::string::npos) << t.err;  // the known names are listed
-  const auto s = eval({"--dataset", (dir / "data").string(), "--sequences", "Other", "--trackers", "kcf", "--out",
-                       (dir / "r.csv").string()});
-  EXPECT_EQ(s.exit_code, 1);
-  EXPECT_NE(s.err.find("unknown sequence: 'Other'"), std::string::npos) << s.err;
+  // The known names are listed with the unknown one.
+  EXPECT_TRUE(refused(dir, {"--trackers", "kcf,tld"}, {"unknown tracker: 'tld'", "csrt"}));
+  EXPECT_TRUE(refused(dir, {"--sequences", "Other", "--trackers", "kcf"}, {"unknown sequence: 'Other'"}));
 }
 
 TEST(EvalCli, BadUsageIsRefused) {
@@ -136,14 +141,8 @@ TEST(EvalCli, FrameRatePerSequence) {
   EXPECT_NE(r.err.find("Slide_10fps_a: 10 fps"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("SlideB: 25 fps"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("SlideC: 12.5 fps"), std::string::npos) << r.err;
-  const auto bad = eval({"--dataset", (dir / "data").string(), "--trackers", "mosse", "--fps-of", "SlideC=fast",
-                         "--out", (dir / "r.csv").string()});
-  EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_NE(bad.err.find("--fps-of 'SlideC=fast'"), std::string::npos) << bad.err;
-  const auto stray = eval({"--dataset", (dir / "data").string(), "--trackers", "mosse", "--fps-of", "Other=10",
-                           "--out", (dir / "r.csv").string()});
-  EXPECT_EQ(stray.exit_code, 1);
-  EXPECT_NE(stray.err.find("'Other', which is not being evaluated"), std::string::npos) << stray.err;
+  EXPECT_TRUE(refused(dir, {"--trackers", "mosse", "--fps-of", "SlideC=fast"}, {"--fps-of 'SlideC=fast'"}));
+  EXPECT_TRUE(refused(dir, {"--trackers", "mosse", "--fps-of", "Other=10"}, {"'Other', which is not being evaluated"}));
 }
 
 // --cross-validate runs the grid's points (and --trackers beside them) and prints each sequence's figures
@@ -168,17 +167,9 @@ TEST(EvalCli, CrossValidateRunsTheGridAndScoresEachSequenceWithoutItself) {
   EXPECT_EQ(cv[1].rfind("SlideA,skytrack:", 0), 0u) << cv[1];
   EXPECT_EQ(cv[3].rfind("cross-validated mean,,", 0), 0u) << cv[3];
 
-  const auto no_grid = eval({"--dataset", (dir / "data").string(), "--cross-validate", "--out", (dir / "r.csv").string()});
-  EXPECT_EQ(no_grid.exit_code, 1);
-  EXPECT_NE(no_grid.err.find("--cross-validate needs at least one --grid"), std::string::npos) << no_grid.err;
-  const auto stray = eval({"--dataset", (dir / "data").string(), "--grid", "kalman_sigma=1,2", "--out",
-                           (dir / "r.csv").string()});
-  EXPECT_EQ(stray.exit_code, 1);
-  EXPECT_NE(stray.err.find("--grid needs --cross-validate"), std::string::npos) << stray.err;
-  const auto bad_field = eval({"--dataset", (dir / "data").string(), "--cross-validate", "--grid", "speed=1,2",
-                               "--out", (dir / "r.csv").string()});
-  EXPECT_EQ(bad_field.exit_code, 1);
-  EXPECT_NE(bad_field.err.find("'speed' is not an overridable field"), std::string::npos) << bad_field.err;
+  EXPECT_TRUE(refused(dir, {"--cross-validate"}, {"--cross-validate needs at least one --grid"}));
+  EXPECT_TRUE(refused(dir, {"--grid", "kalman_sigma=1,2"}, {"--grid needs --cross-validate"}));
+  EXPECT_TRUE(refused(dir, {"--cross-validate", "--grid", "speed=1,2"}, {"'speed' is not an overridable field"}));
 }
 
 TEST(EvalCli, CpuClockIsSaidInTheTable) {

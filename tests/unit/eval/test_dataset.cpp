@@ -19,6 +19,17 @@ void write(const fs::path& file, const std::string& text) {
   std::ofstream{file, std::ios::binary} << text;
 }
 
+// The frames of ground truth `text`, which must parse in the TLP layout (none when it does not).
+std::vector<ev::GroundTruthFrame> tlp_frames(const std::string& text) {
+  const auto truth = ev::parse_ground_truth(text, "gt");
+  if (!truth) {
+    ADD_FAILURE() << truth.error().message();
+    return {};
+  }
+  EXPECT_EQ(truth->layout, ev::Layout::Tlp);
+  return truth->frames;
+}
+
 // A sequence folder with `frames` small images and the given ground truth.
 fs::path make_sequence(const fs::path& root, const std::string& name, int frames, const std::string& truth) {
   const fs::path dir = root / name;
@@ -63,35 +74,30 @@ TEST(GroundTruth, OtbEmptyAndNanBoxesAreNotScored) {
 }
 
 TEST(GroundTruth, TlpLayoutOccludedFramesAreNotScored) {
-  const auto truth = ev::parse_ground_truth("1,539,253,355,255,0\n2,534,249,357,256,1\n3,530,245,358,257,0", "gt");
-  ASSERT_TRUE(truth) << truth.error().message();
-  EXPECT_EQ(truth->layout, ev::Layout::Tlp);
-  ASSERT_EQ(truth->frames.size(), 3u);
-  EXPECT_TRUE(truth->frames[0].scored);
-  EXPECT_EQ(truth->frames[0].box, cv::Rect2d(539, 253, 355, 255));
-  EXPECT_FALSE(truth->frames[1].scored);
-  EXPECT_TRUE(truth->frames[2].scored);
-  EXPECT_EQ(truth->frames[2].box, cv::Rect2d(530, 245, 358, 257));
+  const auto frames = tlp_frames("1,539,253,355,255,0\n2,534,249,357,256,1\n3,530,245,358,257,0");
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_TRUE(frames[0].scored);
+  EXPECT_EQ(frames[0].box, cv::Rect2d(539, 253, 355, 255));
+  EXPECT_FALSE(frames[1].scored);
+  EXPECT_TRUE(frames[2].scored);
+  EXPECT_EQ(frames[2].box, cv::Rect2d(530, 245, 358, 257));
 }
 
 TEST(GroundTruth, TlpWithTabsAndSpacesAndEmptyBox) {
-  const auto truth = ev::parse_ground_truth("1\t10\t20\t30\t40\t0\n2 10 20 0 0 0\n", "gt");
-  ASSERT_TRUE(truth) << truth.error().message();
-  EXPECT_EQ(truth->layout, ev::Layout::Tlp);
-  ASSERT_EQ(truth->frames.size(), 2u);
-  EXPECT_TRUE(truth->frames[0].scored);
-  EXPECT_FALSE(truth->frames[1].scored);
+  const auto frames = tlp_frames("1\t10\t20\t30\t40\t0\n2 10 20 0 0 0\n");
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_TRUE(frames[0].scored);
+  EXPECT_FALSE(frames[1].scored);
 }
 
 TEST(GroundTruth, TlpSkippedFrameNumbersLeaveUnscoredFrames) {
-  const auto truth = ev::parse_ground_truth("1,1,1,5,5,0\n4,2,2,5,5,0\n", "gt");
-  ASSERT_TRUE(truth) << truth.error().message();
-  ASSERT_EQ(truth->frames.size(), 4u);
-  EXPECT_TRUE(truth->frames[0].scored);
-  EXPECT_FALSE(truth->frames[1].scored);
-  EXPECT_FALSE(truth->frames[2].scored);
-  EXPECT_TRUE(truth->frames[3].scored);
-  EXPECT_EQ(truth->frames[3].box, cv::Rect2d(2, 2, 5, 5));
+  const auto frames = tlp_frames("1,1,1,5,5,0\n4,2,2,5,5,0\n");
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_TRUE(frames[0].scored);
+  EXPECT_FALSE(frames[1].scored);
+  EXPECT_FALSE(frames[2].scored);
+  EXPECT_TRUE(frames[3].scored);
+  EXPECT_EQ(frames[3].box, cv::Rect2d(2, 2, 5, 5));
 }
 
 struct BadLine {

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -117,17 +118,23 @@ TEST(Trackers, PresetsTakeParamsFieldsByName) {
   EXPECT_NE(base.error().detail.find("'csrt' is not a skytrack preset"), std::string::npos);
 }
 
+// The synthetic sliding target ("Slide", `frames` frames) written under `root` and loaded back.
+ev::Sequence synthetic_slide(const skytrack::test::TempDir& root, int frames) {
+  ev::testing::write_synthetic_sequence(root.path(), "Slide", frames);
+  auto sequence = ev::load_sequence(root / "Slide");
+  if (!sequence) throw std::runtime_error("synthetic sequence: " + sequence.error().message());
+  return std::move(*sequence);
+}
+
 TEST(Runner, TracksASyntheticTargetAndScoresInOriginalPixels) {
   skytrack::test::TempDir root;
-  ev::testing::write_synthetic_sequence(root.path(), "Slide", 20);
-  const auto sequence = ev::load_sequence(root / "Slide");
-  ASSERT_TRUE(sequence) << sequence.error().message();
+  const auto sequence = synthetic_slide(root, 20);
   for (const double scale : {1.0, 0.5}) {
     ev::RunOptions options;
     options.scale = scale;
     options.snapshots = 2;
     std::size_t calls = 0;
-    const auto run = ev::run_sequence(*sequence, {"kcf", "csrt"}, options, [&](const ev::Progress& p) {
+    const auto run = ev::run_sequence(sequence, {"kcf", "csrt"}, options, [&](const ev::Progress& p) {
       ++calls;
       EXPECT_EQ(p.frames_total, 20u);
     });
@@ -154,12 +161,10 @@ TEST(Runner, TracksASyntheticTargetAndScoresInOriginalPixels) {
 
 TEST(Runner, MaxFramesStopsEarlyAndLeavesTheRestUnscored) {
   skytrack::test::TempDir root;
-  ev::testing::write_synthetic_sequence(root.path(), "Slide", 10);
-  const auto sequence = ev::load_sequence(root / "Slide");
-  ASSERT_TRUE(sequence);
+  const auto sequence = synthetic_slide(root, 10);
   ev::RunOptions options;
   options.max_frames = 4;
-  const auto run = ev::run_sequence(*sequence, {"kcf"}, options, {});
+  const auto run = ev::run_sequence(sequence, {"kcf"}, options, {});
   ASSERT_TRUE(run);
   EXPECT_EQ(ev::score(run->runs[0].frames).scored_frames, 4u);
   EXPECT_EQ(run->runs[0].update_ms.size(), 3u);
@@ -179,12 +184,10 @@ TEST(Runner, UnreadableFrameIsNamed) {
 
 TEST(Plots, CurvesAndFramesAreWrittenAsPng) {
   skytrack::test::TempDir root;
-  ev::testing::write_synthetic_sequence(root.path(), "Slide", 8);
-  const auto sequence = ev::load_sequence(root / "Slide");
-  ASSERT_TRUE(sequence);
+  const auto sequence = synthetic_slide(root, 8);
   ev::RunOptions options;
   options.snapshots = 2;
-  const auto run = ev::run_sequence(*sequence, {"mosse", "kcf"}, options, {});
+  const auto run = ev::run_sequence(sequence, {"mosse", "kcf"}, options, {});
   ASSERT_TRUE(run);
   ASSERT_TRUE(ev::write_plots(root / "plots", {*run}));
   for (const char* file : {"precision_Slide.png", "success_Slide.png", "precision_all.png", "success_all.png",
