@@ -9,6 +9,35 @@
 namespace skytrack::gcs::station_test {
 namespace {
 
+// The box a selection names, in the frame size it names, compared in one go.
+struct SentBox {
+  int x, y, width, height, frame_width, frame_height;
+  friend bool operator==(const SentBox&, const SentBox&) = default;
+  friend std::ostream& operator<<(std::ostream& o, const SentBox& b) {
+    return o << b.x << "," << b.y << " " << b.width << "x" << b.height << " in " << b.frame_width << "x" << b.frame_height;
+  }
+};
+SentBox box_of(const msg::SkytrackTrackSelection& s) {
+  return {s.x, s.y, s.width, s.height, s.frame_width, s.frame_height};
+}
+
+// The payload's answer to selection `id` on frame `frame_id`: it no longer has that frame.
+void camera_answers_unknown_frame(GroundStation& gs, std::uint16_t id, std::uint32_t frame_id) {
+  msg::SkytrackSelectionResult r;
+  r.request_id = id;
+  r.frame_id = frame_id;
+  r.result = std::to_underlying(protocol::SkytrackSelectionStatus::UNKNOWN_FRAME);
+  gs.on_message(r, 1, kCamera);
+}
+
+// The camera's tracker status, saying its frames are 640x480 (sampled frames may come down smaller).
+void camera_says_640x480(GroundStation& gs) {
+  msg::SkytrackTrackerStatus s;
+  s.frame_width = 640;
+  s.frame_height = 480;
+  gs.on_message(s, 1, kCamera);
+}
+
 TEST_F(Station, SelectionNamesItsFrameAndIsResentUntilAnswered) {
   const auto id = gs.select(777, PixelRect{10, 20, 30, 40}, 640, 480);
   run_for(2500ms);
@@ -19,11 +48,7 @@ TEST_F(Station, SelectionNamesItsFrameAndIsResentUntilAnswered) {
   EXPECT_EQ(sel[0].height, 40);
   EXPECT_EQ(sel[0].frame_width, 640);
   EXPECT_EQ(sel[1].request_id, sel[0].request_id) << "a resend keeps the request id";
-  msg::SkytrackSelectionResult r;
-  r.request_id = id;
-  r.frame_id = 777;
-  r.result = std::to_underlying(protocol::SkytrackSelectionStatus::UNKNOWN_FRAME);
-  gs.on_message(r, 1, kCamera);
+  camera_answers_unknown_frame(gs, id, 777);
   const auto o = gs.selection_outcome(id);
   ASSERT_TRUE(o.has_value());
   EXPECT_FALSE(o->accepted());
@@ -37,19 +62,11 @@ TEST_F(Station, EmptyTemplateIsRefusedBeforeSending) {
 }
 
 TEST_F(Station, SelectionOnAScaledFrameIsSentInCameraPixels) {
-  msg::SkytrackTrackerStatus s;
-  s.frame_width = 640;
-  s.frame_height = 480;
-  gs.on_message(s, 1, kCamera);
+  camera_says_640x480(gs);
   gs.select(5, PixelRect{100, 50, 20, 10}, 320, 240);  // drawn on a half-size sampled frame
   const auto sel = sent<msg::SkytrackTrackSelection>();
   ASSERT_EQ(sel.size(), 1u);
-  EXPECT_EQ(sel[0].x, 200);
-  EXPECT_EQ(sel[0].y, 100);
-  EXPECT_EQ(sel[0].width, 40);
-  EXPECT_EQ(sel[0].height, 20);
-  EXPECT_EQ(sel[0].frame_width, 640);
-  EXPECT_EQ(sel[0].frame_height, 480);
+  EXPECT_EQ(box_of(sel[0]), (SentBox{200, 100, 40, 20, 640, 480}));
 }
 
 // A live picture is 320x240 of a 640x480 camera (CAMERA_INFORMATION), and no tracker status has said the
@@ -63,22 +80,14 @@ TEST_F(Station, SelectionOnALivePictureIsScaledToTheCameraInformationSize) {
   const auto sel = sent<msg::SkytrackTrackSelection>();
   ASSERT_EQ(sel.size(), 1u);
   EXPECT_EQ(sel[0].frame_id, 9001u);
-  EXPECT_EQ(sel[0].x, 60);
-  EXPECT_EQ(sel[0].y, 80);
-  EXPECT_EQ(sel[0].width, 48);
-  EXPECT_EQ(sel[0].height, 32);
-  EXPECT_EQ(sel[0].frame_width, 640);
-  EXPECT_EQ(sel[0].frame_height, 480);
+  EXPECT_EQ(box_of(sel[0]), (SentBox{60, 80, 48, 32, 640, 480}));
 }
 
 // The paper's way as the fallback: the payload no longer has the selected frame, so the ground cuts the
 // patch from its own copy and uploads it with where it was cut; a real TemplateReceiver stands for the
 // payload's side of the transfer.
 TEST_F(Station, UnknownFrameFallsBackToUploadingTheGroundsOwnPatchWithItsPlace) {
-  msg::SkytrackTrackerStatus s;  // the camera is 640x480; sampled frames come down at 320x240
-  s.frame_width = 640;
-  s.frame_height = 480;
-  gs.on_message(s, 1, 100);
+  camera_says_640x480(gs);  // sampled frames come down at 320x240
   cv::Mat shown(240, 320, CV_8UC1);
   cv::randu(shown, 0, 255);
   std::vector<std::uint8_t> jpeg;
@@ -87,11 +96,7 @@ TEST_F(Station, UnknownFrameFallsBackToUploadingTheGroundsOwnPatchWithItsPlace) 
   ASSERT_TRUE(gs.latest_frame().has_value());
 
   const auto id = gs.select(4242, PixelRect{100, 50, 11, 18}, 320, 240);
-  msg::SkytrackSelectionResult r;
-  r.request_id = id;
-  r.frame_id = 4242;
-  r.result = static_cast<std::uint8_t>(protocol::SkytrackSelectionStatus::UNKNOWN_FRAME);
-  gs.on_message(r, 1, 100);
+  camera_answers_unknown_frame(gs, id, 4242);
   EXPECT_FALSE(gs.selection_outcome(id).has_value()) << "not final: the fallback upload is under way";
 
   transfer::TemplateReceiver payload;
@@ -137,11 +142,7 @@ TEST_F(Station, UnknownFrameFallsBackToUploadingTheGroundsOwnPatchWithItsPlace) 
 
 TEST_F(Station, UnknownFrameForAFrameThisStationNeverSawStaysARefusal) {
   const auto id = gs.select(99, PixelRect{10, 10, 20, 20}, 320, 240);
-  msg::SkytrackSelectionResult r;
-  r.request_id = id;
-  r.frame_id = 99;
-  r.result = static_cast<std::uint8_t>(protocol::SkytrackSelectionStatus::UNKNOWN_FRAME);
-  gs.on_message(r, 1, 100);
+  camera_answers_unknown_frame(gs, id, 99);
   const auto o = gs.selection_outcome(id);
   ASSERT_TRUE(o.has_value());
   EXPECT_FALSE(o->accepted());

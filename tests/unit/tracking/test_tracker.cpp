@@ -8,6 +8,7 @@
 #include <iostream>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "synthetic_scene.hpp"
@@ -253,42 +254,49 @@ TEST(TrackerStates, RedetectNextSearchesTheWholeFrameInEveryPreset) {
   }
 }
 
-TEST(TrackerStored, StoredTemplateIsFoundByWholeFrameSearch) {
-  SyntheticScene scene(3, {320, 240}, 32);
-  const cv::Point2d at(200, 90);
-  const cv::Mat first = scene.render({at});
-  for (const Params& p : {Params::paper(), Params::defaults()}) {
+// A target at (200, 90) in a 320x240 frame, and a tracker's first update on that frame when it started
+// from the stored template of the target (the patch, and where it was cut when `place` is given).
+struct StoredTemplateScene {
+  SyntheticScene scene{3, {320, 240}, 32};
+  cv::Point2d at{200, 90};
+  cv::Mat first = scene.render({at});
+
+  [[nodiscard]] cv::Mat patch() const { return first(scene.box_at(at)).clone(); }
+  [[nodiscard]] TrackResult first_update(const Params& p, std::optional<cv::Point2d> place = std::nullopt) const {
     Tracker t(p);
-    ASSERT_TRUE(t.init_from_template(first(scene.box_at(at)).clone(), 0.0).has_value());
+    const auto started = place ? t.init_from_template(patch(), 0.0, *place) : t.init_from_template(patch(), 0.0);
+    EXPECT_TRUE(started.has_value());
     const auto r = t.update(first, kFrameS);
-    ASSERT_TRUE(r.has_value());
-    EXPECT_TRUE(r->found);
-    EXPECT_EQ(r->search_window, cv::Rect(0, 0, 320, 240));
-    EXPECT_NEAR(r->position.x, at.x, 1.5);
-    EXPECT_NEAR(r->position.y, at.y, 1.5);
+    EXPECT_TRUE(r.has_value());
+    return r.value_or(TrackResult{});
+  }
+};
+
+TEST(TrackerStored, StoredTemplateIsFoundByWholeFrameSearch) {
+  const StoredTemplateScene s;
+  for (const Params& p : {Params::paper(), Params::defaults()}) {
+    const auto r = s.first_update(p);
+    EXPECT_TRUE(r.found);
+    EXPECT_EQ(r.search_window, cv::Rect(0, 0, 320, 240));
+    EXPECT_NEAR(r.position.x, s.at.x, 1.5);
+    EXPECT_NEAR(r.position.y, s.at.y, 1.5);
   }
 }
 
 // The ground station's patch of a selection whose frame the payload no longer has: it says where it was,
 // and the first search is a window around that place, not the whole frame.
 TEST(TrackerStored, APlacedTemplateIsSearchedAroundItsPlaceFirst) {
-  SyntheticScene scene(3, {320, 240}, 32);
-  const cv::Point2d at(200, 90);
-  const cv::Mat first = scene.render({at});
+  const StoredTemplateScene s;
   for (const Params& p : {Params::paper(), Params::defaults()}) {
-    Tracker t(p);
-    ASSERT_TRUE(t.init_from_template(first(scene.box_at(at)).clone(), 0.0, {204, 86}).has_value());
-    const auto r = t.update(first, kFrameS);
-    ASSERT_TRUE(r.has_value());
-    EXPECT_TRUE(r->found);
-    EXPECT_NE(r->search_window, cv::Rect(0, 0, 320, 240)) << "searched the whole frame";
-    EXPECT_TRUE(r->search_window.contains(cv::Point(200, 90)));
-    EXPECT_NEAR(r->position.x, at.x, 1.5);
-    EXPECT_NEAR(r->position.y, at.y, 1.5);
+    const auto r = s.first_update(p, cv::Point2d{204, 86});
+    EXPECT_TRUE(r.found);
+    EXPECT_NE(r.search_window, cv::Rect(0, 0, 320, 240)) << "searched the whole frame";
+    EXPECT_TRUE(r.search_window.contains(cv::Point(200, 90)));
+    EXPECT_NEAR(r.position.x, s.at.x, 1.5);
+    EXPECT_NEAR(r.position.y, s.at.y, 1.5);
   }
   Tracker t;
-  EXPECT_EQ(t.init_from_template(first(scene.box_at(at)).clone(), 0.0, {std::nan(""), 5}).error(),
-            TrackError::NonFiniteInput);
+  EXPECT_EQ(t.init_from_template(s.patch(), 0.0, {std::nan(""), 5}).error(), TrackError::NonFiniteInput);
 }
 
 TEST(TrackerHints, ImageShiftMovesThePrediction) {

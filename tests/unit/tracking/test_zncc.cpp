@@ -35,6 +35,13 @@ double zncc_at(const cv::Mat& f, const cv::Mat& t, int u, int v) {
   return num / std::sqrt(ff * tt);
 }
 
+// An 8-bit image of `size`, each pixel uniform in [0, 255].
+cv::Mat random_image(cv::RNG& rng, cv::Size size) {
+  cv::Mat m(size, CV_8UC1);
+  rng.fill(m, cv::RNG::UNIFORM, 0, 256);
+  return m;
+}
+
 TEST(Zncc, MatchesBruteForceOnRandomImages) {
   const std::uint32_t seed = 20261214;
   std::cout << "seed=" << seed << "\n";
@@ -42,10 +49,8 @@ TEST(Zncc, MatchesBruteForceOnRandomImages) {
   for (const auto& [image_size, templ_size] : {std::pair{cv::Size(40, 30), cv::Size(7, 5)},
                                               std::pair{cv::Size(64, 48), cv::Size(22, 36)},
                                               std::pair{cv::Size(33, 57), cv::Size(16, 16)}}) {
-    cv::Mat image(image_size, CV_8UC1);
-    cv::Mat templ(templ_size, CV_8UC1);
-    rng.fill(image, cv::RNG::UNIFORM, 0, 256);
-    rng.fill(templ, cv::RNG::UNIFORM, 0, 256);
+    const cv::Mat image = random_image(rng, image_size);
+    const cv::Mat templ = random_image(rng, templ_size);
     cv::Mat result;
     zncc_map(image, templ, result);
     ASSERT_EQ(result.size(), image_size - templ_size + cv::Size(1, 1));
@@ -59,8 +64,7 @@ TEST(Zncc, MatchesBruteForceOnRandomImages) {
 
 TEST(Zncc, WritesIntoAPreallocatedBufferInPlace) {
   cv::RNG rng(7);
-  cv::Mat image(50, 50, CV_8UC1);
-  rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat image = random_image(rng, {50, 50});
   const cv::Mat templ = image(cv::Rect(10, 12, 9, 9)).clone();
   cv::Mat buffer(100, 100, CV_32FC1, cv::Scalar(0));
   cv::Mat view = buffer(cv::Rect(0, 0, 42, 42));
@@ -74,10 +78,8 @@ TEST(ZnccBlocks, IsTheMeanOfEachBlocksZnccAndOneBlockIsPlainZncc) {  // through 
   const std::uint32_t seed = 20261215;
   std::cout << "seed=" << seed << "\n";
   cv::RNG rng(seed);
-  cv::Mat image(48, 56, CV_8UC1);
-  cv::Mat templ(21, 17, CV_8UC1);  // odd sides: blocks of unequal size
-  rng.fill(image, cv::RNG::UNIFORM, 0, 256);
-  rng.fill(templ, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat image = random_image(rng, {56, 48});
+  cv::Mat templ = random_image(rng, {17, 21});  // odd sides: blocks of unequal size
   cv::Mat plain;
   cv::Mat one;
   zncc_map(image, templ, plain);
@@ -113,17 +115,14 @@ TEST(ZnccBlocks, ReuseAcrossWindowsTemplatesAndSizesGivesFreshResults) {
                                      std::pair{cv::Size(60, 50), cv::Size(20, 14)},
                                      std::pair{cv::Size(71, 45), cv::Size(20, 14)},
                                      std::pair{cv::Size(71, 45), cv::Size(13, 22)}}) {
-    cv::Mat t0(tsize, CV_8UC1);
-    cv::Mat t1(tsize, CV_8UC1);
-    rng.fill(t0, cv::RNG::UNIFORM, 0, 256);
-    rng.fill(t1, cv::RNG::UNIFORM, 0, 256);
+    const cv::Mat t0 = random_image(rng, tsize);
+    const cv::Mat t1 = random_image(rng, tsize);
     static std::uint64_t version = 0;
     z.configure(wsize, tsize, 2);
     z.set_template(0, t0, ++version);
     z.set_template(1, t1, ++version);
     for (int w = 0; w < 3; ++w) {
-      cv::Mat window(wsize, CV_8UC1);
-      rng.fill(window, cv::RNG::UNIFORM, 0, 256);
+      const cv::Mat window = random_image(rng, wsize);
       z.set_window(window);
       for (const auto& [slot, t] : {std::pair{0, &t0}, std::pair{1, &t1}}) {
         cv::Mat reused;
@@ -140,8 +139,7 @@ TEST(ZnccBlocks, ReuseAcrossWindowsTemplatesAndSizesGivesFreshResults) {
 // template (cv::matchTemplate's), a flat stretch of the window scoring 0 as there.
 TEST(ZnccBlocks, ThirtySixSlotsOverOneWindowEachGiveTheirOwnTemplatesZncc) {
   cv::RNG rng(36);
-  cv::Mat window(90, 120, CV_8UC1);
-  rng.fill(window, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat window = random_image(rng, {120, 90});
   window(cv::Rect(0, 0, 40, 30)).setTo(128);
   std::vector<cv::Mat> bank(36);
   BlockZncc z;
@@ -276,8 +274,7 @@ TEST(RotationBank, ZeroCornersAreBlackAndContextCopiesAreFilled) {
 
 TEST(ModelMapping, SampleAtUnitScaleCopiesTheBox) {
   cv::RNG rng(5);
-  cv::Mat frame(60, 80, CV_8UC1);
-  rng.fill(frame, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat frame = random_image(rng, {80, 60});
   cv::Mat out;
   sample(frame, {30.0 + 5.0, 20.0 + 4.0}, 0.0, 1.0, {10, 8}, out);  // box (30, 20, 10, 8)
   EXPECT_EQ(cv::norm(out, frame(cv::Rect(30, 20, 10, 8)), cv::NORM_INF), 0.0);

@@ -256,21 +256,32 @@ TEST(TemplateReceiver, RejectsBeginsThatCannotBeATemplate) {
   b.byte_count = 100;
   b.chunk_size = 200;
   b.chunk_count = 1;
-  EXPECT_EQ(rx.on_begin(b, 255, 190, now)->status, std::to_underlying(protocol::SkytrackTransferStatus::IN_PROGRESS));
-  auto wrong_count = b;
-  wrong_count.transfer_id = 2;
-  wrong_count.byte_count = 99;
-  EXPECT_EQ(rx.on_begin(wrong_count, 255, 190, now)->status, std::to_underlying(protocol::SkytrackTransferStatus::REJECTED_SIZE));
-  auto huge = b;
-  huge.transfer_id = 3;
-  huge.width = huge.height = 4000;
-  huge.byte_count = 16000000;
-  huge.chunk_count = 0xFFFF;
-  EXPECT_EQ(rx.on_begin(huge, 255, 190, now)->status, std::to_underlying(protocol::SkytrackTransferStatus::REJECTED_SIZE));
-  auto format = b;
-  format.transfer_id = 4;
-  format.pixel_format = 9;
-  EXPECT_EQ(rx.on_begin(format, 255, 190, now)->status, std::to_underlying(protocol::SkytrackTransferStatus::REJECTED_FORMAT));
+  using Status = protocol::SkytrackTransferStatus;
+  EXPECT_EQ(rx.on_begin(b, 255, 190, now)->status, std::to_underlying(Status::IN_PROGRESS));
+  // Each a new transfer: b with one thing wrong.
+  const struct {
+    const char* what;
+    void (*spoil)(msg::SkytrackTemplateBegin&);
+    Status answer;
+  } cases[] = {
+      {"a byte count that is not width x height", [](msg::SkytrackTemplateBegin& x) { x.byte_count = 99; },
+       Status::REJECTED_SIZE},
+      {"4000 x 4000 px",
+       [](msg::SkytrackTemplateBegin& x) {
+         x.width = x.height = 4000;
+         x.byte_count = 16000000;
+         x.chunk_count = 0xFFFF;
+       },
+       Status::REJECTED_SIZE},
+      {"an unknown pixel format", [](msg::SkytrackTemplateBegin& x) { x.pixel_format = 9; }, Status::REJECTED_FORMAT},
+  };
+  std::uint16_t id = 1;
+  for (const auto& c : cases) {
+    auto bad = b;
+    bad.transfer_id = ++id;
+    c.spoil(bad);
+    EXPECT_EQ(rx.on_begin(bad, 255, 190, now)->status, std::to_underlying(c.answer)) << c.what;
+  }
   EXPECT_EQ(rx.stats().transfers_rejected, 3U);
 }
 
