@@ -113,6 +113,33 @@ void TrackerImpl::build_banks(const cv::Mat& grey, cv::Point2d centre, const cv:
 
 cv::Size2d TrackerImpl::target_size_px() const { return {box_size_.width * scale_, box_size_.height * scale_}; }
 
+cv::Size TrackerImpl::size_model(cv::Size box) {
+  box_size_ = box;
+  scale_ = 1.0;
+  const cv::Size inner(std::max(params.min_template_px, static_cast<int>(std::lround(box.width * params.template_inner_fraction))),
+                       std::max(params.min_template_px, static_cast<int>(std::lround(box.height * params.template_inner_fraction))));
+  model_f_ = model_factor(params, inner);
+  model_size_ = {std::max(params.min_template_px, static_cast<int>(std::lround(inner.width * model_f_))),
+                 std::max(params.min_template_px, static_cast<int>(std::lround(inner.height * model_f_)))};
+  model_f_ = static_cast<double>(model_size_.width) / inner.width;  // exact for x; y within half a pixel
+  return inner;
+}
+
+void TrackerImpl::reset_state(double t_s, bool from_stored) {
+  kf_ = KalmanFilter(kalman_config(params));
+  history_ = ScoreHistory(params.score_history);
+  angle_deg_ = 0.0;
+  missed_frames_ = 0.0;
+  weak_run_ = 0;
+  pending_shift_ = {};
+  scale_hint_ = 0.0;
+  t_prev_s_ = t_s;
+  state = TrackState::Acquiring;
+  whole_frame_next_ = from_stored;
+  first_update_ = !from_stored;
+  appearance_ = Appearance{};
+}
+
 skytrack::expected<void, TrackError> TrackerImpl::init(const cv::Mat& frame, const cv::Rect& box, double t_s) {
   initialised_ = false;
   if (!params.validate().empty()) return skytrack::unexpected(TrackError::InvalidParams);
@@ -123,14 +150,7 @@ skytrack::expected<void, TrackError> TrackerImpl::init(const cv::Mat& frame, con
   if ((box & cv::Rect(0, 0, frame.cols, frame.rows)) != box) return skytrack::unexpected(TrackError::BoxOutsideFrame);
   if (std::min(box.width, box.height) < params.min_template_px) return skytrack::unexpected(TrackError::TemplateTooSmall);
   to_grey(frame);
-  box_size_ = box.size();
-  const cv::Size inner(std::max(params.min_template_px, static_cast<int>(std::lround(box.width * params.template_inner_fraction))),
-                       std::max(params.min_template_px, static_cast<int>(std::lround(box.height * params.template_inner_fraction))));
-  model_f_ = model_factor(params, inner);
-  model_size_ = {std::max(params.min_template_px, static_cast<int>(std::lround(inner.width * model_f_))),
-                 std::max(params.min_template_px, static_cast<int>(std::lround(inner.height * model_f_)))};
-  model_f_ = static_cast<double>(model_size_.width) / inner.width;  // exact for x; y within half a pixel
-  scale_ = 1.0;
+  const cv::Size inner = size_model(box.size());
   const cv::Point2d centre(box.x + 0.5 * box.width, box.y + 0.5 * box.height);
   cv::Mat model(model_size_, CV_8UC1);
   if (model_f_ == 1.0 && inner == box.size()) {
@@ -142,19 +162,8 @@ skytrack::expected<void, TrackError> TrackerImpl::init(const cv::Mat& frame, con
   build_banks(grey_, centre, cv::Mat());
   frame_size_ = frame.size();
   frame_type_ = frame.type();
-  kf_ = KalmanFilter(kalman_config(params));
+  reset_state(t_s, false);
   kf_.reset({centre.x, centre.y});
-  history_ = ScoreHistory(params.score_history);
-  angle_deg_ = 0.0;
-  missed_frames_ = 0.0;
-  weak_run_ = 0;
-  pending_shift_ = {};
-  scale_hint_ = 0.0;
-  t_prev_s_ = t_s;
-  state = TrackState::Acquiring;
-  whole_frame_next_ = false;
-  first_update_ = true;
-  appearance_ = Appearance{};
   if (params.appearance == AppearanceModel::CorrelationFilter) init_appearance(frame, centre);
   initialised_ = true;
   return {};
@@ -173,34 +182,16 @@ skytrack::expected<void, TrackError> TrackerImpl::init_from_template(const cv::M
   } else {
     grey_patch = patch;
   }
-  box_size_ = patch.size();
-  const cv::Size inner(std::max(params.min_template_px, static_cast<int>(std::lround(patch.cols * params.template_inner_fraction))),
-                       std::max(params.min_template_px, static_cast<int>(std::lround(patch.rows * params.template_inner_fraction))));
+  const cv::Size inner = size_model(patch.size());
   const cv::Mat full_patch = grey_patch;
   grey_patch = grey_patch(cv::Rect((patch.cols - inner.width) / 2, (patch.rows - inner.height) / 2, inner.width, inner.height));
-  model_f_ = model_factor(params, inner);
-  model_size_ = {std::max(params.min_template_px, static_cast<int>(std::lround(inner.width * model_f_))),
-                 std::max(params.min_template_px, static_cast<int>(std::lround(inner.height * model_f_)))};
-  model_f_ = static_cast<double>(model_size_.width) / inner.width;
   cv::Mat model;
   cv::resize(grey_patch, model, model_size_, 0, 0, cv::INTER_AREA);
   if (auto ok = set_template(model); !ok) return ok;
   grey_.release();
   build_banks(cv::Mat(), {}, full_patch);  // no context around a stored patch: zero corners
   frame_type_ = -1;
-  kf_ = KalmanFilter(kalman_config(params));
-  history_ = ScoreHistory(params.score_history);
-  scale_ = 1.0;
-  angle_deg_ = 0.0;
-  missed_frames_ = 0.0;
-  weak_run_ = 0;
-  pending_shift_ = {};
-  scale_hint_ = 0.0;
-  t_prev_s_ = t_s;
-  state = TrackState::Acquiring;
-  whole_frame_next_ = true;
-  first_update_ = false;
-  appearance_ = Appearance{};  // learnt on the first frame the template is found in
+  reset_state(t_s, true);  // the appearance model is learnt on the first frame the template is found in
   initialised_ = true;
   return {};
 }

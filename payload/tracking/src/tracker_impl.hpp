@@ -89,6 +89,12 @@ class TrackerImpl {
 
   skytrack::expected<void, TrackError> check_frame(const cv::Mat& frame, bool at_init) const;
   void to_grey(const cv::Mat& frame);
+  // Both inits: box_size_, scale 1, model_f_ and model_size_ for a template of `box` frame px; returns
+  // the inner part of the box the model is learnt from (Params::template_inner_fraction).
+  cv::Size size_model(cv::Size box);
+  // Both inits: the filter, histories and search state as after a fresh start at t_s. A stored
+  // template (`from_stored`) has no position yet, so its first update searches the whole frame.
+  void reset_state(double t_s, bool from_stored);
   skytrack::expected<void, TrackError> set_template(const cv::Mat& model_template);
   void build_banks(const cv::Mat& grey, cv::Point2d centre, const cv::Mat& stored_patch);
   void allocate_buffers();
