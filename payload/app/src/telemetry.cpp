@@ -34,6 +34,22 @@ std::uint8_t tracker_state(const LoopSnapshot& s) {
   return bits(St::IDLE);
 }
 
+// What GIMBAL_MANAGER_INFORMATION and GIMBAL_DEVICE_INFORMATION both say of our pan-tilt gimbal: its time,
+// which device it is, its two axes (no roll) and their ranges. `F` is the message's own capability enum.
+template <class F, class Message>
+void set_gimbal_information(Message& m, const gimbal::Capabilities& caps, std::uint32_t time_boot_ms,
+                            std::uint8_t device_id) {
+  m.time_boot_ms = time_boot_ms;
+  m.gimbal_device_id = device_id;
+  m.cap_flags = bits(F::HAS_PITCH_AXIS) | bits(F::HAS_YAW_AXIS) | bits(F::HAS_PITCH_LOCK) | bits(F::HAS_YAW_LOCK);
+  m.roll_min = 0.0F;
+  m.roll_max = 0.0F;
+  m.pitch_min = static_cast<float>(caps.limit(gimbal::Axis::tilt).min_rad);
+  m.pitch_max = static_cast<float>(caps.limit(gimbal::Axis::tilt).max_rad);
+  m.yaw_min = static_cast<float>(caps.limit(gimbal::Axis::pan).min_rad);
+  m.yaw_max = static_cast<float>(caps.limit(gimbal::Axis::pan).max_rad);
+}
+
 }  // namespace
 
 msg::Heartbeat make_heartbeat(Component c, bool healthy) {
@@ -89,37 +105,19 @@ msg::GimbalManagerStatus make_manager_status(std::uint32_t time_boot_ms, std::ui
 
 msg::GimbalManagerInformation make_manager_information(const gimbal::Capabilities& caps, std::uint32_t time_boot_ms,
                                                        std::uint8_t device_id) {
-  using F = protocol::GimbalManagerCapFlags;
   msg::GimbalManagerInformation m;
-  m.time_boot_ms = time_boot_ms;
-  m.cap_flags = bits(F::HAS_PITCH_AXIS) | bits(F::HAS_YAW_AXIS) | bits(F::HAS_PITCH_LOCK) | bits(F::HAS_YAW_LOCK);
-  m.gimbal_device_id = device_id;
-  m.roll_min = 0.0F;
-  m.roll_max = 0.0F;
-  m.pitch_min = static_cast<float>(caps.limit(gimbal::Axis::tilt).min_rad);
-  m.pitch_max = static_cast<float>(caps.limit(gimbal::Axis::tilt).max_rad);
-  m.yaw_min = static_cast<float>(caps.limit(gimbal::Axis::pan).min_rad);
-  m.yaw_max = static_cast<float>(caps.limit(gimbal::Axis::pan).max_rad);
+  set_gimbal_information<protocol::GimbalManagerCapFlags>(m, caps, time_boot_ms, device_id);
   return m;
 }
 
 msg::GimbalDeviceInformation make_device_information(const gimbal::Capabilities& caps, std::uint32_t time_boot_ms,
                                                      std::uint8_t device_id) {
-  using F = protocol::GimbalDeviceCapFlags;
   msg::GimbalDeviceInformation m;
-  m.time_boot_ms = time_boot_ms;
+  set_gimbal_information<protocol::GimbalDeviceCapFlags>(m, caps, time_boot_ms, device_id);
   protocol::wire::set_text(m.vendor_name, "skytrack");
   protocol::wire::set_text(m.model_name, caps.backend);
   protocol::wire::set_text(m.custom_name, "pan-tilt");
-  m.cap_flags = bits(F::HAS_PITCH_AXIS) | bits(F::HAS_YAW_AXIS) | bits(F::HAS_PITCH_LOCK) | bits(F::HAS_YAW_LOCK);
   m.cap_flags2 = m.cap_flags;
-  m.roll_min = 0.0F;
-  m.roll_max = 0.0F;
-  m.pitch_min = static_cast<float>(caps.limit(gimbal::Axis::tilt).min_rad);
-  m.pitch_max = static_cast<float>(caps.limit(gimbal::Axis::tilt).max_rad);
-  m.yaw_min = static_cast<float>(caps.limit(gimbal::Axis::pan).min_rad);
-  m.yaw_max = static_cast<float>(caps.limit(gimbal::Axis::pan).max_rad);
-  m.gimbal_device_id = device_id;
   return m;
 }
 
