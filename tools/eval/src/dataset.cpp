@@ -33,8 +33,6 @@ std::string_view to_string(DatasetError error) {
   return "?";
 }
 
-std::string DatasetFailure::message() const { return std::string{to_string(code)} + ": " + detail; }
-
 namespace {
 
 constexpr std::size_t kOtbFields = 4;

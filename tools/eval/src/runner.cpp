@@ -22,8 +22,6 @@ std::string_view to_string(RunError error) {
   return "?";
 }
 
-std::string RunFailure::message() const { return std::string{to_string(code)} + ": " + detail; }
-
 namespace {
 
 cv::Rect2d scaled(const cv::Rect2d& r, double s) { return cv::Rect2d{r.x * s, r.y * s, r.width * s, r.height * s}; }

@@ -13,8 +13,6 @@ std::string_view to_string(TrackerError error) {
   return "?";
 }
 
-std::string TrackerFailure::message() const { return std::string{to_string(code)} + ": " + detail; }
-
 std::vector<TrackerSpec> known_trackers() {
   auto all = detail::skytrack_presets();
   for (auto& spec : detail::opencv_trackers()) all.push_back(std::move(spec));

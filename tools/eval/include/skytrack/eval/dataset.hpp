@@ -20,6 +20,7 @@
 
 #include <opencv2/core/types.hpp>
 
+#include "skytrack/eval/failure.hpp"
 #include "skytrack/shared/expected.hpp"
 
 namespace skytrack::eval {
@@ -38,11 +39,7 @@ enum class DatasetError {
 };
 [[nodiscard]] std::string_view to_string(DatasetError error);
 
-struct DatasetFailure {
-  DatasetError code;
-  std::string detail;  // names the file (and line) that was wrong
-  [[nodiscard]] std::string message() const;
-};
+using DatasetFailure = Failure<DatasetError>;  // the detail names the file (and line) that was wrong
 
 struct GroundTruthFrame {
   cv::Rect2d box;  // pixels of the original frame; meaningful only when scored

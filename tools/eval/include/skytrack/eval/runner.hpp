@@ -14,6 +14,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "skytrack/eval/dataset.hpp"
+#include "skytrack/eval/failure.hpp"
 #include "skytrack/eval/metrics.hpp"
 #include "skytrack/shared/expected.hpp"
 
@@ -53,11 +54,7 @@ struct SequenceRun {
 enum class RunError { UnknownTracker, UnreadableFrame, FrameSizeChanged, BadOptions };
 [[nodiscard]] std::string_view to_string(RunError error);
 
-struct RunFailure {
-  RunError code;
-  std::string detail;
-  [[nodiscard]] std::string message() const;
-};
+using RunFailure = Failure<RunError>;
 
 struct Progress {
   const std::string& sequence;

@@ -13,6 +13,7 @@
 #include <opencv2/core/mat.hpp>
 #include <opencv2/core/types.hpp>
 
+#include "skytrack/eval/failure.hpp"
 #include "skytrack/shared/expected.hpp"
 
 namespace skytrack::eval {
@@ -24,11 +25,7 @@ enum class TrackerError {
 };
 [[nodiscard]] std::string_view to_string(TrackerError error);
 
-struct TrackerFailure {
-  TrackerError code;
-  std::string detail;
-  [[nodiscard]] std::string message() const;
-};
+using TrackerFailure = Failure<TrackerError>;
 
 class EvalTracker {
  public:
