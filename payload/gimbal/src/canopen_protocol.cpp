@@ -46,6 +46,24 @@ can_frame sdo(std::uint32_t base, int node, std::uint8_t command, SdoAddress a, 
 std::uint32_t mask_to_size(std::uint32_t v, int size) {
   return size >= 4 ? v : (v & ((1u << (8 * size)) - 1u));
 }
+// An expedited transfer of 1–4 bytes (a size outside that sends 4): `specifier` (ccs = 1 download, scs = 2
+// upload reply) in bits 5–7, n = 4 − size unused bytes in bits 2–3, e = 1, s = 1.
+can_frame expedited_sdo(std::uint32_t base, int node, std::uint8_t specifier, SdoAddress a, std::uint32_t value,
+                        int size_bytes) {
+  const int size = size_bytes < 1 ? 4 : (size_bytes > 4 ? 4 : size_bytes);
+  const auto cmd = static_cast<std::uint8_t>((specifier << 5) | ((4 - size) << 2) | 0x03);
+  return sdo(base, node, cmd, a, mask_to_size(value, size));
+}
+// What every SDO frame has, requests and replies alike: the COB function `base`, 8 bytes, the object
+// address in bytes 1–3. Returns the command byte.
+expected<std::uint8_t, SdoError> sdo_command(const can_frame& f, std::uint32_t base, SdoAddress& address) {
+  if (!is_plain_data(f) || function_of(f.can_id) != base) return unexpected(SdoError::not_sdo);
+  if (f.len != 8) return unexpected(SdoError::wrong_length);
+  address = {get_u16(&f.data[1]), f.data[3]};
+  return f.data[0];
+}
+// An expedited command byte's size: 4 − n when s = 1 says it; 0 when it is not indicated.
+int indicated_size(std::uint8_t cmd) { return (cmd & 0x01) ? 4 - ((cmd >> 2) & 0x03) : 0; }
 
 }  // namespace
 
@@ -141,20 +159,16 @@ std::string describe_abort(std::uint32_t code) {
 }
 
 can_frame make_sdo_download(int node, SdoAddress a, std::uint32_t value, int size_bytes) {
-  const int size = size_bytes < 1 ? 4 : (size_bytes > 4 ? 4 : size_bytes);
-  // ccs = 1 (001x xxxx), n = 4 − size unused bytes in bits 2–3, e = 1, s = 1.
-  const auto cmd = static_cast<std::uint8_t>(0x20 | ((4 - size) << 2) | 0x03);
-  return sdo(kCobSdoRx, node, cmd, a, mask_to_size(value, size));
+  return expedited_sdo(kCobSdoRx, node, 1, a, value, size_bytes);
 }
 
 can_frame make_sdo_upload(int node, SdoAddress a) { return sdo(kCobSdoRx, node, 0x40, a, 0); }
 
 expected<SdoReply, SdoError> parse_sdo_reply(const can_frame& f) {
-  if (!is_plain_data(f) || function_of(f.can_id) != kCobSdoTx) return unexpected(SdoError::not_sdo);
-  if (f.len != 8) return unexpected(SdoError::wrong_length);
   SdoReply r;
-  r.address = {get_u16(&f.data[1]), f.data[3]};
-  const std::uint8_t cmd = f.data[0];
+  const auto command = sdo_command(f, kCobSdoTx, r.address);
+  if (!command) return unexpected(command.error());
+  const std::uint8_t cmd = *command;
   if (cmd == 0x80) {
     r.kind = SdoReplyKind::abort;
     r.value = get_u32(&f.data[4]);
@@ -166,7 +180,7 @@ expected<SdoReply, SdoError> parse_sdo_reply(const can_frame& f) {
   }
   if ((cmd & 0xE0) == 0x40 && (cmd & 0x02) != 0) {  // scs = 2, expedited
     r.kind = SdoReplyKind::upload_data;
-    r.size_bytes = (cmd & 0x01) ? 4 - ((cmd >> 2) & 0x03) : 4;
+    r.size_bytes = indicated_size(cmd) == 0 ? 4 : indicated_size(cmd);
     r.value = mask_to_size(get_u32(&f.data[4]), r.size_bytes);
     return r;
   }
@@ -174,18 +188,17 @@ expected<SdoReply, SdoError> parse_sdo_reply(const can_frame& f) {
 }
 
 expected<SdoRequest, SdoError> parse_sdo_request(const can_frame& f) {
-  if (!is_plain_data(f) || function_of(f.can_id) != kCobSdoRx) return unexpected(SdoError::not_sdo);
-  if (f.len != 8) return unexpected(SdoError::wrong_length);
   SdoRequest r;
-  r.address = {get_u16(&f.data[1]), f.data[3]};
-  const std::uint8_t cmd = f.data[0];
+  const auto command = sdo_command(f, kCobSdoRx, r.address);
+  if (!command) return unexpected(command.error());
+  const std::uint8_t cmd = *command;
   if (cmd == 0x40) {
     r.kind = SdoRequestKind::upload;
     return r;
   }
   if ((cmd & 0xE0) == 0x20 && (cmd & 0x02) != 0) {  // ccs = 1, expedited
     r.kind = SdoRequestKind::download;
-    r.size_bytes = (cmd & 0x01) ? 4 - ((cmd >> 2) & 0x03) : 0;
+    r.size_bytes = indicated_size(cmd);
     r.value = mask_to_size(get_u32(&f.data[4]), r.size_bytes == 0 ? 4 : r.size_bytes);
     return r;
   }
@@ -195,9 +208,7 @@ expected<SdoRequest, SdoError> parse_sdo_request(const can_frame& f) {
 can_frame make_sdo_download_ack(int node, SdoAddress a) { return sdo(kCobSdoTx, node, 0x60, a, 0); }
 
 can_frame make_sdo_upload_reply(int node, SdoAddress a, std::uint32_t value, int size_bytes) {
-  const int size = size_bytes < 1 ? 4 : (size_bytes > 4 ? 4 : size_bytes);
-  const auto cmd = static_cast<std::uint8_t>(0x40 | ((4 - size) << 2) | 0x03);
-  return sdo(kCobSdoTx, node, cmd, a, mask_to_size(value, size));
+  return expedited_sdo(kCobSdoTx, node, 2, a, value, size_bytes);
 }
 
 can_frame make_sdo_abort(int node, SdoAddress a, std::uint32_t code) { return sdo(kCobSdoTx, node, 0x80, a, code); }
