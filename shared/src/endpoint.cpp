@@ -153,22 +153,18 @@ void OpenEndpoint::remove_symlink() {
 
 expected<OpenEndpoint, LinkError> open_endpoint(const EndpointSpec& spec) {
   switch (spec.kind) {
-    case EndpointKind::udp: {
-      auto remote = resolve_ipv4(spec.host, spec.port);
-      if (!remote) return unexpected(remote.error());
-      UdpOptions options;
-      options.bind = UdpAddress{0, spec.local_port};
-      options.remote = *remote;
-      options.receive_buffer_bytes = kReceiveBufferBytes;
-      auto udp = UdpTransport::open(options);
-      if (!udp) return unexpected(udp.error());
-      return OpenEndpoint{std::move(*udp), {}, nullptr, {}};
-    }
+    case EndpointKind::udp:
     case EndpointKind::udpin: {
-      auto local = resolve_ipv4(spec.host, spec.port);
-      if (!local) return unexpected(local.error());
+      // udp: host:port is where we send (from local_port); udpin: where we listen.
+      auto address = resolve_ipv4(spec.host, spec.port);
+      if (!address) return unexpected(address.error());
       UdpOptions options;
-      options.bind = *local;
+      if (spec.kind == EndpointKind::udp) {
+        options.bind = UdpAddress{0, spec.local_port};
+        options.remote = *address;
+      } else {
+        options.bind = *address;
+      }
       options.receive_buffer_bytes = kReceiveBufferBytes;
       auto udp = UdpTransport::open(options);
       if (!udp) return unexpected(udp.error());
