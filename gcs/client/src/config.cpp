@@ -177,20 +177,10 @@ expected<GcsConfig, config::ConfigErrors> read(expected<config::Reader, config::
 
 }  // namespace
 
-std::string_view to_string(ConsoleGraphics g) {
-  switch (g) {
-    case ConsoleGraphics::auto_detect: return "auto";
-    case ConsoleGraphics::symbols: return "symbols";
-    case ConsoleGraphics::sixel: return "sixel";
-  }
-  return "?";
-}
+std::string_view to_string(ConsoleGraphics g) { return name_of(kConsoleGraphicsNames, g); }
 
 std::optional<ConsoleGraphics> console_graphics_from_string(std::string_view s) {
-  for (auto g : {ConsoleGraphics::auto_detect, ConsoleGraphics::symbols, ConsoleGraphics::sixel}) {
-    if (s == to_string(g)) return g;
-  }
-  return std::nullopt;
+  return value_of(kConsoleGraphicsNames, s);
 }
 
 expected<VideoSource, std::string> parse_video_source(std::string_view t) {

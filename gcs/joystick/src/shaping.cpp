@@ -6,21 +6,10 @@
 
 namespace skytrack::gcs {
 
-std::string_view to_string(ButtonAction action) {
-  switch (action) {
-    case ButtonAction::track: return "track";
-    case ButtonAction::stop: return "stop";
-    case ButtonAction::centre: return "centre";
-    case ButtonAction::select: return "select";
-  }
-  return "?";
-}
+std::string_view to_string(ButtonAction action) { return name_of(kButtonActionNames, action); }
 
 std::optional<ButtonAction> button_action_from_string(std::string_view name) {
-  for (auto a : {ButtonAction::track, ButtonAction::stop, ButtonAction::centre, ButtonAction::select}) {
-    if (to_string(a) == name) return a;
-  }
-  return std::nullopt;
+  return value_of(kButtonActionNames, name);
 }
 
 namespace {

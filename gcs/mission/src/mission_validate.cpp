@@ -2,7 +2,6 @@
 // prefixes "steps[N].kind"); a problem of the step as a whole has an empty field.
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "skytrack/gcs/mission/mission.hpp"
 
@@ -11,14 +10,8 @@ namespace {
 
 constexpr double kMaxTimeS = 24 * 3600.0;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 void in_range(FieldErrors& out, const std::string& field, double v, double lo, double hi) {
-  if (!(v >= lo && v <= hi)) out.push_back({field, num(v) + " not in [" + num(lo) + ", " + num(hi) + "]"});
+  if (!(v >= lo && v <= hi)) out.push_back({field, format_number(v) + " not in [" + format_number(lo) + ", " + format_number(hi) + "]"});
 }
 
 void timeout(FieldErrors& out, double v) { in_range(out, "timeout_s", v, 0.1, kMaxTimeS); }

@@ -1,7 +1,6 @@
 #include <skytrack/payload/config.hpp>
 
 #include <cmath>
-#include <sstream>
 
 #include <skytrack/camera/uri.hpp>
 #include <skytrack/gimbal/params.hpp>
@@ -13,18 +12,6 @@ namespace skytrack::payload {
 namespace {
 
 using config::Node;
-
-std::string fmt_num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
-void check_range(FieldErrors& out, const std::string& field, double value, double lo, double hi) {
-  if (!(value >= lo && value <= hi)) {
-    out.push_back({field, "must be between " + fmt_num(lo) + " and " + fmt_num(hi) + " (got " + fmt_num(value) + ")"});
-  }
-}
 
 void read_axis_limits(const Node& n, gimbal::AxisLimits& a) {
   if (!n.expect_map()) return;
@@ -87,12 +74,9 @@ void read_control(const Node& n, gimbal::ControlParams& control) {
 void read_gimbal(const Node& n, PayloadConfig& c) {
   if (!n.expect_map()) return;
   auto& g = c.gimbal;
-  (void)n.read_choice("backend", g.backend,
-                      {{"sim", gimbal::Backend::sim},
-                       {"faulhaber-serial", gimbal::Backend::faulhaber_serial},
-                       {"canopen", gimbal::Backend::canopen}});
+  (void)n.read_choice("backend", g.backend, gimbal::kBackendNames);
   n.read("encoder_rad_per_count", g.encoder_rad_per_count);
-  (void)n.read_choice("role", c.gimbal_role.role, {{"manager", GimbalRole::manager}, {"device", GimbalRole::device}});
+  (void)n.read_choice("role", c.gimbal_role.role, kGimbalRoleNames);
   if (const Node m = n.child("manager"); m.expect_map()) {
     m.read("system", c.gimbal_role.manager_system);
     m.read("component", c.gimbal_role.manager_component);
@@ -154,7 +138,7 @@ void read_telemetry(const Node& r, TelemetrySection& t) {
 void read_video(const Node& r, video::VideoConfig& v) {
   if (!r.expect_map()) return;
   r.read("enabled", v.enabled);
-  (void)r.read_choice("transport", v.transport, {{"udp", video::Transport::udp}, {"rtsp", video::Transport::rtsp}});
+  (void)r.read_choice("transport", v.transport, video::kTransportNames);
   r.read("udp_host", v.udp_host);
   r.read("udp_port", v.udp_port);
   r.read("rtsp_address", v.rtsp_address);

@@ -23,7 +23,7 @@ std::optional<std::uint8_t> resolve(float v, std::uint8_t current, std::uint8_t 
 
 }  // namespace
 
-std::string_view to_string(GimbalRole r) { return r == GimbalRole::manager ? "manager" : "device"; }
+std::string_view to_string(GimbalRole r) { return name_of(kGimbalRoleNames, r); }
 
 bool names_our_device(float id, std::uint8_t gimbal_component) {
   return std::isnan(id) || id == 0.0F || id == static_cast<float>(kSameComponentDeviceId) ||

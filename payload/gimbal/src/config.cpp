@@ -8,20 +8,9 @@
 
 namespace skytrack::gimbal {
 
-std::string_view to_string(Backend b) {
-  switch (b) {
-    case Backend::sim: return "sim";
-    case Backend::faulhaber_serial: return "faulhaber-serial";
-    case Backend::canopen: return "canopen";
-  }
-  return "?";
-}
+std::string_view to_string(Backend b) { return name_of(kBackendNames, b); }
 
-std::optional<Backend> parse_backend(std::string_view name) {
-  for (const Backend b : {Backend::sim, Backend::faulhaber_serial, Backend::canopen})
-    if (to_string(b) == name) return b;
-  return std::nullopt;
-}
+std::optional<Backend> parse_backend(std::string_view name) { return value_of(kBackendNames, name); }
 
 namespace {
 
@@ -36,8 +25,7 @@ class Checker {
     if (!std::isfinite(v) || v < 0.0) fail(field, "must be zero or positive, got " + num(v));
   }
   void int_range(const std::string& field, long long v, long long lo, long long hi) {
-    if (v < lo || v > hi)
-      fail(field, "must be in " + std::to_string(lo) + "…" + std::to_string(hi) + ", got " + std::to_string(v));
+    check_range(out_, field, static_cast<double>(v), static_cast<double>(lo), static_cast<double>(hi));
   }
   static std::string num(double v) { return std::isfinite(v) ? std::to_string(v) : "a non-finite value"; }
 

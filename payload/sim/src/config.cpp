@@ -11,15 +11,9 @@ class Check {
  public:
   void fail(std::string field, std::string reason) { out_.push_back({std::move(field), std::move(reason)}); }
   // lo <= v <= hi and finite.
-  void range(const std::string& field, double v, double lo, double hi) {
-    if (!std::isfinite(v) || v < lo || v > hi) {
-      fail(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
-    }
-  }
+  void range(const std::string& field, double v, double lo, double hi) { check_range(out_, field, v, lo, hi); }
   void int_range(const std::string& field, long long v, long long lo, long long hi) {
-    if (v < lo || v > hi) {
-      fail(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
-    }
+    check_range(out_, field, static_cast<double>(v), static_cast<double>(lo), static_cast<double>(hi));
   }
   [[nodiscard]] FieldErrors take() { return std::move(out_); }
 
@@ -120,7 +114,7 @@ void check_effects(Check& c, const EffectsConfig& e) {
 
 }  // namespace
 
-std::string_view to_string(PathKind k) { return k == PathKind::ellipse ? "ellipse" : "waypoints"; }
+std::string_view to_string(PathKind k) { return name_of(kPathKindNames, k); }
 
 FieldErrors SimConfig::validate() const {
   Check c;

@@ -40,7 +40,7 @@ void read_window(const Node& n, Window& w) {
 
 void read_path(const Node& n, PathConfig& p) {
   if (!n.expect_map()) return;
-  (void)n.read_choice("kind", p.kind, {{"ellipse", PathKind::ellipse}, {"waypoints", PathKind::waypoints}});
+  (void)n.read_choice("kind", p.kind, kPathKindNames);
   n.read("centre_x_m", p.centre_x_m);
   n.read("centre_y_m", p.centre_y_m);
   n.read("radius_x_m", p.radius_x_m);

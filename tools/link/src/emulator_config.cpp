@@ -51,12 +51,7 @@ void read_direction(const config::Node& n, DirectionConfig& d) {
 
 }  // namespace
 
-std::optional<Framing> parse_framing(const std::string& text) {
-  if (text == "auto") return Framing::automatic;
-  if (text == "raw") return Framing::raw;
-  if (text == "bytes") return Framing::bytes;
-  return std::nullopt;
-}
+std::optional<Framing> parse_framing(const std::string& text) { return value_of(kFramingNames, text); }
 
 FieldErrors EmulatorConfig::validate() const {
   FieldErrors errors;
@@ -94,7 +89,7 @@ std::vector<config::ConfigError> load_emulator_config(config::Reader& reader, Em
   root.read("a", cfg.a);
   root.read("b", cfg.b);
   if (std::uint64_t seed = 0; root.read("seed", seed)) cfg.seed = seed;
-  (void)root.read_choice("framing", cfg.framing, {{"auto", Framing::automatic}, {"raw", Framing::raw}, {"bytes", Framing::bytes}});
+  (void)root.read_choice("framing", cfg.framing, kFramingNames);
   root.read("frame_timeout_ms", cfg.frame_timeout_ms);
   root.read("stats_interval_s", cfg.stats_interval_s);
   (void)root.read_choice("return_path", cfg.return_path,

@@ -20,14 +20,8 @@ std::chrono::nanoseconds from_ms(double ms) {
 
 }  // namespace
 
-const char* to_string(Framing f) {
-  switch (f) {
-    case Framing::automatic: return "auto";
-    case Framing::raw: return "raw";
-    case Framing::bytes: return "bytes";
-  }
-  return "unknown";
-}
+// The names are string literals, so the view's data is NUL-terminated.
+const char* to_string(Framing f) { return name_of(kFramingNames, f, "unknown").data(); }
 
 const char* to_string(DropReason r) {
   switch (r) {

@@ -25,12 +25,14 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <span>
 #include <string>
 #include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "skytrack/shared/enum_names.hpp"
 #include "skytrack/shared/expected.hpp"
 #include "skytrack/shared/validation.hpp"
 
@@ -78,9 +80,16 @@ class Node {
   // The same, and "missing" (at this node's line) when the key is absent.
   template <typename T>
   bool require(std::string_view key, T& out) const;
-  // One of the named choices: "must be one of sim, faulhaber-serial, canopen, got 'stepper'".
+  // One of the named choices: "must be one of sim, faulhaber-serial, canopen, got 'stepper'". The choices
+  // are the enum's table (skytrack/shared/enum_names.hpp) or, for a choice only the config has, a list.
+  template <typename E, std::size_t N>
+  bool read_choice(std::string_view key, E& out, const EnumNames<E, N>& choices) const {
+    return read_choice_in(key, out, choices.data(), N);
+  }
   template <typename E>
-  bool read_choice(std::string_view key, E& out, std::initializer_list<std::pair<std::string_view, E>> choices) const;
+  bool read_choice(std::string_view key, E& out, std::initializer_list<EnumName<E>> choices) const {
+    return read_choice_in(key, out, choices.begin(), choices.size());
+  }
   // Reads this node itself as a scalar.
   template <typename T>
   bool read_self(T& out) const;
@@ -102,6 +111,8 @@ class Node {
   [[nodiscard]] bool read_text(std::string& text) const;
   [[nodiscard]] bool parse_integer(const std::string& text, long long& value) const;
   [[nodiscard]] bool parse_number(const std::string& text, double& value) const;
+  template <typename E>
+  bool read_choice_in(std::string_view key, E& out, const EnumName<E>* choices, std::size_t count) const;
 
   YAML::Node node_;
   std::string path_;
@@ -168,12 +179,11 @@ bool Node::require(std::string_view key, T& out) const {
 }
 
 template <typename E>
-bool Node::read_choice(std::string_view key, E& out,
-                       std::initializer_list<std::pair<std::string_view, E>> choices) const {
+bool Node::read_choice_in(std::string_view key, E& out, const EnumName<E>* choices, std::size_t count) const {
   std::string text;
   if (!read(key, text)) return false;
   std::string names;
-  for (const auto& [name, value] : choices) {
+  for (const auto& [name, value] : std::span{choices, count}) {
     if (name == text) {
       out = value;
       return true;

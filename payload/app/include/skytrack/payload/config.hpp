@@ -29,6 +29,7 @@
 #include <skytrack/gimbal/config.hpp>
 #include <skytrack/gimbal/control_law.hpp>
 #include <skytrack/shared/config.hpp>
+#include <skytrack/shared/enum_names.hpp>
 #include <skytrack/shared/expected.hpp>
 #include <skytrack/shared/validation.hpp>
 #include <skytrack/tracking/tracker.hpp>
@@ -94,6 +95,7 @@ struct StatsSection {
 // gimbal.role (gimbal_roles.hpp): manager = we are our own gimbal manager (autopilots that pass bytes through);
 // device = a gimbal device behind an autopilot's manager (ArduPilot AP_Mount MAVLink gimbal v2, PX4 gimbal).
 enum class GimbalRole : std::uint8_t { manager, device };
+inline constexpr EnumNames<GimbalRole, 2> kGimbalRoleNames{{{"manager", GimbalRole::manager}, {"device", GimbalRole::device}}};
 
 struct GimbalRoleSection {
   GimbalRole role = GimbalRole::manager;

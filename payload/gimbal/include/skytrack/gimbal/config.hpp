@@ -9,12 +9,15 @@
 #include <vector>
 
 #include <skytrack/gimbal/types.hpp>
+#include <skytrack/shared/enum_names.hpp>
 #include <skytrack/shared/expected.hpp>
 #include <skytrack/shared/validation.hpp>
 
 namespace skytrack::gimbal {
 
 enum class Backend : std::uint8_t { sim, faulhaber_serial, canopen };
+inline constexpr EnumNames<Backend, 3> kBackendNames{
+    {{"sim", Backend::sim}, {"faulhaber-serial", Backend::faulhaber_serial}, {"canopen", Backend::canopen}}};
 [[nodiscard]] std::string_view to_string(Backend b);
 [[nodiscard]] std::optional<Backend> parse_backend(std::string_view name);  // "sim" | "faulhaber-serial" | "canopen"
 

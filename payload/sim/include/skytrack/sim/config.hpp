@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <skytrack/shared/config.hpp>
+#include <skytrack/shared/enum_names.hpp>
 #include <skytrack/shared/expected.hpp>
 #include <skytrack/shared/validation.hpp>
 #include <string>
@@ -56,6 +57,7 @@ struct Waypoint {
 };
 
 enum class PathKind : std::uint8_t { ellipse, waypoints };
+inline constexpr EnumNames<PathKind, 2> kPathKindNames{{{"ellipse", PathKind::ellipse}, {"waypoints", PathKind::waypoints}}};
 [[nodiscard]] std::string_view to_string(PathKind k);
 
 // A closed loop the target drives round and round: an ellipse, or a smooth (Catmull-Rom) curve

@@ -4,6 +4,7 @@
 #include <string_view>
 #include <vector>
 
+#include <skytrack/shared/enum_names.hpp>
 #include <skytrack/shared/validation.hpp>
 
 namespace skytrack::video {
@@ -12,6 +13,7 @@ enum class Transport : unsigned char {
   udp,   // RTP/H.264 to one address (QGroundControl: Video Source "UDP h.264 Video Stream", its port)
   rtsp,  // an RTSP server the viewers connect to (QGroundControl: "RTSP Video Stream", the URL)
 };
+inline constexpr EnumNames<Transport, 2> kTransportNames{{{"udp", Transport::udp}, {"rtsp", Transport::rtsp}}};
 [[nodiscard]] std::string_view to_string(Transport t);
 
 struct VideoConfig {

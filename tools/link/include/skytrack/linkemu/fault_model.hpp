@@ -27,6 +27,7 @@
 
 #include "skytrack/linkemu/frame_scanner.hpp"
 #include "skytrack/shared/clock.hpp"
+#include "skytrack/shared/enum_names.hpp"
 #include "skytrack/shared/validation.hpp"
 
 namespace skytrack::link::emu {
@@ -83,6 +84,8 @@ struct DirectionConfig {
 // automatic: MAVLink frames where found, else per read; raw: per read/datagram; bytes: a serial line,
 // faults per byte (frames found only to count the damaged ones).
 enum class Framing { automatic, raw, bytes };
+inline constexpr EnumNames<Framing, 3> kFramingNames{
+    {{"auto", Framing::automatic}, {"raw", Framing::raw}, {"bytes", Framing::bytes}}};
 [[nodiscard]] const char* to_string(Framing f);
 
 // The emulator's random source: one seeded generator per direction, so a seed replays a run.

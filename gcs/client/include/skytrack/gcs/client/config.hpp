@@ -25,6 +25,7 @@
 
 #include "skytrack/gcs/joystick/shaping.hpp"
 #include "skytrack/shared/config.hpp"
+#include "skytrack/shared/enum_names.hpp"
 #include "skytrack/shared/expected.hpp"
 #include "skytrack/shared/validation.hpp"
 
@@ -82,6 +83,8 @@ struct SessionSection {
 // the terminal says it has them (its environment as chafa's term database reads it, else its answer to
 // Primary Device Attributes), symbols otherwise and always inside tmux/screen.
 enum class ConsoleGraphics : std::uint8_t { auto_detect, symbols, sixel };
+inline constexpr EnumNames<ConsoleGraphics, 3> kConsoleGraphicsNames{
+    {{"auto", ConsoleGraphics::auto_detect}, {"symbols", ConsoleGraphics::symbols}, {"sixel", ConsoleGraphics::sixel}}};
 [[nodiscard]] std::string_view to_string(ConsoleGraphics g);  // "auto" "symbols" "sixel"
 [[nodiscard]] std::optional<ConsoleGraphics> console_graphics_from_string(std::string_view s);
 

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "skytrack/shared/enum_names.hpp"
 #include "skytrack/shared/expected.hpp"
 #include "skytrack/shared/validation.hpp"
 
@@ -27,6 +28,10 @@ struct AxisShaping {
 
 // What a button does (QGC-style assignable actions, limited to what the gimbal/tracker needs).
 enum class ButtonAction { track, stop, centre, select };
+inline constexpr EnumNames<ButtonAction, 4> kButtonActionNames{{{"track", ButtonAction::track},
+                                                                {"stop", ButtonAction::stop},
+                                                                {"centre", ButtonAction::centre},
+                                                                {"select", ButtonAction::select}}};
 [[nodiscard]] std::string_view to_string(ButtonAction action);
 [[nodiscard]] std::optional<ButtonAction> button_action_from_string(std::string_view name);
 
