@@ -5,6 +5,7 @@
 // correctly signed frame.
 #include <fstream>
 #include <regex>
+#include <stdexcept>
 #include <thread>
 
 #include "gcs_harness.hpp"
@@ -28,6 +29,19 @@ std::filesystem::path make_key(const skytrack::test::TempDir& dir) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return key;
 }
+
+// Each test's own key, made by `skytrack-gcs keygen` as an operator makes it, in a folder of its own.
+class DownlinkSigning : public ::testing::Test {
+ protected:
+  // The key itself, for the frames the test signs (captured, replayed and control frames).
+  [[nodiscard]] protocol::SigningKey loaded_key() const {
+    auto k = protocol::SigningKey::load(key_file);
+    if (!k) throw std::runtime_error("cannot load " + key_file.string());
+    return std::move(*k);
+  }
+  skytrack::test::TempDir keys{"skytrack-gcs-keys"};
+  std::filesystem::path key_file = make_key(keys);
+};
 
 std::unique_ptr<link::UdpTransport> socket_to(std::uint16_t port) { return skytrack::test::loopback_udp(0, port); }
 
@@ -64,11 +78,8 @@ std::vector<std::string> console_args(const PeerHarness& h, const std::filesyste
   return argv;
 }
 
-TEST(DownlinkSigning, ForgedTelemetryChangesNothingShownOrRecordedAndIsCountedByReason) {
-  skytrack::test::TempDir keys{"skytrack-gcs-keys"};
-  const auto key_file = make_key(keys);
-  const auto key = protocol::SigningKey::load(key_file);
-  ASSERT_TRUE(key.has_value());
+TEST_F(DownlinkSigning, ForgedTelemetryChangesNothingShownOrRecordedAndIsCountedByReason) {
+  const auto key = loaded_key();
   PeerHarness h{{"--key", key_file.string()}};
   Tmux t{console_args(h, key_file)};
   ASSERT_TRUE(t.wait_for("downlink UP", 30s)) << t.screen();
@@ -84,7 +95,7 @@ TEST(DownlinkSigning, ForgedTelemetryChangesNothingShownOrRecordedAndIsCountedBy
   // Genuine frames "captured off the air" a few seconds ago, on the payload's own downlink stream
   // (system 1, camera 100, link 1): signed with the real key, older than what the station has accepted.
   FakeClock earlier{std::chrono::system_clock::now() - 5s - 1h};  // a FakeClock starts 1 h after its wall start
-  auto captured_signer = std::move(*protocol::Signer::create(*key, 1, earlier));
+  auto captured_signer = std::move(*protocol::Signer::create(key, 1, earlier));
   protocol::Encoder captured_cam{1, 100, &captured_signer}, captured_gimbal{1, 154, &captured_signer};
 
   const std::vector<std::string> forged_on_screen{"99.0 fps", "TRACKER LOST", "frame #" + std::to_string(kForgedFrameId),
@@ -108,7 +119,7 @@ TEST(DownlinkSigning, ForgedTelemetryChangesNothingShownOrRecordedAndIsCountedBy
   EXPECT_TRUE(t.wait_for(counts, 10s)) << t.screen();
 
   // The control: the same kind of frame, signed with the real key on a fresh stream (link 9), now.
-  auto good_signer = std::move(*protocol::Signer::create(*key, 9, clock));
+  auto good_signer = std::move(*protocol::Signer::create(key, 9, clock));
   protocol::Encoder good_cam{1, 100, &good_signer};
   (void)attacker->write(good_cam.encode(forged_status(kControlFrameId, 3 /* COASTING */)).span());
   std::this_thread::sleep_for(500ms);
@@ -151,37 +162,33 @@ skytrack::test::RunResult wait_for_payload(const PeerHarness& h, const std::file
   return skytrack::test::run(argv, 60s);
 }
 
-TEST(DownlinkSigning, AnUnsignedDownlinkIsRefusedWithAKeyUnlessAllowedAndThenShown) {
-  skytrack::test::TempDir keys{"skytrack-gcs-keys"};
-  const auto key = make_key(keys);
+TEST_F(DownlinkSigning, AnUnsignedDownlinkIsRefusedWithAKeyUnlessAllowedAndThenShown) {
   {
-    PeerHarness h{{"--key", key.string(), "--sign-downlink", "no"}};
-    const auto r = wait_for_payload(h, key);
+    PeerHarness h{{"--key", key_file.string(), "--sign-downlink", "no"}};
+    const auto r = wait_for_payload(h, key_file);
     EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
     EXPECT_NE(r.err.find("from the payload side: unsigned"), std::string::npos) << r.err;
   }
   {
-    PeerHarness h{{"--key", key.string(), "--sign-downlink", "no"}};
-    const auto r = wait_for_payload(h, key, {"--accept-unsigned"});
+    PeerHarness h{{"--key", key_file.string(), "--sign-downlink", "no"}};
+    const auto r = wait_for_payload(h, key_file, {"--accept-unsigned"});
     EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
     EXPECT_NE(r.err.find("downlink unsigned"), std::string::npos) << r.err;
     const auto events = slurp(h.dir() / "session" / "events.log");
     EXPECT_NE(events.find("received frames verified, unsigned accepted"), std::string::npos) << events;
   }
   {
-    PeerHarness h{{"--key", key.string()}};  // signs: accepted as it is
-    const auto r = wait_for_payload(h, key);
+    PeerHarness h{{"--key", key_file.string()}};  // signs: accepted as it is
+    const auto r = wait_for_payload(h, key_file);
     EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
     EXPECT_EQ(r.err.find("refused"), std::string::npos) << r.err;
   }
 }
 
-TEST(DownlinkSigning, TheConsoleSaysDownlinkUnsignedWhenItAcceptsUnsignedFrames) {
-  skytrack::test::TempDir keys{"skytrack-gcs-keys"};
-  const auto key = make_key(keys);
-  PeerHarness h{{"--key", key.string(), "--sign-downlink", "no"}};
+TEST_F(DownlinkSigning, TheConsoleSaysDownlinkUnsignedWhenItAcceptsUnsignedFrames) {
+  PeerHarness h{{"--key", key_file.string(), "--sign-downlink", "no"}};
   auto argv = h.gcs_args();
-  argv.insert(argv.end(), {"--key", key.string(), "--accept-unsigned", "console", "--no-joystick"});
+  argv.insert(argv.end(), {"--key", key_file.string(), "--accept-unsigned", "console", "--no-joystick"});
   Tmux t{argv};
   ASSERT_TRUE(t.wait_for("downlink UP", 30s)) << t.screen();
   EXPECT_TRUE(t.wait_for("DOWNLINK UNSIGNED", 10s)) << t.screen();
@@ -197,18 +204,15 @@ TEST(DownlinkSigning, TheConsoleSaysDownlinkUnsignedWhenItAcceptsUnsignedFrames)
 // The replay state outlives the ground station: a telemetry frame it accepted, replayed byte for byte to a
 // restarted ground station (same key, same state beside it), is refused. The control: with the state files
 // deleted before a third run, the same replay is accepted — what a forgetful ground station would do.
-TEST(DownlinkSigning, ARestartedGroundStationStillRefusesAReplayOfWhatItAcceptedBefore) {
-  skytrack::test::TempDir keys{"skytrack-gcs-keys"};
-  const auto key_file = make_key(keys);
-  const auto key = protocol::SigningKey::load(key_file);
-  ASSERT_TRUE(key.has_value());
+TEST_F(DownlinkSigning, ARestartedGroundStationStillRefusesAReplayOfWhatItAcceptedBefore) {
+  const auto key = loaded_key();
   PeerHarness h{{"--key", key_file.string()}};
   const auto mission = h.dir() / "hold.yaml";
   std::ofstream{mission} << "steps:\n  - wait_for_payload: {timeout_s: 10}\n  - hold: {duration_s: 2}\n";
   SystemClock clock;
   auto sender = socket_to(h.downlink_port());
   // A genuine frame on its own stream (link 9), as if captured off the air during the first run.
-  auto signer = std::move(*protocol::Signer::create(*key, 9, clock));
+  auto signer = std::move(*protocol::Signer::create(key, 9, clock));
   protocol::Encoder cam{1, 100, &signer};
   constexpr std::uint32_t kCaptured = 777001;
   const auto captured = cam.encode(forged_status(kCaptured, 3 /* COASTING */));
