@@ -150,6 +150,16 @@ class PayloadHarness {
   std::jthread starter_;
 };
 
+// skytrack-gcs's console without a joystick, pointed at `harness` (a PayloadHarness or a PeerHarness),
+// with `options` of the console's own after it.
+template <class Harness>
+std::vector<std::string> console_argv(const Harness& harness, const std::vector<std::string>& options = {}) {
+  auto argv = harness.gcs_args();
+  argv.insert(argv.end(), {"console", "--no-joystick"});
+  argv.insert(argv.end(), options.begin(), options.end());
+  return argv;
+}
+
 // A 100x30 terminal: tmux on a private socket; keys with send-keys, the screen with capture-pane.
 class Tmux {
  public:

@@ -129,17 +129,21 @@ std::vector<std::string> terminal_env(std::vector<std::string> extra = {}) {
   return env;
 }
 
-std::vector<std::string> console(const PayloadHarness& h, const std::string& graphics) {
-  auto argv = h.gcs_args();
-  argv.insert(argv.end(), {"console", "--no-joystick", "--graphics", graphics});
-  return argv;
-}
-
-TEST(ConsoleSixel, EachNewFrameIsOneWellFormedSixelImageAtThePaneSizedToIt) {
+// The real payload, the console's command line pointed at it, and what the console wrote to the session's
+// event log.
+class ConsoleSixel : public ::testing::Test {
+ protected:
+  [[nodiscard]] std::vector<std::string> console(const std::string& graphics) const {
+    return console_argv(h, {"--graphics", graphics});
+  }
+  [[nodiscard]] std::string events() const { return slurp(h.dir() / "session" / "events.log"); }
   PayloadHarness h;
-  PtyTerminal t{console(h, "sixel"), terminal_env()};
+};
+
+TEST_F(ConsoleSixel, EachNewFrameIsOneWellFormedSixelImageAtThePaneSizedToIt) {
+  PtyTerminal t{console("sixel"), terminal_env()};
   ASSERT_TRUE(t.pump_until([&] { return sixels_in(t.output()).size() >= 3; }, 30s))
-      << "no sixel images; events:\n" << slurp(h.dir() / "session" / "events.log");
+      << "no sixel images; events:\n" << events();
   t.pump(2s);  // 20 redraws at 10 Hz, about 4 new frames
   t.type("q");
   ASSERT_TRUE(t.wait_exit(20s));
@@ -154,13 +158,12 @@ TEST(ConsoleSixel, EachNewFrameIsOneWellFormedSixelImageAtThePaneSizedToIt) {
   const auto received = jpegs_in(h.dir() / "session" / "frames");
   std::cout << images.size() << " sixel images written for " << received << " frames received\n";
   EXPECT_LE(images.size(), received) << "an image was written again with no new frame";
-  EXPECT_NE(slurp(h.dir() / "session" / "events.log").find("console graphics: sixel (console.graphics / --graphics)"),
+  EXPECT_NE(events().find("console graphics: sixel (console.graphics / --graphics)"),
             std::string::npos);
 }
 
-TEST(ConsoleSixel, SymbolsModeWritesNoSixelSequence) {
-  PayloadHarness h;
-  PtyTerminal t{console(h, "symbols"), terminal_env()};
+TEST_F(ConsoleSixel, SymbolsModeWritesNoSixelSequence) {
+  PtyTerminal t{console("symbols"), terminal_env()};
   ASSERT_TRUE(t.pump_until([&] { return jpegs_in(h.dir() / "session" / "frames") >= 3; }, 30s));
   t.pump(1s);
   t.type("q");
@@ -170,40 +173,37 @@ TEST(ConsoleSixel, SymbolsModeWritesNoSixelSequence) {
   EXPECT_EQ(t.queries(), 0) << "a forced mode must not query the terminal";
 }
 
-TEST(ConsoleSixel, AutoUsesSixelsWhenTheTerminalListsThemInItsDeviceAttributes) {
-  PayloadHarness h;
-  PtyTerminal t{console(h, "auto"), terminal_env()};
+TEST_F(ConsoleSixel, AutoUsesSixelsWhenTheTerminalListsThemInItsDeviceAttributes) {
+  PtyTerminal t{console("auto"), terminal_env()};
   t.da1_answer = "\x1b[?63;1;2;4;6;9;15;22c";  // what xterm -ti vt340 answers
   ASSERT_TRUE(t.pump_until([&] { return !sixels_in(t.output()).empty(); }, 30s))
-      << "events:\n" << slurp(h.dir() / "session" / "events.log");
+      << "events:\n" << events();
   EXPECT_EQ(t.queries(), 1);
   t.type("q");
   ASSERT_TRUE(t.wait_exit(20s));
-  EXPECT_NE(slurp(h.dir() / "session" / "events.log").find("sixel: the terminal lists sixel graphics"),
+  EXPECT_NE(events().find("sixel: the terminal lists sixel graphics"),
             std::string::npos);
 }
 
-TEST(ConsoleSixel, AutoStaysWithSymbolsWhenTheTerminalDoesNotAnswer) {
-  PayloadHarness h;
-  PtyTerminal t{console(h, "auto"), terminal_env()};
+TEST_F(ConsoleSixel, AutoStaysWithSymbolsWhenTheTerminalDoesNotAnswer) {
+  PtyTerminal t{console("auto"), terminal_env()};
   ASSERT_TRUE(t.pump_until([&] { return jpegs_in(h.dir() / "session" / "frames") >= 2; }, 30s));
   t.type("q");
   ASSERT_TRUE(t.wait_exit(20s));
   EXPECT_EQ(t.queries(), 1);
   EXPECT_EQ(t.output().find("\x1bP"), std::string::npos);
-  EXPECT_NE(slurp(h.dir() / "session" / "events.log").find("symbols: no answer to Primary Device Attributes"),
+  EXPECT_NE(events().find("symbols: no answer to Primary Device Attributes"),
             std::string::npos);
 }
 
-TEST(ConsoleSixel, AutoTakesSixelsFromLibchafasTerminalDatabaseWithoutAsking) {
-  PayloadHarness h;
-  PtyTerminal t{console(h, "auto"), terminal_env({"TERM_PROGRAM=WezTerm"})};
+TEST_F(ConsoleSixel, AutoTakesSixelsFromLibchafasTerminalDatabaseWithoutAsking) {
+  PtyTerminal t{console("auto"), terminal_env({"TERM_PROGRAM=WezTerm"})};
   ASSERT_TRUE(t.pump_until([&] { return !sixels_in(t.output()).empty(); }, 30s))
-      << "events:\n" << slurp(h.dir() / "session" / "events.log");
+      << "events:\n" << events();
   t.type("q");
   ASSERT_TRUE(t.wait_exit(20s));
   EXPECT_EQ(t.queries(), 0);
-  EXPECT_NE(slurp(h.dir() / "session" / "events.log").find("libchafa's terminal database"), std::string::npos);
+  EXPECT_NE(events().find("libchafa's terminal database"), std::string::npos);
 }
 
 }  // namespace

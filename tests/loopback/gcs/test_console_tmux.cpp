@@ -31,11 +31,15 @@ std::optional<std::smatch> wait_match(Text text, const std::regex& re, std::chro
   return std::nullopt;
 }
 
-TEST(Console, ShowsLiveStatusFromThePayload) {
+// The real payload, and the console in tmux pointed at it; quit with 'q' as the test ends.
+class Console : public ::testing::Test {
+ protected:
+  ~Console() override { t.keys({"q"}); }
   PayloadHarness h;
-  auto argv = h.gcs_args();
-  argv.insert(argv.end(), {"console", "--no-joystick"});
-  Tmux t{argv};
+  Tmux t{console_argv(h)};
+};
+
+TEST_F(Console, ShowsLiveStatusFromThePayload) {
   ASSERT_TRUE(t.wait_for("downlink UP", 30s)) << t.screen();
   ASSERT_TRUE(t.wait_for("uplink UP", 30s)) << t.screen();
   EXPECT_TRUE(t.wait_for("TRACKER IDLE", 10s)) << t.screen();
@@ -43,14 +47,9 @@ TEST(Console, ShowsLiveStatusFromThePayload) {
   std::string screen;
   EXPECT_TRUE(wait_match([&] { return t.screen(); }, std::regex{R"([1-9][0-9]*\.[0-9] fps)"}, 10s, screen)) << screen;
   EXPECT_TRUE(t.wait_for("rtt ", 10s)) << t.screen();
-  t.keys({"q"});
 }
 
-TEST(Console, KeyboardSelectionNamesTheShownFrame) {
-  PayloadHarness h;
-  auto argv = h.gcs_args();
-  argv.insert(argv.end(), {"console", "--no-joystick"});
-  Tmux t{argv};
+TEST_F(Console, KeyboardSelectionNamesTheShownFrame) {
   for (int i = 0; i < 300 && !shown_frame(t.screen()); ++i) std::this_thread::sleep_for(100ms);
   const auto before = shown_frame(t.screen());
   ASSERT_TRUE(before.has_value()) << t.screen();
@@ -74,14 +73,9 @@ TEST(Console, KeyboardSelectionNamesTheShownFrame) {
   EXPECT_EQ(std::stoi(m[4]), 2 * 48);
   EXPECT_TRUE(t.wait_for("ACCEPTED", 20s)) << t.screen();
   EXPECT_TRUE(t.wait_for("TRACKER TRACKING", 20s)) << t.screen();
-  t.keys({"q"});
 }
 
-TEST(Console, TemplateUploadShowsProgressAndCompletes) {
-  PayloadHarness h;
-  auto argv = h.gcs_args();
-  argv.insert(argv.end(), {"console", "--no-joystick"});
-  Tmux t{argv};
+TEST_F(Console, TemplateUploadShowsProgressAndCompletes) {
   ASSERT_TRUE(t.wait_for("uplink UP", 30s)) << t.screen();
   const auto tpl = skytrack::test::source_dir() / "config" / "missions" / "templates" / "car.pgm";
   t.keys({"u"});
@@ -95,16 +89,11 @@ TEST(Console, TemplateUploadShowsProgressAndCompletes) {
   EXPECT_TRUE(wait_match([&] { return h.payload_log(); }, std::regex{R"(event: template accepted: 36x22 \(upload\))"}, 10s,
                          log))
       << log;
-  t.keys({"q"});
 }
 
 // An arrow key turns the payload's gimbal (its attitude comes back as GIMBAL_DEVICE_ATTITUDE_STATUS), and
 // it stops when the key is let go; a parameter typed in is set on the payload and shown as echoed.
-TEST(Console, ArrowKeysStreamManualRatesAndStop) {
-  PayloadHarness h;
-  auto argv = h.gcs_args();
-  argv.insert(argv.end(), {"console", "--no-joystick"});
-  Tmux t{argv};
+TEST_F(Console, ArrowKeysStreamManualRatesAndStop) {
   ASSERT_TRUE(t.wait_for("uplink UP", 30s)) << t.screen();
   std::string screen;
   const std::regex at_rest{R"(rate p -?0\.0 y -?0\.0 deg/s)"};
@@ -124,7 +113,6 @@ TEST(Console, ArrowKeysStreamManualRatesAndStop) {
   t.keys({"-l", "TRK_KF_SIGMA=0.5"});
   t.keys({"Enter"});
   EXPECT_TRUE(t.wait_for("TRK_KF_SIGMA = 0.5", 10s)) << t.screen();
-  t.keys({"q"});
 }
 
 }  // namespace
