@@ -3,10 +3,13 @@
 #include <fstream>
 
 #include <skytrack/payload/config.hpp>
+#include <skytrack/test/config_errors.hpp>
 #include <skytrack/test/paths.hpp>
 
 namespace skytrack::payload {
 namespace {
+
+using skytrack::test::refused_naming;
 
 template <class Errors>
 bool names(const Errors& problems, const std::string& field) {
@@ -112,7 +115,8 @@ TEST(PayloadConfig, UnknownKeysWrongTypesAndRangesCarryTheirLine) {
                               "  frames_hz: 99\n"
                               "bogus: 1\n",
                               "bad.yaml");
-  ASSERT_FALSE(c.has_value());
+  ASSERT_TRUE(refused_naming(c, {"bad.yaml:3: camera.fov_h_deg: expected a number, got 'wide'",
+                                 "bad.yaml:7: bogus: unknown key"}));
   const auto& p = c.error();
   ASSERT_EQ(p.size(), 4U) << text_of(p);
   const auto line_of = [&p](const std::string& f) {
@@ -125,20 +129,15 @@ TEST(PayloadConfig, UnknownKeysWrongTypesAndRangesCarryTheirLine) {
   EXPECT_EQ(line_of("camera.colour"), 4);
   EXPECT_EQ(line_of("telemetry.frames_hz"), 6);
   EXPECT_EQ(line_of("bogus"), 7);
-  const auto text = text_of(p);
-  EXPECT_NE(text.find("bad.yaml:3: camera.fov_h_deg: expected a number, got 'wide'"), std::string::npos) << text;
-  EXPECT_NE(text.find("bad.yaml:7: bogus: unknown key"), std::string::npos) << text;
 }
 
 // The ring's old count is refused by name, with what to use instead, and once (not also as unknown).
 TEST(PayloadConfig, TheRemovedFrameCountIsRefusedByName) {
   const auto c = parse_config("frame_buffer:\n  frames: 90\n", "old.yaml");
-  ASSERT_FALSE(c.has_value());
+  ASSERT_TRUE(refused_naming(c, {"not a count: use keep_s, recent_s and max_mib"}));
   ASSERT_EQ(c.error().size(), 1U) << text_of(c.error());
   EXPECT_EQ(c.error()[0].field, "frame_buffer.frames");
   EXPECT_EQ(c.error()[0].line, 2);
-  EXPECT_NE(text_of(c.error()).find("not a count: use keep_s, recent_s and max_mib"), std::string::npos)
-      << text_of(c.error());
 }
 
 TEST(PayloadConfig, GimbalAndTrackerSectionsAreCheckedToo) {
@@ -150,15 +149,11 @@ TEST(PayloadConfig, GimbalAndTrackerSectionsAreCheckedToo) {
                               "  preset: clever\n"
                               "  match_threshold: 7\n",
                               "g.yaml");
-  ASSERT_FALSE(c.has_value());
-  const auto& p = c.error();
+  ASSERT_TRUE(refused_naming(c, {"g.yaml:2: gimbal.backend", "g.yaml:7: tracker.match_threshold"}));
   for (const char* f : {"gimbal.backend", "gimbal.faulhaber.baud", "gimbal.control.GMB_KP", "gimbal.control.GMB_NOPE",
                         "tracker.preset", "tracker.match_threshold"}) {
-    EXPECT_TRUE(names(p, f)) << "not named: " << f << "\n" << text_of(p);
+    EXPECT_TRUE(names(c.error(), f)) << "not named: " << f << "\n" << text_of(c.error());
   }
-  const auto text = text_of(p);
-  EXPECT_NE(text.find("g.yaml:2: gimbal.backend"), std::string::npos) << text;
-  EXPECT_NE(text.find("g.yaml:7: tracker.match_threshold"), std::string::npos) << text;
 }
 
 TEST(PayloadConfig, VideoSectionIsReadAndChecked) {
@@ -171,12 +166,10 @@ TEST(PayloadConfig, VideoSectionIsReadAndChecked) {
   EXPECT_EQ(ok->video.width_px, 320);
   EXPECT_FALSE(ok->video.burn_in);
   const auto bad = parse_config("video:\n  transport: rtp\n  fps: 0\n  udp_host: ground\n  colour: true\n", "v.yaml");
-  ASSERT_FALSE(bad.has_value());
-  const auto text = text_of(bad.error());
+  ASSERT_TRUE(refused_naming(bad, {"v.yaml:3: video.fps"}));
   for (const char* f : {"video.transport", "video.fps", "video.udp_host", "video.colour"}) {
-    EXPECT_TRUE(names(bad.error(), f)) << "not named: " << f << "\n" << text;
+    EXPECT_TRUE(names(bad.error(), f)) << "not named: " << f << "\n" << text_of(bad.error());
   }
-  EXPECT_NE(text.find("v.yaml:3: video.fps"), std::string::npos) << text;
 }
 
 TEST(PayloadConfig, GimbalRoleIsReadAndChecked) {
@@ -185,14 +178,10 @@ TEST(PayloadConfig, GimbalRoleIsReadAndChecked) {
   EXPECT_EQ(ok->gimbal_role.role, GimbalRole::device);
   EXPECT_EQ(ok->gimbal_role.manager_component, 1);
   const auto bad = parse_config("gimbal:\n  role: boss\n  manager: { component: 154, sytem: 1 }\n", "r.yaml");
-  ASSERT_FALSE(bad.has_value());
-  const auto text = text_of(bad.error());
-  EXPECT_NE(text.find("r.yaml:2: gimbal.role: must be one of manager, device, got 'boss'"), std::string::npos) << text;
-  EXPECT_NE(text.find("r.yaml:3: gimbal.manager.sytem: unknown key"), std::string::npos) << text;
-  const auto itself = parse_config("gimbal:\n  role: device\n  manager: { component: 154 }\n", "s.yaml");
-  ASSERT_FALSE(itself.has_value());
-  EXPECT_NE(text_of(itself.error()).find("s.yaml:3: gimbal.manager.component: is the gimbal itself"), std::string::npos)
-      << text_of(itself.error());
+  EXPECT_TRUE(refused_naming(bad, {"r.yaml:2: gimbal.role: must be one of manager, device, got 'boss'",
+                                    "r.yaml:3: gimbal.manager.sytem: unknown key"}));
+  EXPECT_TRUE(refused_naming(parse_config("gimbal:\n  role: device\n  manager: { component: 154 }\n", "s.yaml"),
+                             {"s.yaml:3: gimbal.manager.component: is the gimbal itself"}));
 }
 
 TEST(PayloadConfig, CameraUriIsCheckedAndItsDimensionsBounded) {
