@@ -72,6 +72,12 @@ std::optional<Frame> StreamParser::next() {
       count_sequence(it->second, frame->seq, first);
       return std::move(*frame);
     }
+    // A refused frame whose header could be read: counted in the totals and, when the header names a
+    // sender already seen, against that sender.
+    const auto refused = [&](std::uint64_t ParserStats::*total, std::uint64_t SenderStats::*of_sender) {
+      ++(stats_.*total);
+      if (auto* s = known_sender(pos_)) ++(s->*of_sender);
+    };
     switch (frame.error()) {
       case FrameError::incomplete:
         if (!finished_) return std::nullopt;  // wait for the rest
@@ -79,19 +85,16 @@ std::optional<Frame> StreamParser::next() {
         ++pos_;
         break;
       case FrameError::unknown_incompat_flags:
-        ++stats_.incompat_dropped;
-        if (auto* s = known_sender(pos_)) ++s->incompat_dropped;
+        refused(&ParserStats::incompat_dropped, &SenderStats::incompat_dropped);
         pos_ += consumed;
         break;
-      case FrameError::unknown_id:
-        ++stats_.unknown_id;
-        if (auto* s = known_sender(pos_)) ++s->unknown_id;
-        ++stats_.garbage_bytes;
-        ++pos_;
-        break;
+      case FrameError::unknown_id:  // both may be a false start: only its start byte is skipped
       case FrameError::bad_crc:
-        ++stats_.bad_crc;
-        if (auto* s = known_sender(pos_)) ++s->bad_crc;
+        if (frame.error() == FrameError::bad_crc) {
+          refused(&ParserStats::bad_crc, &SenderStats::bad_crc);
+        } else {
+          refused(&ParserStats::unknown_id, &SenderStats::unknown_id);
+        }
         ++stats_.garbage_bytes;
         ++pos_;
         break;
