@@ -117,32 +117,45 @@ TEST(Factory, BuildsTheSimBackend) {
   EXPECT_EQ((*d)->capabilities().backend, "sim");
 }
 
-TEST(Factory, RefusesAnInvalidConfigNamingTheField) {
+// A config make_driver() must refuse, and what its error must name.
+struct Refusal {
+  std::string name;  // the test's name
+  std::function<void(GimbalConfig&)> spoil;
+  std::string named;
+  friend void PrintTo(const Refusal& r, std::ostream* os) { *os << r.name; }
+};
+class FactoryRefuses : public ::testing::TestWithParam<Refusal> {};
+
+TEST_P(FactoryRefuses, WithAClearErrorNamingWhatIsWrong) {
   GimbalConfig c;
-  c.backend = Backend::faulhaber_serial;
-  c.faulhaber.baud = 7;
+  GetParam().spoil(c);
   auto d = make_driver(c, MonoTime{});
   ASSERT_FALSE(d);
-  EXPECT_NE(d.error().message.find("gimbal.faulhaber.baud"), std::string::npos) << d.error().message;
+  EXPECT_NE(d.error().message.find(GetParam().named), std::string::npos) << d.error().message;
 }
 
-TEST(Factory, MissingSerialDeviceIsAClearError) {
-  GimbalConfig c;
-  c.backend = Backend::faulhaber_serial;
-  c.faulhaber.device = "/nonexistent/ttyGIMBAL";
-  auto d = make_driver(c, MonoTime{});
-  ASSERT_FALSE(d);
-  EXPECT_NE(d.error().message.find("/nonexistent/ttyGIMBAL"), std::string::npos) << d.error().message;
-}
-
-TEST(Factory, CanopenWithoutTheInterfaceIsAClearError) {
-  GimbalConfig c;
-  c.backend = Backend::canopen;
-  c.canopen.interface = "nocan7";
-  auto d = make_driver(c, MonoTime{});
-  ASSERT_FALSE(d);  // on this host: no AF_CAN in the kernel; elsewhere: no such interface
-  EXPECT_NE(d.error().message.find("gimbal canopen"), std::string::npos) << d.error().message;
-}
+INSTANTIATE_TEST_SUITE_P(
+    Factory, FactoryRefuses,
+    ::testing::Values(Refusal{"AnInvalidConfigNamingTheField",
+                              [](GimbalConfig& c) {
+                                c.backend = Backend::faulhaber_serial;
+                                c.faulhaber.baud = 7;
+                              },
+                              "gimbal.faulhaber.baud"},
+                      Refusal{"AMissingSerialDevice",
+                              [](GimbalConfig& c) {
+                                c.backend = Backend::faulhaber_serial;
+                                c.faulhaber.device = "/nonexistent/ttyGIMBAL";
+                              },
+                              "/nonexistent/ttyGIMBAL"},
+                      // On this host: no AF_CAN in the kernel; elsewhere: no such interface.
+                      Refusal{"CanopenWithoutTheInterface",
+                              [](GimbalConfig& c) {
+                                c.backend = Backend::canopen;
+                                c.canopen.interface = "nocan7";
+                              },
+                              "gimbal canopen"}),
+    [](const ::testing::TestParamInfo<Refusal>& case_info) { return case_info.param.name; });
 
 }  // namespace
 }  // namespace skytrack::gimbal
