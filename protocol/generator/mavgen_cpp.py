@@ -230,6 +230,12 @@ def gen_enum(e):
     return "".join(o)
 
 
+def wire_calls(m, verb, buffer, prefix):
+    """serialize()'s puts and deserialize()'s gets: one wire::put/get (or _array) per field, in wire order."""
+    return [f"    wire::{verb}{'_array' if f.array_length else ''}({buffer}.data() + {f.offset}, {prefix}{f.name});\n"
+            for f in m.wire]
+
+
 def gen_message(m):
     """One message struct: constants, fields, serialize(), deserialize(), ==."""
     o = []
@@ -255,20 +261,12 @@ def gen_message(m):
         o.append(f"  {t} {f.name}{init};  //{units}{enum}{ext} {desc}\n")
     o.append("\n  [[nodiscard]] std::array<std::uint8_t, MAX_LEN> serialize() const {\n")
     o.append("    std::array<std::uint8_t, MAX_LEN> out{};\n")
-    for f in m.wire:
-        if f.array_length:
-            o.append(f"    wire::put_array(out.data() + {f.offset}, {f.name});\n")
-        else:
-            o.append(f"    wire::put(out.data() + {f.offset}, {f.name});\n")
+    o += wire_calls(m, "put", "out", "")
     o.append("    return out;\n  }\n")
     o.append(f"  [[nodiscard]] static {m.cxx_name} deserialize(std::span<const std::uint8_t> payload) {{\n")
     o.append("    const auto in = wire::zero_filled<MAX_LEN>(payload);\n")
     o.append(f"    {m.cxx_name} m;\n")
-    for f in m.wire:
-        if f.array_length:
-            o.append(f"    wire::get_array(in.data() + {f.offset}, m.{f.name});\n")
-        else:
-            o.append(f"    wire::get(in.data() + {f.offset}, m.{f.name});\n")
+    o += wire_calls(m, "get", "in", "m.")
     o.append("    return m;\n  }\n")
     o.append(f"  friend bool operator==(const {m.cxx_name}&, const {m.cxx_name}&) = default;\n")
     o.append("};\n\n")
