@@ -28,23 +28,16 @@ bool parse_bool(const std::string& text, bool& out) {
   return true;
 }
 
+// "v4l2:, file:, images:, sim:, crop:" with suffix ":"
+std::string scheme_list(std::string_view suffix) {
+  std::string text;
+  for (const auto& n : kCameraKindNames) text += (text.empty() ? "" : ", ") + std::string{n.name} + std::string{suffix};
+  return text;
+}
+
 }  // namespace
 
-std::string_view to_string(CameraKind k) {
-  switch (k) {
-    case CameraKind::v4l2:
-      return "v4l2";
-    case CameraKind::file:
-      return "file";
-    case CameraKind::images:
-      return "images";
-    case CameraKind::sim:
-      return "sim";
-    case CameraKind::crop:
-      return "crop";
-  }
-  return "?";
-}
+std::string_view to_string(CameraKind k) { return name_of(kCameraKindNames, k); }
 
 std::string_view to_string(CameraErrc e) {
   switch (e) {
@@ -78,24 +71,15 @@ expected<CameraUri, CameraError> parse_camera_uri(std::string_view uri) {
   if (uri.empty()) return unexpected(err(CameraErrc::bad_uri, uri, "empty URI"));
   const auto colon = uri.find(':');
   if (colon == std::string_view::npos || colon == 0) {
-    return unexpected(
-        err(CameraErrc::bad_uri, uri, "expected SCHEME:..., one of v4l2:, file:, images:, sim:, crop:"));
+    return unexpected(err(CameraErrc::bad_uri, uri, "expected SCHEME:..., one of " + scheme_list(":")));
   }
   const std::string_view scheme = uri.substr(0, colon);
   CameraUri out;
-  if (scheme == "v4l2")
-    out.kind = CameraKind::v4l2;
-  else if (scheme == "file")
-    out.kind = CameraKind::file;
-  else if (scheme == "images")
-    out.kind = CameraKind::images;
-  else if (scheme == "sim")
-    out.kind = CameraKind::sim;
-  else if (scheme == "crop")
-    out.kind = CameraKind::crop;
-  else {
-    return unexpected(err(CameraErrc::unknown_scheme, uri,
-                          "'" + std::string{scheme} + "' is not one of v4l2, file, images, sim, crop"));
+  if (const auto kind = value_of(kCameraKindNames, scheme)) {
+    out.kind = *kind;
+  } else {
+    return unexpected(
+        err(CameraErrc::unknown_scheme, uri, "'" + std::string{scheme} + "' is not one of " + scheme_list("")));
   }
   std::string_view rest = uri.substr(colon + 1);
   const auto q = rest.rfind('?');

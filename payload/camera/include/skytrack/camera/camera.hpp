@@ -17,6 +17,7 @@
 #include <opencv2/core.hpp>
 #include <optional>
 #include <skytrack/shared/clock.hpp>
+#include <skytrack/shared/enum_names.hpp>
 #include <skytrack/shared/expected.hpp>
 #include <skytrack/sim/simulator.hpp>
 #include <string>
@@ -32,6 +33,12 @@ struct Frame {
 };
 
 enum class CameraKind : std::uint8_t { v4l2, file, images, sim, crop };
+// The URI schemes (v4l2:, file:, ...) by which a config names each kind.
+inline constexpr EnumNames<CameraKind, 5> kCameraKindNames{{{"v4l2", CameraKind::v4l2},
+                                                           {"file", CameraKind::file},
+                                                           {"images", CameraKind::images},
+                                                           {"sim", CameraKind::sim},
+                                                           {"crop", CameraKind::crop}}};
 [[nodiscard]] std::string_view to_string(CameraKind k);
 
 enum class CameraErrc : std::uint8_t {
