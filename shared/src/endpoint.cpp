@@ -40,15 +40,8 @@ bool parse_port(std::string_view text, bool allow_zero, std::uint16_t& port) {
 
 }  // namespace
 
-const char* to_string(EndpointKind kind) {
-  switch (kind) {
-    case EndpointKind::udp: return "udp";
-    case EndpointKind::udpin: return "udpin";
-    case EndpointKind::serial: return "serial";
-    case EndpointKind::pty: return "pty";
-  }
-  return "unknown";
-}
+// The names are string literals, so the view's data is NUL-terminated.
+const char* to_string(EndpointKind kind) { return name_of(kEndpointKindNames, kind, "unknown").data(); }
 
 std::string EndpointSpec::to_string() const {
   switch (kind) {
@@ -66,9 +59,11 @@ expected<EndpointSpec, EndpointError> parse_endpoint(std::string_view text) {
   if (colon == std::string_view::npos) return fail(text, std::string{"no kind before ':'; "} + kSyntax);
   const std::string_view kind = text.substr(0, colon);
   const std::string_view rest = text.substr(colon + 1);
+  const auto named = value_of(kEndpointKindNames, kind);
+  if (!named) return fail(text, "unknown kind '" + std::string{kind} + "'; " + kSyntax);
   EndpointSpec spec;
-  if (kind == "udp" || kind == "udpin") {
-    spec.kind = kind == "udp" ? EndpointKind::udp : EndpointKind::udpin;
+  spec.kind = *named;
+  if (spec.kind == EndpointKind::udp || spec.kind == EndpointKind::udpin) {
     std::string_view hostport = rest;
     if (spec.kind == EndpointKind::udp) {
       if (const auto at = rest.find('@'); at != std::string_view::npos) {
@@ -92,8 +87,7 @@ expected<EndpointSpec, EndpointError> parse_endpoint(std::string_view text) {
     }
     return spec;
   }
-  if (kind == "serial") {
-    spec.kind = EndpointKind::serial;
+  if (spec.kind == EndpointKind::serial) {
     spec.path = std::string{rest};
     if (const auto last = rest.rfind(':'); last != std::string_view::npos) {
       const auto baud_text = rest.substr(last + 1);
@@ -110,12 +104,8 @@ expected<EndpointSpec, EndpointError> parse_endpoint(std::string_view text) {
     if (spec.path.empty()) return fail(text, "empty device path (serial:/dev/ttyUSB0:57600)");
     return spec;
   }
-  if (kind == "pty") {
-    spec.kind = EndpointKind::pty;
-    spec.path = std::string{rest};
-    return spec;
-  }
-  return fail(text, "unknown kind '" + std::string{kind} + "'; " + kSyntax);
+  spec.path = std::string{rest};  // pty: the optional link to make to the pty's slave side
+  return spec;
 }
 
 OpenEndpoint::OpenEndpoint(std::unique_ptr<Transport> transport, std::string pty_path,

@@ -19,12 +19,17 @@
 #include <string>
 #include <string_view>
 
+#include "skytrack/shared/enum_names.hpp"
 #include "skytrack/shared/expected.hpp"
 #include "skytrack/shared/transport.hpp"
 
 namespace skytrack::link {
 
 enum class EndpointKind { udp, udpin, serial, pty };
+inline constexpr EnumNames<EndpointKind, 4> kEndpointKindNames{{{"udp", EndpointKind::udp},
+                                                                {"udpin", EndpointKind::udpin},
+                                                                {"serial", EndpointKind::serial},
+                                                                {"pty", EndpointKind::pty}}};
 [[nodiscard]] const char* to_string(EndpointKind kind);
 
 struct EndpointSpec {
