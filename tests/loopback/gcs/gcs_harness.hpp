@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -120,6 +121,17 @@ class PayloadHarness {
 
   [[nodiscard]] const skytrack::test::TempDir& dir() const { return dir_; }
   [[nodiscard]] std::filesystem::path key() const { return dir_ / "skytrack.key"; }
+  // Until the payload has opened its links (it then heartbeats at once): a test whose mission step
+  // must fail at a short timeout for another reason than a payload still starting up (a loaded machine
+  // takes seconds to make the simulated ground).
+  [[nodiscard]] bool wait_until_up(std::chrono::milliseconds timeout) const {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      if (payload_log().find("uplink udp") != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds{50});
+    }
+    return false;
+  }
   // What the payload logged (its events: "event: template accepted", refusals, ...).
   [[nodiscard]] std::string payload_log() const {
     const std::scoped_lock lock{mutex_};

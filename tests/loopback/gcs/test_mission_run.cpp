@@ -102,6 +102,7 @@ TEST(MissionRun, PayloadThatIsNotThereFailsWithinTheTimeout) {
 
 TEST(MissionRun, HeartbeatsWithoutAnswersSayTheUplinkIsSilent) {
   PayloadHarness h{{.deaf_uplink = true}};
+  ASSERT_TRUE(h.wait_until_up(std::chrono::seconds{30})) << h.payload_log();
   const auto m = write_mission(h, "m.yaml", "steps:\n  - wait_for_payload: {timeout_s: 4}\n");
   const auto r = run_mission(h, m);
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
