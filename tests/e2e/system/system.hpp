@@ -216,6 +216,14 @@ class System {
     return false;
   }
 
+  // An autonomous payload up (see wait_for_payload) and its tracker then reporting TRACKING within `timeout`.
+  bool wait_for_autonomous_tracking(std::chrono::seconds timeout = std::chrono::seconds{30}) {
+    if (!wait_for_payload()) return false;
+    return peer().wait_message<protocol::msg::SkytrackTrackerStatus>(timeout,
+                                                                     [](const auto& s) { return s.state == kStateTracking; })
+        .has_value();
+  }
+
  private:
   void start_link(const std::string& name, std::uint16_t a, std::uint16_t b_target, std::uint16_t b_local,
                   const std::vector<std::string>& flags) {

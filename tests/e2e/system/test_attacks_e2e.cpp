@@ -63,9 +63,8 @@ TEST(EndToEnd, AttackerFramesChangeNothingAndAreCountedByReason) {
   o.autonomous = true;
   o.uplink_flags = {"--rate-bps", "57600"};
   System sys{o};
-  ASSERT_TRUE(sys.wait_for_payload());
+  ASSERT_TRUE(sys.wait_for_autonomous_tracking());
   auto& peer = sys.peer();
-  ASSERT_TRUE(peer.wait_message<msg::SkytrackTrackerStatus>(30s, [](const auto& s) { return s.state == kStateTracking; }));
 
   SystemClock clock;
   auto attacker = attacker_socket(sys.ground_up_target());

@@ -44,9 +44,8 @@ TEST(EndToEnd, BadInputFromTheGroundIsRejectedAndTrackingGoesOn) {
   o.autonomous = true;
   o.uplink_through_link = false;
   System sys{o};
-  ASSERT_TRUE(sys.wait_for_payload());
+  ASSERT_TRUE(sys.wait_for_autonomous_tracking());
   auto& peer = sys.peer();
-  ASSERT_TRUE(peer.wait_message<msg::SkytrackTrackerStatus>(30s, [](const auto& s) { return s.state == kStateTracking; }));
   const auto before = statuses(peer, peer.mark() > 50 ? peer.mark() - 50 : 0);
   const float fps_before = before.empty() ? 0.f : before.back().fps;
 

@@ -164,9 +164,8 @@ TEST(EndToEnd, LinkOutageTheTrackerKeepsTheTargetCentredAndTelemetryReturns) {
   o.downlink_through_link = true;
   o.downlink_flags = {"--outage", "12:32"};
   System sys{o};
-  ASSERT_TRUE(sys.wait_for_payload());
+  ASSERT_TRUE(sys.wait_for_autonomous_tracking());
   auto& peer = sys.peer();
-  ASSERT_TRUE(peer.wait_message<msg::SkytrackTrackerStatus>(30s, [](const auto& s) { return s.state == kStateTracking; }));
   // The ground station keeps sending its 1 Hz heartbeat; during the outage none arrives, so the payload
   // counts the ground station gone (joystick rates zeroed) and goes on tracking by itself.
   // The link's clock starts before the payload does, so how long the loop must run to outlast the outage
