@@ -16,6 +16,7 @@
 #include <string>
 
 #include "skytrack/shared/expected.hpp"
+#include "skytrack/shared/interface.hpp"
 
 namespace skytrack::link {
 
@@ -44,12 +45,8 @@ struct LinkError {
 // Builds a LinkError from the current errno.
 [[nodiscard]] LinkError errno_error(LinkErrc code, std::string detail);
 
-class Transport {
+class Transport : public Interface {
  public:
-  virtual ~Transport() = default;
-  Transport() = default;
-  Transport(const Transport&) = delete;
-  Transport& operator=(const Transport&) = delete;
 
   [[nodiscard]] virtual expected<std::size_t, LinkError> read(std::span<std::uint8_t> buffer) = 0;
   [[nodiscard]] virtual expected<std::size_t, LinkError> write(std::span<const std::uint8_t> bytes) = 0;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <skytrack/shared/expected.hpp>
+#include <skytrack/shared/interface.hpp>
 
 namespace skytrack::gimbal {
 
@@ -38,12 +39,8 @@ struct CanError {
   std::string what;
 };
 
-class CanBus {
+class CanBus : public Interface {
  public:
-  virtual ~CanBus() = default;
-  CanBus() = default;
-  CanBus(const CanBus&) = delete;
-  CanBus& operator=(const CanBus&) = delete;
   // Queues one frame for sending; a full transmit queue is an error (the caller retries later).
   [[nodiscard]] virtual expected<void, CanError> send(const can_frame& frame) = 0;
   // The next received frame, or nullopt when none is waiting. Never blocks.

@@ -10,6 +10,7 @@
 
 #include <skytrack/gimbal/types.hpp>
 #include <skytrack/shared/expected.hpp>
+#include <skytrack/shared/interface.hpp>
 
 namespace skytrack::gimbal {
 
@@ -27,12 +28,8 @@ enum class DriverError : std::uint8_t {
   return "?";
 }
 
-class GimbalDriver {
+class GimbalDriver : public Interface {
  public:
-  virtual ~GimbalDriver() = default;
-  GimbalDriver() = default;
-  GimbalDriver(const GimbalDriver&) = delete;
-  GimbalDriver& operator=(const GimbalDriver&) = delete;
 
   // Records the target; angles outside the axis range are clamped to it by the backend.
   [[nodiscard]] virtual expected<void, DriverError> command(const Setpoint& setpoint) = 0;
