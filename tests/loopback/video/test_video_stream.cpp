@@ -70,9 +70,12 @@ void feed(video::VideoStream& s, double camera_fps, cv::Size size, int max_frame
   }
 }
 
-std::vector<videolink::DecodedFrame> receive(videolink::VideoReceiver& r, std::size_t want, std::atomic<bool>& done) {
+// Up to `want` frames; gives up after `patience` without one (rtspsrc waits 5 s for RTP over UDP before it
+// asks for the interleaved TCP transport, so an RTSP viewer's first frame may take longer than that).
+std::vector<videolink::DecodedFrame> receive(videolink::VideoReceiver& r, std::size_t want, std::atomic<bool>& done,
+                                             std::chrono::milliseconds patience = 5s) {
   std::vector<videolink::DecodedFrame> got;
-  for (int idle = 0; got.size() < want && idle < 50;) {
+  for (int idle = 0; got.size() < want && idle < patience / 100ms;) {
     auto f = r.next(100ms);
     if (!f) {
       ++idle;
@@ -159,10 +162,14 @@ TEST(VideoStream, RtspServerPlaysToAViewer) {
   auto tx = video::VideoStream::open(cfg, {640, 480}, clock);
   ASSERT_TRUE(tx) << tx.error();
   std::atomic<bool> done{false};
-  std::thread feeder{[&] { feed(**tx, 10.0, {640, 480}, 600, [&] { return done.load(); }); }};
+  std::thread feeder{[&] { feed(**tx, 10.0, {640, 480}, 3000, [&] { return done.load(); }); }};
   auto rx = videolink::VideoReceiver::open({(*tx)->uri()}, clock);
+  if (!rx) {
+    done = true;
+    feeder.join();
+  }
   ASSERT_TRUE(rx) << rx.error();
-  const auto got = receive(**rx, 8, done);
+  const auto got = receive(**rx, 8, done, 15s);
   done = true;
   feeder.join();
   ASSERT_GE(got.size(), 8U) << (*rx)->error();
