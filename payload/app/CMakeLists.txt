@@ -11,7 +11,7 @@ add_library(skytrack_payload_core STATIC
 add_library(skytrack::payload_core ALIAS skytrack_payload_core)
 target_include_directories(skytrack_payload_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(skytrack_payload_core PUBLIC skytrack::shared skytrack::config skytrack::gimbal
+target_link_libraries(skytrack_payload_core PUBLIC skytrack::shared skytrack::protocol skytrack::config skytrack::gimbal
                       skytrack::tracking skytrack::video skytrack::camera opencv_core opencv_imgproc)
 skytrack_warnings(skytrack_payload_core)
 

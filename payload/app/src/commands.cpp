@@ -7,6 +7,10 @@
 #include <numbers>
 
 namespace skytrack::payload {
+
+using protocol::MavCmd;
+using protocol::MavResult;
+
 namespace {
 
 constexpr auto retry_memory = std::chrono::seconds{10};  // > a GCS's 3 tries × 3 s
@@ -37,7 +41,7 @@ CommandDecision deny(CommandDecision d, MavResult r, std::string why) {
   return d;
 }
 CommandDecision accept(CommandDecision d, CommandAction a) {
-  d.result = MavResult::accepted;
+  d.result = MavResult::ACCEPTED;
   d.action = std::move(a);
   return d;
 }
@@ -54,17 +58,17 @@ std::optional<CommandDecision> route(const CommandLong& c, const Identity& id, b
   const bool to_camera = c.target_component == id.camera_component;
   const bool to_gimbal = c.target_component == id.gimbal_component;
   switch (static_cast<MavCmd>(c.command)) {
-    case MavCmd::camera_track_point:
-    case MavCmd::camera_track_rectangle:
-    case MavCmd::camera_stop_tracking:
+    case MavCmd::CAMERA_TRACK_POINT:
+    case MavCmd::CAMERA_TRACK_RECTANGLE:
+    case MavCmd::CAMERA_STOP_TRACKING:
       d.from_component = id.camera_component;
-      if (to_gimbal) return deny(d, MavResult::unsupported, "tracking commands go to the camera");
+      if (to_gimbal) return deny(d, MavResult::UNSUPPORTED, "tracking commands go to the camera");
       return std::nullopt;
-    case MavCmd::do_gimbal_manager_pitchyaw:
-    case MavCmd::do_gimbal_manager_configure:
+    case MavCmd::DO_GIMBAL_MANAGER_PITCHYAW:
+    case MavCmd::DO_GIMBAL_MANAGER_CONFIGURE:
       d.from_component = id.gimbal_component;
-      if (to_camera) return deny(d, MavResult::unsupported, "gimbal commands go to the gimbal");
-      if (!gimbal_manager) return deny(d, MavResult::unsupported, "a gimbal device: the manager is the autopilot");
+      if (to_camera) return deny(d, MavResult::UNSUPPORTED, "gimbal commands go to the gimbal");
+      if (!gimbal_manager) return deny(d, MavResult::UNSUPPORTED, "a gimbal device: the manager is the autopilot");
       return std::nullopt;
     default:
       // Broadcast commands we do not know are answered by the camera component.
@@ -77,7 +81,7 @@ CommandDecision track_point(const Params& p, const Identity& id, CommandDecision
   if (!camera_id_matches(p[3], id.camera_component)) return silent(d);
   const double r = std::isfinite(p[2]) ? p[2] : 0.0;
   if (!in_unit(p[0]) || !in_unit(p[1]) || r < 0.0 || r > 0.5) {
-    return deny(d, MavResult::denied, "point outside the image or radius not in 0..0.5");
+    return deny(d, MavResult::DENIED, "point outside the image or radius not in 0..0.5");
   }
   return accept(d, TrackPoint{p[0], p[1], r});
 }
@@ -85,7 +89,7 @@ CommandDecision track_point(const Params& p, const Identity& id, CommandDecision
 CommandDecision track_rectangle(const Params& p, const Identity& id, CommandDecision d) {
   if (!camera_id_matches(p[4], id.camera_component)) return silent(d);
   if (!in_unit(p[0]) || !in_unit(p[1]) || !in_unit(p[2]) || !in_unit(p[3]) || !(p[2] > p[0]) || !(p[3] > p[1])) {
-    return deny(d, MavResult::denied, "rectangle not inside 0..1 with top-left before bottom-right");
+    return deny(d, MavResult::DENIED, "rectangle not inside 0..1 with top-left before bottom-right");
   }
   return accept(d, TrackRectangle{p[0], p[1], p[2], p[3]});
 }
@@ -93,7 +97,7 @@ CommandDecision track_rectangle(const Params& p, const Identity& id, CommandDeci
 CommandDecision gimbal_pitch_yaw(const Params& p, const Identity& id, CommandDecision d) {
   // p7: gimbal device id; 0 = all, else our compid (1..6 would be non-MAVLink gimbals: not ours).
   if (!(p[6] == 0.0F || std::isnan(p[6]) || p[6] == static_cast<float>(id.gimbal_component))) {
-    return deny(d, MavResult::denied, "no such gimbal device");
+    return deny(d, MavResult::DENIED, "no such gimbal device");
   }
   const auto opt = [](float deg) { return std::isnan(deg) ? std::nan("") : deg_to_rad(deg); };
   const double pitch = opt(p[0]);
@@ -101,59 +105,46 @@ CommandDecision gimbal_pitch_yaw(const Params& p, const Identity& id, CommandDec
   const double pitch_rate = opt(p[2]);
   const double yaw_rate = opt(p[3]);
   for (double v : {pitch, yaw, pitch_rate, yaw_rate}) {
-    if (std::isinf(v)) return deny(d, MavResult::denied, "infinite angle or rate");
+    if (std::isinf(v)) return deny(d, MavResult::DENIED, "infinite angle or rate");
   }
   if (std::isnan(pitch) && std::isnan(yaw) && std::isnan(pitch_rate) && std::isnan(yaw_rate)) {
-    return deny(d, MavResult::denied, "no angle and no rate given");
+    return deny(d, MavResult::DENIED, "no angle and no rate given");
   }
   const auto flags = std::isfinite(p[4]) && p[4] >= 0 ? static_cast<std::uint32_t>(p[4]) : 0U;
   return accept(d, GimbalPitchYaw{pitch, yaw, pitch_rate, yaw_rate, flags});
 }
 
 CommandDecision request_message(const Params& p, const CommandTable::Capabilities& caps, CommandDecision d) {
-  if (!std::isfinite(p[0]) || p[0] < 0) return deny(d, MavResult::denied, "bad message id");
+  if (!std::isfinite(p[0]) || p[0] < 0) return deny(d, MavResult::DENIED, "bad message id");
   const auto id = static_cast<std::uint32_t>(p[0]);
   if (!contains(caps.requestable, id) && !contains(caps.streamable, id)) {
-    return deny(d, MavResult::unsupported, "message " + std::to_string(id) + " not available");
+    return deny(d, MavResult::UNSUPPORTED, "message " + std::to_string(id) + " not available");
   }
   return accept(d, RequestMessage{id, p[1]});
 }
 
 CommandDecision set_message_interval(const Params& p, const CommandTable::Capabilities& caps, CommandDecision d) {
-  if (!std::isfinite(p[0]) || p[0] < 0) return deny(d, MavResult::denied, "bad message id");
+  if (!std::isfinite(p[0]) || p[0] < 0) return deny(d, MavResult::DENIED, "bad message id");
   const auto id = static_cast<std::uint32_t>(p[0]);
   if (!contains(caps.streamable, id)) {
-    return deny(d, MavResult::unsupported, "message " + std::to_string(id) + " is not streamed");
+    return deny(d, MavResult::UNSUPPORTED, "message " + std::to_string(id) + " is not streamed");
   }
   const double us = p[1];
   if (!(us == -1.0 || us >= 0.0) || !std::isfinite(us)) {
-    return deny(d, MavResult::denied, "interval must be -1, 0 or > 0 microseconds");
+    return deny(d, MavResult::DENIED, "interval must be -1, 0 or > 0 microseconds");
   }
   return accept(d, SetMessageInterval{id, us});
 }
 
 }  // namespace
 
-std::string_view to_string(MavResult r) {
-  switch (r) {
-    case MavResult::accepted: return "ACCEPTED";
-    case MavResult::temporarily_rejected: return "TEMPORARILY_REJECTED";
-    case MavResult::denied: return "DENIED";
-    case MavResult::unsupported: return "UNSUPPORTED";
-    case MavResult::failed: return "FAILED";
-    case MavResult::in_progress: return "IN_PROGRESS";
-    case MavResult::not_in_control: return "NOT_IN_CONTROL";
-  }
-  return "?";
-}
-
 CommandTable::CommandTable(Identity id, Capabilities caps) : id_{id}, caps_{std::move(caps)} {}
 
 std::span<const MavCmd> CommandTable::handled() {
-  static constexpr std::array list{MavCmd::request_message,        MavCmd::set_message_interval,
-                                   MavCmd::do_gimbal_manager_pitchyaw, MavCmd::do_gimbal_manager_configure,
-                                   MavCmd::camera_track_point,      MavCmd::camera_track_rectangle,
-                                   MavCmd::camera_stop_tracking};
+  static constexpr std::array list{MavCmd::REQUEST_MESSAGE,           MavCmd::SET_MESSAGE_INTERVAL,
+                                   MavCmd::DO_GIMBAL_MANAGER_PITCHYAW, MavCmd::DO_GIMBAL_MANAGER_CONFIGURE,
+                                   MavCmd::CAMERA_TRACK_POINT,         MavCmd::CAMERA_TRACK_RECTANGLE,
+                                   MavCmd::CAMERA_STOP_TRACKING};
   return list;
 }
 
@@ -167,16 +158,17 @@ CommandDecision CommandTable::classify(const CommandLong& c) const {
   if (auto refused = route(c, id_, caps_.gimbal_manager, d)) return *refused;
   const auto& p = c.param;
   switch (static_cast<MavCmd>(c.command)) {
-    case MavCmd::camera_track_point: return track_point(p, id_, d);
-    case MavCmd::camera_track_rectangle: return track_rectangle(p, id_, d);
-    case MavCmd::camera_stop_tracking:
+    case MavCmd::CAMERA_TRACK_POINT: return track_point(p, id_, d);
+    case MavCmd::CAMERA_TRACK_RECTANGLE: return track_rectangle(p, id_, d);
+    case MavCmd::CAMERA_STOP_TRACKING:
       return camera_id_matches(p[0], id_.camera_component) ? accept(d, StopTracking{}) : silent(d);
-    case MavCmd::do_gimbal_manager_pitchyaw: return gimbal_pitch_yaw(p, id_, d);
-    case MavCmd::do_gimbal_manager_configure: return accept(d, GimbalConfigure{});
-    case MavCmd::request_message: return request_message(p, caps_, d);
-    case MavCmd::set_message_interval: return set_message_interval(p, caps_, d);
+    case MavCmd::DO_GIMBAL_MANAGER_PITCHYAW: return gimbal_pitch_yaw(p, id_, d);
+    case MavCmd::DO_GIMBAL_MANAGER_CONFIGURE: return accept(d, GimbalConfigure{});
+    case MavCmd::REQUEST_MESSAGE: return request_message(p, caps_, d);
+    case MavCmd::SET_MESSAGE_INTERVAL: return set_message_interval(p, caps_, d);
+    default: break;  // the dialect's other commands (the gcs's, the link's USER_n) and all the rest
   }
-  return deny(d, MavResult::unsupported, "command " + std::to_string(c.command) + " not supported");
+  return deny(d, MavResult::UNSUPPORTED, "command " + std::to_string(c.command) + " not supported");
 }
 
 std::optional<CommandTable::Answered> CommandTable::find_answered(const CommandLong& cmd,

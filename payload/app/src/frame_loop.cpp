@@ -226,7 +226,7 @@ void FrameLoop::apply(LoopRequest& request, const camera::Frame* current) {
           tracker_ready_ = false;
           last_result_.reset();
           law_.reset();
-          if (r.command) emit(CommandDone{r.reply, *r.command, MavResult::accepted});
+          if (r.command) emit(CommandDone{r.reply, *r.command, protocol::MavResult::ACCEPTED});
           if (was) emit(StatusDone{make_event(EventKind::tracking_stopped)});
         } else if constexpr (std::is_same_v<T, ManualRequest>) {
           manual_.setpoint(r.setpoint, r.received);

@@ -107,11 +107,11 @@ void FrameLoop::apply_track_command(const TrackCommandRequest& r, const camera::
   if (auto bad = check_template(px.area() > 0 ? current.image(px) : cv::Mat{}, current.image.size(),
                                 settings_.selection)) {
     emit(StatusDone{make_event(EventKind::template_rejected, to_string(*bad))});
-    emit(CommandDone{r.reply, r.command, MavResult::failed});
+    emit(CommandDone{r.reply, r.command, protocol::MavResult::FAILED});
     return;
   }
   const bool ok = start_on_frame(current.image, px, current.capture_time, TemplateSource::track_command);
-  emit(CommandDone{r.reply, r.command, ok ? MavResult::accepted : MavResult::failed});
+  emit(CommandDone{r.reply, r.command, ok ? protocol::MavResult::ACCEPTED : protocol::MavResult::FAILED});
 }
 
 void FrameLoop::adopt(tracking::Tracker fresh, TemplateSource source, cv::Size size) {

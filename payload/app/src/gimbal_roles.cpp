@@ -41,7 +41,8 @@ ControlArbiter::Answer ControlArbiter::configure(const std::array<float, 4>& p, 
   const auto primary = pair(p[0], p[1], primary_);
   const auto secondary = pair(p[2], p[3], secondary_);
   if (!primary || !secondary) {
-    return {MavResult::denied, "system and component ids must be 0..255, -1 (unchanged), -2 (self) or -3 (release)"};
+    return {protocol::MavResult::DENIED,
+            "system and component ids must be 0..255, -1 (unchanged), -2 (self) or -3 (release)"};
   }
   primary_ = *primary;
   secondary_ = *secondary;

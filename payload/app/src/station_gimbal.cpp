@@ -101,9 +101,9 @@ void PayloadStation::on_device_set_attitude(const msg::GimbalDeviceSetAttitude& 
   point(pointing_from(m));
 }
 
-MavResult PayloadStation::configure_control(const CommandLong& c, const ReplyTo& from) {
+protocol::MavResult PayloadStation::configure_control(const CommandLong& c, const ReplyTo& from) {
   const auto a = arbiter_.configure({c.param[0], c.param[1], c.param[2], c.param[3]}, Party{from.system, from.component});
-  if (a.result != MavResult::accepted) {
+  if (a.result != protocol::MavResult::ACCEPTED) {
     log_->info("DO_GIMBAL_MANAGER_CONFIGURE from {}/{}: {}", from.system, from.component, a.reason);
   } else {
     const auto p = arbiter_.primary();

@@ -17,6 +17,9 @@
 namespace skytrack::payload {
 namespace {
 
+using protocol::MavCmd;
+using protocol::MavResult;
+
 const MonoTime t0{std::chrono::seconds{50}};
 
 // MAV_CMD entries of the dialect's XML files: value → name.
@@ -38,19 +41,20 @@ std::map<std::uint16_t, std::string> dialect_commands() {
 // A valid parameter set for each handled command (so that "handled" is not mistaken for "refused").
 std::array<float, 7> valid_params(MavCmd c) {
   switch (c) {
-    case MavCmd::request_message: return {259, 0, 0, 0, 5, 6, 0};  // params 5, 6 unused: they show a mix-up
-    case MavCmd::set_message_interval: return {285, 100000, 0, 0, 0, 0, 0};
-    case MavCmd::do_gimbal_manager_pitchyaw: return {-10, 20, std::nanf(""), std::nanf(""), 16, 0, 154};
-    case MavCmd::do_gimbal_manager_configure: return {-2, -2, -1, -1, 0, 0, 0};
-    case MavCmd::camera_track_point: return {0.3F, 0.6F, 0.05F, 0, 0, 0, 0};
-    case MavCmd::camera_track_rectangle: return {0.2F, 0.3F, 0.6F, 0.7F, 100, 0, 0};
-    case MavCmd::camera_stop_tracking: return {};
+    case MavCmd::REQUEST_MESSAGE: return {259, 0, 0, 0, 5, 6, 0};  // params 5, 6 unused: they show a mix-up
+    case MavCmd::SET_MESSAGE_INTERVAL: return {285, 100000, 0, 0, 0, 0, 0};
+    case MavCmd::DO_GIMBAL_MANAGER_PITCHYAW: return {-10, 20, std::nanf(""), std::nanf(""), 16, 0, 154};
+    case MavCmd::DO_GIMBAL_MANAGER_CONFIGURE: return {-2, -2, -1, -1, 0, 0, 0};
+    case MavCmd::CAMERA_TRACK_POINT: return {0.3F, 0.6F, 0.05F, 0, 0, 0, 0};
+    case MavCmd::CAMERA_TRACK_RECTANGLE: return {0.2F, 0.3F, 0.6F, 0.7F, 100, 0, 0};
+    case MavCmd::CAMERA_STOP_TRACKING: return {};
+    default: break;  // not handled: no valid set
   }
   return {};
 }
 
 std::uint8_t component_for(MavCmd c) {
-  return c == MavCmd::do_gimbal_manager_pitchyaw || c == MavCmd::do_gimbal_manager_configure ? 154 : 100;
+  return c == MavCmd::DO_GIMBAL_MANAGER_PITCHYAW || c == MavCmd::DO_GIMBAL_MANAGER_CONFIGURE ? 154 : 100;
 }
 
 CommandTable table(bool manager = true) {
@@ -112,25 +116,25 @@ TEST(CommandCoverage, EveryDialectCommandIsHandledOrUnsupportedAsLongAndAsInt) {
     ASSERT_TRUE(l.answer) << name;
     ASSERT_TRUE(i.answer) << name;
     if (ours) {
-      EXPECT_EQ(l.result, MavResult::accepted) << name << ": " << l.reason;
+      EXPECT_EQ(l.result, MavResult::ACCEPTED) << name << ": " << l.reason;
       EXPECT_EQ(i.result, l.result) << name << " as COMMAND_INT: " << i.reason;
       EXPECT_EQ(i.action.has_value(), l.action.has_value()) << name;
     } else {
-      EXPECT_EQ(l.result, MavResult::unsupported) << name;
-      EXPECT_EQ(i.result, MavResult::unsupported) << name << " as COMMAND_INT";
+      EXPECT_EQ(l.result, MavResult::UNSUPPORTED) << name;
+      EXPECT_EQ(i.result, MavResult::UNSUPPORTED) << name << " as COMMAND_INT";
     }
   }
 }
 
 TEST(CommandCoverage, AGimbalDeviceLeavesTheManagerCommandsToItsManager) {
   auto t = table(false);
-  for (const auto c : {MavCmd::do_gimbal_manager_pitchyaw, MavCmd::do_gimbal_manager_configure}) {
+  for (const auto c : {MavCmd::DO_GIMBAL_MANAGER_PITCHYAW, MavCmd::DO_GIMBAL_MANAGER_CONFIGURE}) {
     CommandLong x;
     x.command = static_cast<std::uint16_t>(c);
     x.param = valid_params(c);
     x.target_system = 1;
     x.target_component = 154;
-    EXPECT_EQ(t.decide(x, t0).result, MavResult::unsupported) << static_cast<int>(c);
+    EXPECT_EQ(t.decide(x, t0).result, MavResult::UNSUPPORTED) << static_cast<int>(c);
   }
 }
 

@@ -8,6 +8,9 @@
 namespace skytrack::payload {
 namespace {
 
+using protocol::MavCmd;
+using protocol::MavResult;
+
 using namespace std::chrono_literals;
 
 CommandTable make_table() {
@@ -30,10 +33,10 @@ const MonoTime t0{std::chrono::seconds{50}};
 
 TEST(CommandTable, TrackRectangleAcceptedWithinTheImage) {
   auto t = make_table();
-  const auto d = t.decide(cmd(MavCmd::camera_track_rectangle, {0.2F, 0.3F, 0.4F, 0.5F, 0, 0, 0}), t0);
+  const auto d = t.decide(cmd(MavCmd::CAMERA_TRACK_RECTANGLE, {0.2F, 0.3F, 0.4F, 0.5F, 0, 0, 0}), t0);
   EXPECT_TRUE(d.answer);
   EXPECT_EQ(d.from_component, 100);
-  EXPECT_EQ(d.result, MavResult::accepted);
+  EXPECT_EQ(d.result, MavResult::ACCEPTED);
   ASSERT_TRUE(d.action);
   const auto& r = std::get<TrackRectangle>(*d.action);
   EXPECT_NEAR(r.x0, 0.2, 1e-6);
@@ -42,95 +45,95 @@ TEST(CommandTable, TrackRectangleAcceptedWithinTheImage) {
 
 TEST(CommandTable, BadRectanglesAndPointsAreDenied) {
   auto t = make_table();
-  EXPECT_EQ(t.decide(cmd(MavCmd::camera_track_rectangle, {0.5F, 0.3F, 0.4F, 0.5F}), t0).result,
-            MavResult::denied);  // right before left
-  EXPECT_EQ(t.decide(cmd(MavCmd::camera_track_rectangle, {0.1F, 0.1F, 1.4F, 0.5F}), t0).result,
-            MavResult::denied);
-  EXPECT_EQ(t.decide(cmd(MavCmd::camera_track_rectangle, {std::nanf(""), 0.1F, 0.4F, 0.5F}), t0).result,
-            MavResult::denied);
-  EXPECT_EQ(t.decide(cmd(MavCmd::camera_track_point, {-0.1F, 0.5F, 0.05F}), t0).result, MavResult::denied);
-  const auto ok = t.decide(cmd(MavCmd::camera_track_point, {0.5F, 0.5F, 0.05F}), t0);
-  EXPECT_EQ(ok.result, MavResult::accepted);
+  EXPECT_EQ(t.decide(cmd(MavCmd::CAMERA_TRACK_RECTANGLE, {0.5F, 0.3F, 0.4F, 0.5F}), t0).result,
+            MavResult::DENIED);  // right before left
+  EXPECT_EQ(t.decide(cmd(MavCmd::CAMERA_TRACK_RECTANGLE, {0.1F, 0.1F, 1.4F, 0.5F}), t0).result,
+            MavResult::DENIED);
+  EXPECT_EQ(t.decide(cmd(MavCmd::CAMERA_TRACK_RECTANGLE, {std::nanf(""), 0.1F, 0.4F, 0.5F}), t0).result,
+            MavResult::DENIED);
+  EXPECT_EQ(t.decide(cmd(MavCmd::CAMERA_TRACK_POINT, {-0.1F, 0.5F, 0.05F}), t0).result, MavResult::DENIED);
+  const auto ok = t.decide(cmd(MavCmd::CAMERA_TRACK_POINT, {0.5F, 0.5F, 0.05F}), t0);
+  EXPECT_EQ(ok.result, MavResult::ACCEPTED);
   EXPECT_TRUE(std::holds_alternative<TrackPoint>(*ok.action));
 }
 
 TEST(CommandTable, StopTracking) {
   auto t = make_table();
-  const auto d = t.decide(cmd(MavCmd::camera_stop_tracking), t0);
-  EXPECT_EQ(d.result, MavResult::accepted);
+  const auto d = t.decide(cmd(MavCmd::CAMERA_STOP_TRACKING), t0);
+  EXPECT_EQ(d.result, MavResult::ACCEPTED);
   EXPECT_TRUE(std::holds_alternative<StopTracking>(*d.action));
 }
 
 TEST(CommandTable, GimbalPitchYawInRadiansFromTheGimbalComponent) {
   auto t = make_table();
   const float nan = std::nanf("");
-  const auto d = t.decide(cmd(MavCmd::do_gimbal_manager_pitchyaw, {-30.0F, 45.0F, nan, nan, 0, 0, 0}, 154), t0);
-  EXPECT_EQ(d.result, MavResult::accepted);
+  const auto d = t.decide(cmd(MavCmd::DO_GIMBAL_MANAGER_PITCHYAW, {-30.0F, 45.0F, nan, nan, 0, 0, 0}, 154), t0);
+  EXPECT_EQ(d.result, MavResult::ACCEPTED);
   EXPECT_EQ(d.from_component, 154);
   const auto& g = std::get<GimbalPitchYaw>(*d.action);
   EXPECT_NEAR(g.pitch_rad, -30.0 * std::numbers::pi / 180.0, 1e-6);
   EXPECT_NEAR(g.yaw_rad, 45.0 * std::numbers::pi / 180.0, 1e-6);
   EXPECT_TRUE(std::isnan(g.pitch_rate_rads));
-  EXPECT_EQ(t.decide(cmd(MavCmd::do_gimbal_manager_pitchyaw, {nan, nan, nan, nan, 0, 0, 0}, 154), t0).result,
-            MavResult::denied);
-  EXPECT_EQ(t.decide(cmd(MavCmd::do_gimbal_manager_pitchyaw, {1, 1, nan, nan, 0, 0, 3}, 154), t0).result,
-            MavResult::denied);  // gimbal device 3 is not ours
+  EXPECT_EQ(t.decide(cmd(MavCmd::DO_GIMBAL_MANAGER_PITCHYAW, {nan, nan, nan, nan, 0, 0, 0}, 154), t0).result,
+            MavResult::DENIED);
+  EXPECT_EQ(t.decide(cmd(MavCmd::DO_GIMBAL_MANAGER_PITCHYAW, {1, 1, nan, nan, 0, 0, 3}, 154), t0).result,
+            MavResult::DENIED);  // gimbal device 3 is not ours
 }
 
 TEST(CommandTable, RequestMessageForInformationMessages) {
   auto t = make_table();
   for (float id : {259.0F, 280.0F, 283.0F, 285.0F}) {
-    const auto d = t.decide(cmd(MavCmd::request_message, {id}, 0), t0);
-    EXPECT_EQ(d.result, MavResult::accepted) << id;
+    const auto d = t.decide(cmd(MavCmd::REQUEST_MESSAGE, {id}, 0), t0);
+    EXPECT_EQ(d.result, MavResult::ACCEPTED) << id;
     EXPECT_EQ(std::get<RequestMessage>(*d.action).message_id, static_cast<std::uint32_t>(id));
   }
-  EXPECT_EQ(t.decide(cmd(MavCmd::request_message, {148.0F}, 0), t0).result, MavResult::unsupported);
+  EXPECT_EQ(t.decide(cmd(MavCmd::REQUEST_MESSAGE, {148.0F}, 0), t0).result, MavResult::UNSUPPORTED);
 }
 
 TEST(CommandTable, SetMessageIntervalOnlyForStreams) {
   auto t = make_table();
-  const auto d = t.decide(cmd(MavCmd::set_message_interval, {285.0F, 50000.0F}), t0);
-  EXPECT_EQ(d.result, MavResult::accepted);
+  const auto d = t.decide(cmd(MavCmd::SET_MESSAGE_INTERVAL, {285.0F, 50000.0F}), t0);
+  EXPECT_EQ(d.result, MavResult::ACCEPTED);
   EXPECT_DOUBLE_EQ(std::get<SetMessageInterval>(*d.action).interval_us, 50000.0);
-  EXPECT_EQ(t.decide(cmd(MavCmd::set_message_interval, {259.0F, 50000.0F}), t0).result,
-            MavResult::unsupported);
-  EXPECT_EQ(t.decide(cmd(MavCmd::set_message_interval, {285.0F, -5.0F}), t0).result, MavResult::denied);
+  EXPECT_EQ(t.decide(cmd(MavCmd::SET_MESSAGE_INTERVAL, {259.0F, 50000.0F}), t0).result,
+            MavResult::UNSUPPORTED);
+  EXPECT_EQ(t.decide(cmd(MavCmd::SET_MESSAGE_INTERVAL, {285.0F, -5.0F}), t0).result, MavResult::DENIED);
 }
 
 TEST(CommandTable, UnknownCommandsAreUnsupported) {
   auto t = make_table();
   const auto d = t.decide(cmd(static_cast<MavCmd>(400), {1.0F}), t0);  // COMPONENT_ARM_DISARM
   EXPECT_TRUE(d.answer);
-  EXPECT_EQ(d.result, MavResult::unsupported);
+  EXPECT_EQ(d.result, MavResult::UNSUPPORTED);
   EXPECT_FALSE(d.action);
 }
 
 TEST(CommandTable, OtherSystemsAndComponentsGetNoAnswer) {
   auto t = make_table();
-  auto c = cmd(MavCmd::camera_stop_tracking);
+  auto c = cmd(MavCmd::CAMERA_STOP_TRACKING);
   c.target_system = 2;
   EXPECT_FALSE(t.decide(c, t0).answer);
-  c = cmd(MavCmd::camera_stop_tracking, {}, 1);  // the autopilot
+  c = cmd(MavCmd::CAMERA_STOP_TRACKING, {}, 1);  // the autopilot
   EXPECT_FALSE(t.decide(c, t0).answer);
-  c = cmd(MavCmd::camera_stop_tracking, {50});  // another camera id
+  c = cmd(MavCmd::CAMERA_STOP_TRACKING, {50});  // another camera id
   EXPECT_FALSE(t.decide(c, t0).answer);
   // Tracking sent to the gimbal component is answered, as unsupported there.
-  EXPECT_EQ(t.decide(cmd(MavCmd::camera_stop_tracking, {}, 154), t0).result, MavResult::unsupported);
+  EXPECT_EQ(t.decide(cmd(MavCmd::CAMERA_STOP_TRACKING, {}, 154), t0).result, MavResult::UNSUPPORTED);
 }
 
 TEST(CommandTable, RetriesGetTheStoredResultWithoutRunningTwice) {
   auto t = make_table();
-  auto c = cmd(MavCmd::camera_track_rectangle, {0.2F, 0.3F, 0.4F, 0.5F});
+  auto c = cmd(MavCmd::CAMERA_TRACK_RECTANGLE, {0.2F, 0.3F, 0.4F, 0.5F});
   const auto first = t.decide(c, t0);
   ASSERT_TRUE(first.action);
-  t.record_result(c, MavResult::failed, t0 + 40ms);  // the app found the patch flat
+  t.record_result(c, MavResult::FAILED, t0 + 40ms);  // the app found the patch flat
   c.confirmation = 1;
   const auto retry = t.decide(c, t0 + 2s);
   EXPECT_TRUE(retry.duplicate);
   EXPECT_FALSE(retry.action);
-  EXPECT_EQ(retry.result, MavResult::failed);
+  EXPECT_EQ(retry.result, MavResult::FAILED);
   // A retry of a command that never arrived is executed.
-  auto other = cmd(MavCmd::camera_stop_tracking);
+  auto other = cmd(MavCmd::CAMERA_STOP_TRACKING);
   other.confirmation = 2;
   const auto lone = t.decide(other, t0 + 3s);
   EXPECT_FALSE(lone.duplicate);

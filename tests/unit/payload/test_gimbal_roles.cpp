@@ -11,6 +11,9 @@
 namespace skytrack::payload {
 namespace {
 
+using protocol::MavCmd;
+using protocol::MavResult;
+
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr Party gcs_a{255, 190};
 constexpr Party gcs_b{254, 1};
@@ -24,7 +27,7 @@ TEST(ControlArbiter, NobodyInControlLetsAnyoneSteer) {
 
 TEST(ControlArbiter, TakingPrimaryControlShutsOutTheOthers) {
   ControlArbiter a;
-  ASSERT_EQ(a.configure({-2, -2, -1, -1}, gcs_a).result, MavResult::accepted);
+  ASSERT_EQ(a.configure({-2, -2, -1, -1}, gcs_a).result, MavResult::ACCEPTED);
   EXPECT_EQ(a.primary(), gcs_a);
   EXPECT_TRUE(a.allows(gcs_a));
   EXPECT_FALSE(a.allows(gcs_b));
@@ -32,7 +35,7 @@ TEST(ControlArbiter, TakingPrimaryControlShutsOutTheOthers) {
 
 TEST(ControlArbiter, SecondaryControlSharesAndExplicitIdsWork) {
   ControlArbiter a;
-  ASSERT_EQ(a.configure({255, 190, 254, 1}, gcs_b).result, MavResult::accepted);
+  ASSERT_EQ(a.configure({255, 190, 254, 1}, gcs_b).result, MavResult::ACCEPTED);
   EXPECT_EQ(a.primary(), gcs_a);
   EXPECT_EQ(a.secondary(), gcs_b);
   EXPECT_TRUE(a.allows(gcs_b));
@@ -41,20 +44,20 @@ TEST(ControlArbiter, SecondaryControlSharesAndExplicitIdsWork) {
 
 TEST(ControlArbiter, ReleaseOnlyByTheOneInControl) {
   ControlArbiter a;
-  ASSERT_EQ(a.configure({-2, -2, -1, -1}, gcs_a).result, MavResult::accepted);
-  ASSERT_EQ(a.configure({-3, -3, -1, -1}, gcs_b).result, MavResult::accepted);
+  ASSERT_EQ(a.configure({-2, -2, -1, -1}, gcs_a).result, MavResult::ACCEPTED);
+  ASSERT_EQ(a.configure({-3, -3, -1, -1}, gcs_b).result, MavResult::ACCEPTED);
   EXPECT_EQ(a.primary(), gcs_a) << "-3 from someone not in control changes nothing";
-  ASSERT_EQ(a.configure({-3, -3, -1, -1}, gcs_a).result, MavResult::accepted);
+  ASSERT_EQ(a.configure({-3, -3, -1, -1}, gcs_a).result, MavResult::ACCEPTED);
   EXPECT_TRUE(a.primary().none());
   EXPECT_TRUE(a.allows(gcs_b)) << "released: anyone again";
 }
 
 TEST(ControlArbiter, NonIdValuesAreDeniedAndChangeNothing) {
   ControlArbiter a;
-  ASSERT_EQ(a.configure({-2, -2, -1, -1}, gcs_a).result, MavResult::accepted);
+  ASSERT_EQ(a.configure({-2, -2, -1, -1}, gcs_a).result, MavResult::ACCEPTED);
   for (const std::array<float, 4> bad : {std::array<float, 4>{256, 1, -1, -1}, {1.5F, 1, -1, -1},
                                          {-4, 1, -1, -1}, {kNaN, 1, -1, -1}, {-1, -1, 0, 300}}) {
-    EXPECT_EQ(a.configure(bad, gcs_b).result, MavResult::denied) << bad[0] << " " << bad[3];
+    EXPECT_EQ(a.configure(bad, gcs_b).result, MavResult::DENIED) << bad[0] << " " << bad[3];
     EXPECT_EQ(a.primary(), gcs_a);
   }
 }

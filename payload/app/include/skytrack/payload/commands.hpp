@@ -14,27 +14,10 @@
 #include <variant>
 #include <vector>
 
+#include <skytrack/protocol/messages.hpp>
 #include <skytrack/shared/clock.hpp>
 
 namespace skytrack::payload {
-
-// MAV_RESULT (common.xml).
-enum class MavResult : std::uint8_t {
-  accepted = 0, temporarily_rejected = 1, denied = 2, unsupported = 3, failed = 4, in_progress = 5,
-  not_in_control = 10,
-};
-[[nodiscard]] std::string_view to_string(MavResult r);
-
-// The MAV_CMD values handled here (common.xml).
-enum class MavCmd : std::uint16_t {
-  request_message = 512,
-  set_message_interval = 511,
-  do_gimbal_manager_pitchyaw = 1000,
-  do_gimbal_manager_configure = 1001,
-  camera_track_point = 2004,
-  camera_track_rectangle = 2005,
-  camera_stop_tracking = 2010,
-};
 
 struct CommandLong {
   std::uint16_t command = 0;
@@ -72,7 +55,7 @@ struct Identity {
 struct CommandDecision {
   bool answer = true;                    // false: not for us, stay silent
   std::uint8_t from_component = 0;       // which of our components answers
-  MavResult result = MavResult::unsupported;
+  protocol::MavResult result = protocol::MavResult::UNSUPPORTED;
   std::optional<CommandAction> action;   // set when the command is to be executed
   bool duplicate = false;                // a retry: the result is the stored one, do not execute
   std::string reason;                    // for the log when not accepted
@@ -88,18 +71,18 @@ class CommandTable {
     bool gimbal_manager = true;               // false (gimbal.role device): the manager commands are not ours
   };
   // Every MAV_CMD the payload acts on (as COMMAND_LONG and as COMMAND_INT); all others get UNSUPPORTED.
-  [[nodiscard]] static std::span<const MavCmd> handled();
+  [[nodiscard]] static std::span<const protocol::MavCmd> handled();
   CommandTable(Identity id, Capabilities caps);
 
   [[nodiscard]] CommandDecision decide(const CommandLong& cmd, MonoTime now);
   // The app reports the final result of an executed command (it may differ from `accepted` when the
   // action failed), so a retry gets that one.
-  void record_result(const CommandLong& cmd, MavResult result, MonoTime now);
+  void record_result(const CommandLong& cmd, protocol::MavResult result, MonoTime now);
 
  private:
   struct Answered {
     CommandLong cmd;
-    MavResult result;
+    protocol::MavResult result;
     MonoTime at;
   };
   [[nodiscard]] CommandDecision classify(const CommandLong& cmd) const;

@@ -57,7 +57,7 @@ struct Party {
 class ControlArbiter {
  public:
   struct Answer {
-    MavResult result = MavResult::accepted;
+    protocol::MavResult result = protocol::MavResult::ACCEPTED;
     std::string reason;  // why not accepted
   };
   [[nodiscard]] Answer configure(const std::array<float, 4>& p, Party sender);

@@ -86,7 +86,7 @@ struct SelectionDone {
 struct CommandDone {
   ReplyTo reply;
   CommandLong command;
-  MavResult result = MavResult::failed;
+  protocol::MavResult result = protocol::MavResult::FAILED;
 };
 struct StatusDone { StatusEvent event; };
 struct SampledFrame {

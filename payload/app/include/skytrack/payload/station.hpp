@@ -95,7 +95,7 @@ class PayloadStation {
   // station_commands.cpp
   void on_command(const CommandLong& c, const ReplyTo& from);
   void act(const CommandLong& c, const CommandDecision& d, const ReplyTo& from);
-  void ack(const ReplyTo& to, std::uint8_t from_component, std::uint16_t command, MavResult result);
+  void ack(const ReplyTo& to, std::uint8_t from_component, std::uint16_t command, protocol::MavResult result);
   // station_params.cpp
   void on_param_request_list(const protocol::msg::ParamRequestList& m, const ReplyTo& to);
   void on_param_request_read(const protocol::msg::ParamRequestRead& m, const ReplyTo& to);
@@ -120,7 +120,7 @@ class PayloadStation {
   void on_device_set_attitude(const protocol::msg::GimbalDeviceSetAttitude& m, const ReplyTo& from);
   [[nodiscard]] bool may_steer(const ReplyTo& from);  // manager role and the sender may (counts refusals)
   void point(const PointingRequest& r);
-  [[nodiscard]] MavResult configure_control(const CommandLong& c, const ReplyTo& from);
+  [[nodiscard]] protocol::MavResult configure_control(const CommandLong& c, const ReplyTo& from);
   void device_status_to_manager();
   void ask_manager(const ManagerPointing& p);
   void on_command_ack(const protocol::msg::CommandAck& m, const ReplyTo& from);
