@@ -9,7 +9,9 @@
 //   neither                                         → COASTING, a miss: prediction only, the window grows
 //   misses for lost_after_misses frame periods, or a window over the whole frame → LOST: every frame, the last position and
 //     the ZNCC template's whole-frame candidates are each verified by the filter; a confident one re-acquires
-//     (the Kalman filter restarts there, sec. III.D step 1).
+//     (the Kalman filter restarts there, sec. III.D step 1). When none is, the filter learnt at init verifies
+//     them too (Params::redetect_initial_model): a confident one re-acquires and the learnt filter restarts
+//     from it, since it no longer knew the target as it looks again.
 #include "tracker_impl.hpp"
 
 #include <algorithm>
@@ -17,6 +19,9 @@
 
 namespace skytrack::tracking::detail {
 namespace {
+
+// Re-detection tries the initial filter at the selection's scale too once the scale has moved by more.
+constexpr double kInitialScaleTolerance = 0.05;
 
 AppearanceConfig appearance_config(const Params& p) {
   AppearanceConfig c;
@@ -45,6 +50,14 @@ double TrackerImpl::per_period(double rate) const {
 
 void TrackerImpl::init_appearance(const cv::Mat& frame, cv::Point2d centre) {
   appearance_.init(frame, grey_, centre, cv::Size2d(box_size_), scale_, appearance_config(params));
+  initial_appearance_ = Appearance{};
+  if (params.redetect_initial_model) {
+    AppearanceConfig c = appearance_config(params);
+    c.scale_filter = false;  // it only verifies candidates, at the scales cf_redetect gives it
+    initial_appearance_.init(frame, grey_, centre, cv::Size2d(box_size_), scale_, c);
+  }
+  initial_scale_ = scale_;
+  initial_peak_ref_ = initial_apce_ref_ = 0.0;
   peak_history_ = ScoreHistory(params.score_history);
   apce_history_ = ScoreHistory(params.score_history);
   last_position_ = centre;
@@ -55,6 +68,16 @@ bool TrackerImpl::confident(const Located& l) const {
   if (warming_up()) return true;  // the first frame after init: no history to compare with yet
   return l.response.peak >= params.confident_peak_ratio * peak_history_.median() &&
          l.response.apce >= params.confident_apce_ratio * apce_history_.median();
+}
+
+bool TrackerImpl::confident_initial(const Located& l) const {
+  if (!std::isfinite(l.response.peak) || !std::isfinite(l.response.apce)) return false;
+  // Lost before the first history filled: the medians so far.
+  const double peak_ref = initial_peak_ref_ > 0.0 ? initial_peak_ref_ : peak_history_.median();
+  const double apce_ref = initial_apce_ref_ > 0.0 ? initial_apce_ref_ : apce_history_.median();
+  // A whole-frame candidate has no prior on its place, so like the ZNCC path's re-detection it must come
+  // close to the usual (redetect_ratio), not just pass the frame-to-frame confidence of confident().
+  return l.response.peak >= params.redetect_ratio * peak_ref && l.response.apce >= params.redetect_ratio * apce_ref;
 }
 
 bool TrackerImpl::weak(const Located& l) const {
@@ -91,21 +114,42 @@ std::optional<Located> TrackerImpl::cf_search_tiles(const cv::Mat& frame, const 
   return best;
 }
 
-std::optional<Located> TrackerImpl::cf_redetect(const cv::Mat& frame, const cv::Rect& within) {
-  std::optional<Located> best;
-  const auto consider = [&](cv::Point2d at) {
-    if (!cv::Rect2d(within).contains(at)) return;
-    const Located l = appearance_.locate(frame, at, scale_);
-    if (!best || l.response.peak > best->response.peak) best = l;
-  };
-  consider(last_position_);
+std::optional<Located> TrackerImpl::cf_redetect(const cv::Mat& frame, const cv::Rect& within, bool& by_initial,
+                                                double& at_scale) {
+  by_initial = false;
+  at_scale = scale_;
+  std::vector<cv::Point2d>& points = redetect_points_;
+  points.clear();
+  if (cv::Rect2d(within).contains(last_position_)) points.push_back(last_position_);
   if (params.redetect_candidates_zncc) {
     (void)redetect_whole_frame(&candidates_);
     for (const Detection& d : candidates_) {
-      if (std::isfinite(d.centre.x) && std::isfinite(d.centre.y)) consider(d.centre);
+      if (std::isfinite(d.centre.x) && std::isfinite(d.centre.y) && cv::Rect2d(within).contains(d.centre))
+        points.push_back(d.centre);
     }
   }
-  return best;
+  std::optional<Located> best;
+  for (const cv::Point2d at : points) {
+    const Located l = appearance_.locate(frame, at, scale_);
+    if (!best || l.response.peak > best->response.peak) best = l;
+  }
+  if ((best && confident(*best)) || !initial_appearance_.ready() || peak_history_.empty()) return best;
+  // The initial filter, at the current scale and (when that has moved away from it) at the selection's:
+  // a scale learnt on what was not the target is no better a guess than the one the target was selected at.
+  std::optional<Located> initial;
+  for (const double s : {scale_, initial_scale_}) {
+    if (s != scale_ && std::abs(std::log(scale_ / initial_scale_)) < std::log(1.0 + kInitialScaleTolerance)) continue;
+    for (const cv::Point2d at : points) {
+      const Located l = initial_appearance_.locate(frame, at, s);
+      if (confident_initial(l) && (!initial || l.response.peak > initial->response.peak)) {
+        initial = l;
+        at_scale = s;
+      }
+    }
+  }
+  if (!initial) return best;
+  by_initial = true;
+  return initial;
 }
 
 void TrackerImpl::cf_accept(const cv::Mat& frame, const Located& l, Acceptance how, TrackResult& r) {
@@ -123,6 +167,10 @@ void TrackerImpl::cf_accept(const cv::Mat& frame, const Located& l, Acceptance h
   state = learn ? TrackState::Tracking : TrackState::Coasting;
   peak_history_.push(l.response.peak);
   apce_history_.push(l.response.apce);
+  if (initial_peak_ref_ <= 0.0 && peak_history_.full()) {
+    initial_peak_ref_ = peak_history_.median();
+    initial_apce_ref_ = apce_history_.median();
+  }
   if (learn) {
     // DSST's order: position at the old scale, then the scale there, then both models learn.
     scale_ = std::clamp(scale_ * appearance_.scale_change(grey_, l.centre, scale_), params.scale_min, params.scale_max);
@@ -156,7 +204,17 @@ void TrackerImpl::update_cf(const cv::Mat& frame, const SearchWindow& w, TrackRe
   bool wide = lost;
   std::optional<Located> other = lost ? std::nullopt : cf_search_tiles(frame, w, centre->centre, wide);
   const bool redetected = wide;
-  if (wide) other = cf_redetect(frame, r.search_window);
+  bool by_initial = false;
+  double at_scale = scale_;
+  if (wide) other = cf_redetect(frame, r.search_window, by_initial, at_scale);
+  if (by_initial) {
+    // The initial filter knew the target where the learnt one did not: the learnt one starts again there.
+    scale_ = std::clamp(at_scale, params.scale_min, params.scale_max);
+    appearance_.init(frame, grey_, other->centre, cv::Size2d(box_size_), scale_, appearance_config(params));
+    cf_accept(frame, *other, Acceptance::Redetected, r);
+    finish_cf(r);
+    return;
+  }
   const bool other_better = other && (!centre || other->response.peak > centre->response.peak);
   const std::optional<Located>& best = other_better ? other : centre;
   if (best && confident(*best)) {

@@ -79,9 +79,12 @@ class TrackerImpl {
   [[nodiscard]] bool warming_up() const;  // no confident frame since init: no medians yet
   void finish_cf(TrackResult& r) const;
   // Re-detection: the best filter response at the last position and the ZNCC whole-frame candidates;
-  // only candidates inside `within` count.
-  [[nodiscard]] std::optional<Located> cf_redetect(const cv::Mat& frame, const cv::Rect& within);
+  // only candidates inside `within` count. When none is confident, the initial filter's best confident
+  // one, with `by_initial` set and `at_scale` the scale it was found at.
+  [[nodiscard]] std::optional<Located> cf_redetect(const cv::Mat& frame, const cv::Rect& within, bool& by_initial,
+                                                   double& at_scale);
   [[nodiscard]] bool confident(const Located& l) const;
+  [[nodiscard]] bool confident_initial(const Located& l) const;  // against the first full history's medians
   [[nodiscard]] bool weak(const Located& l) const;  // not confident, but followed (Params::weak_peak_ratio)
   enum class Acceptance { Confident, Weak, Redetected };  // Redetected restarts the Kalman filter there
   void cf_accept(const cv::Mat& frame, const Located& l, Acceptance how, TrackResult& r);
@@ -165,8 +168,15 @@ class TrackerImpl {
   Appearance appearance_;        // Params::appearance == CorrelationFilter, once initialised on a frame
   ScoreHistory peak_history_{20};  // response peaks / APCE of the recent confident frames
   ScoreHistory apce_history_{20};
+  // Params::redetect_initial_model: the filter as learnt at init, and the medians of the first full
+  // history (how confident the filter was while the target still looked as selected).
+  Appearance initial_appearance_;
+  double initial_peak_ref_ = 0.0;
+  double initial_apce_ref_ = 0.0;
+  double initial_scale_ = 1.0;   // the scale it was learnt at
   cv::Point2d last_position_;    // of the last accepted detection
   std::vector<Detection> candidates_;
+  std::vector<cv::Point2d> redetect_points_;  // cf_redetect's places to verify
 };
 
 }  // namespace skytrack::tracking::detail

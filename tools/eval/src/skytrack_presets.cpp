@@ -84,6 +84,8 @@ std::vector<Ablation> ablations() {
        [](Params& p, const Params&) { return take(p.weak_peak_ratio, 2.0); }},
       {"no-redetect-zncc", "re-detection tries only the last position (no ZNCC whole-frame candidates)",
        [](Params& p, const Params&) { return take(p.redetect_candidates_zncc, false); }},
+      {"no-initial-model", "re-detection verifies candidates with the learnt filter only (not also the one learnt at init)",
+       [](Params& p, const Params&) { return take(p.redetect_initial_model, false); }},
       {"no-lost-state", "never gives up the Kalman window for a whole-frame search",
        [](Params& p, const Params& q) { return take(p.lost_after_misses, q.lost_after_misses); }},
       {"no-window-bounds", "search window sized from the covariance alone",
@@ -160,6 +162,7 @@ const std::vector<std::pair<std::string_view, Field>>& fields() {
       {"max_search_tiles", &Params::max_search_tiles},
       {"fresh_init_periods", &Params::fresh_init_periods},
       {"redetect_candidates_zncc", &Params::redetect_candidates_zncc},
+      {"redetect_initial_model", &Params::redetect_initial_model},
   };
   return all;
 }

@@ -157,7 +157,8 @@ struct Params {
   int pyramid_levels = 0;             // 0 = brute force at full resolution (paper); n = halve n times first
   int pyramid_min_template_px = 8;    // don't go coarser than a template side of this many px
   int redetect_candidates = 3;        // coarse peaks refined at full resolution
-  double redetect_ratio = 0.8;        // a re-detection needs score ≥ this × recent median (relative mode)
+  double redetect_ratio = 0.8;        // a re-detection needs score ≥ this × recent median (relative mode);
+                                      // the initial filter's (redetect_initial_model): peak and APCE both
 
   // --- Ego-motion: add_image_shift() moves the prediction (and a template hint) ---
   bool use_image_shift = true;
@@ -193,6 +194,10 @@ struct Params {
                                             // patches; wider still, it is searched like a re-detection
   bool redetect_candidates_zncc = true;     // re-detection: the ZNCC whole-frame peaks as candidates (besides
                                             // the last position), each verified by the filter
+  bool redetect_initial_model = true;       // re-detection also verifies them with the filter learnt at init
+                                            // and never since (TLD's and LCT's long-term check): a target that
+                                            // looks again as it was selected is re-acquired, though the learnt
+                                            // model drifted from it; the learnt model restarts there
 
   static Params paper();     // the paper, exactly
   static Params defaults();  // what works on real footage (tracker-anchors.md)
