@@ -186,9 +186,8 @@ void GroundStation::tick() {
       last_upload_state_ = upload_->state();
       std::string text = "template upload: " + view_.upload.state;
       if (upload_->state() == transfer::UploadState::Rejected) {
-        view_.upload.detail = short_name(
-            protocol::to_string(static_cast<protocol::SkytrackTransferStatus>(upload_->remote_status())),
-            "SKYTRACK_TRANSFER_STATUS_");
+        view_.upload.detail =
+            short_name(protocol::to_string(upload_->remote_status()), "SKYTRACK_TRANSFER_STATUS_");
         text += " (" + view_.upload.detail + ")";
       }
       event(text);

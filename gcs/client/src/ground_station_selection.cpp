@@ -35,7 +35,7 @@ expected<transfer::TemplateImage, std::string> cut_patch(const SelectionSource& 
   transfer::TemplateImage out;
   out.width = static_cast<std::uint16_t>(patch.cols);
   out.height = static_cast<std::uint16_t>(patch.rows);
-  out.format = transfer::PixelFormat::Grey8;
+  out.format = protocol::SkytrackPixelFormat::GREY8;
   out.bytes.assign(patch.datastart, patch.dataend);
   return out;
 }

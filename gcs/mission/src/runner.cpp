@@ -30,7 +30,7 @@ expected<transfer::TemplateImage, std::string> load_template_image(const std::fi
   transfer::TemplateImage t;
   t.width = static_cast<std::uint16_t>(grey.cols);
   t.height = static_cast<std::uint16_t>(grey.rows);
-  t.format = transfer::PixelFormat::Grey8;
+  t.format = protocol::SkytrackPixelFormat::GREY8;
   const cv::Mat cont = grey.isContinuous() ? grey : grey.clone();
   t.bytes.assign(cont.datastart, cont.dataend);
   return t;

@@ -30,15 +30,15 @@ cv::Mat like_frame(const cv::Mat& patch, const cv::Mat& frame) {
 
 }  // namespace
 
-SelectionOutcome to_outcome(SelectionError e) {
+protocol::SkytrackSelectionStatus to_outcome(SelectionError e) {
   switch (e) {
-    case SelectionError::unknown_frame: return SelectionOutcome::unknown_frame;
-    case SelectionError::outside_frame: return SelectionOutcome::out_of_frame;
-    case SelectionError::too_small: return SelectionOutcome::too_small;
-    case SelectionError::too_large: return SelectionOutcome::too_large;
-    case SelectionError::zero_variance: return SelectionOutcome::zero_variance;
+    case SelectionError::unknown_frame: return protocol::SkytrackSelectionStatus::UNKNOWN_FRAME;
+    case SelectionError::outside_frame: return protocol::SkytrackSelectionStatus::OUT_OF_FRAME;
+    case SelectionError::too_small: return protocol::SkytrackSelectionStatus::TOO_SMALL;
+    case SelectionError::too_large: return protocol::SkytrackSelectionStatus::TOO_LARGE;
+    case SelectionError::zero_variance: return protocol::SkytrackSelectionStatus::ZERO_VARIANCE;
   }
-  return SelectionOutcome::rejected;
+  return protocol::SkytrackSelectionStatus::REJECTED;
 }
 
 bool FrameLoop::start_on_frame(const cv::Mat& image, const cv::Rect& box, MonoTime capture, TemplateSource source) {
@@ -53,13 +53,13 @@ bool FrameLoop::start_on_frame(const cv::Mat& image, const cv::Rect& box, MonoTi
 }
 
 void FrameLoop::apply_selection(const SelectRequest& r, const camera::Frame& current) {
-  const auto reject = [&](SelectionOutcome o, std::string_view why) {
+  const auto reject = [&](protocol::SkytrackSelectionStatus o, std::string_view why) {
     emit(SelectionDone{r.reply, r.request_id, r.frame_id, o});
     emit(StatusDone{make_event(EventKind::template_rejected, why)});
   };
   if ((r.frame_width > 0 && r.frame_width != current.image.cols) ||
       (r.frame_height > 0 && r.frame_height != current.image.rows)) {
-    reject(SelectionOutcome::out_of_frame, "frame size differs from the camera's");
+    reject(protocol::SkytrackSelectionStatus::OUT_OF_FRAME, "frame size differs from the camera's");
     return;
   }
   const auto source = ring_.find(r.frame_id);
@@ -80,14 +80,14 @@ void FrameLoop::apply_selection(const SelectRequest& r, const camera::Frame& cur
   // The template comes from the frame the operator saw; the tracker then predicts across the
   // elapsed time (its window grows with it) and is told how far the gimbal moved the scene since.
   if (!start_on_frame(source->image, cut->box, source->capture_time, TemplateSource::selection)) {
-    emit(SelectionDone{r.reply, r.request_id, r.frame_id, SelectionOutcome::rejected});
+    emit(SelectionDone{r.reply, r.request_id, r.frame_id, protocol::SkytrackSelectionStatus::REJECTED});
     return;
   }
   last_capture_attitude_ = gimbal::Attitude{source->pan_rad, source->tilt_rad, 0, 0, source->capture_time, true};
   // Old enough that the target may be anywhere (the window SelectionRules allow covers most of the frame):
   // the best match in the whole frame, not the best one around a place it has long left.
   if (covers_most_of(cut->search_window, current.image.size())) tracker_.redetect_next();
-  emit(SelectionDone{r.reply, r.request_id, r.frame_id, SelectionOutcome::accepted});
+  emit(SelectionDone{r.reply, r.request_id, r.frame_id, protocol::SkytrackSelectionStatus::ACCEPTED});
 }
 
 void FrameLoop::apply_track_command(const TrackCommandRequest& r, const camera::Frame& current) {

@@ -1,6 +1,7 @@
 #include <skytrack/payload/mode_logic.hpp>
 
 namespace skytrack::payload {
+using protocol::MavSeverity;
 
 std::string_view to_string(TrackPhase p) {
   switch (p) {
@@ -33,24 +34,24 @@ std::string_view to_string(TemplateSource s) {
 }
 
 StatusEvent make_event(EventKind kind, std::string_view detail) {
-  Severity sev = Severity::info;
+  MavSeverity sev = MavSeverity::INFO;
   std::string text;
   switch (kind) {
     case EventKind::template_accepted: text = "template accepted"; break;
-    case EventKind::template_rejected: text = "template rejected"; sev = Severity::warning; break;
+    case EventKind::template_rejected: text = "template rejected"; sev = MavSeverity::WARNING; break;
     case EventKind::target_locked: text = "target locked"; break;
-    case EventKind::target_lost: text = "target lost"; sev = Severity::warning; break;
-    case EventKind::target_reacquired: text = "target re-acquired"; sev = Severity::notice; break;
+    case EventKind::target_lost: text = "target lost"; sev = MavSeverity::WARNING; break;
+    case EventKind::target_reacquired: text = "target re-acquired"; sev = MavSeverity::NOTICE; break;
     case EventKind::link_connected: text = "ground station connected"; break;
-    case EventKind::link_lost: text = "link lost"; sev = Severity::warning; break;
-    case EventKind::link_back: text = "link back"; sev = Severity::notice; break;
-    case EventKind::camera_failed: text = "camera failed"; sev = Severity::error; break;
-    case EventKind::camera_back: text = "camera back"; sev = Severity::notice; break;
-    case EventKind::gimbal_unhealthy: text = "gimbal unhealthy"; sev = Severity::error; break;
-    case EventKind::gimbal_healthy: text = "gimbal healthy"; sev = Severity::notice; break;
+    case EventKind::link_lost: text = "link lost"; sev = MavSeverity::WARNING; break;
+    case EventKind::link_back: text = "link back"; sev = MavSeverity::NOTICE; break;
+    case EventKind::camera_failed: text = "camera failed"; sev = MavSeverity::ERROR; break;
+    case EventKind::camera_back: text = "camera back"; sev = MavSeverity::NOTICE; break;
+    case EventKind::gimbal_unhealthy: text = "gimbal unhealthy"; sev = MavSeverity::ERROR; break;
+    case EventKind::gimbal_healthy: text = "gimbal healthy"; sev = MavSeverity::NOTICE; break;
     case EventKind::tracking_stopped: text = "tracking stopped"; break;
-    case EventKind::param_refused: text = "param refused"; sev = Severity::warning; break;
-    case EventKind::loop_fault: text = "frame loop fault"; sev = Severity::error; break;
+    case EventKind::param_refused: text = "param refused"; sev = MavSeverity::WARNING; break;
+    case EventKind::loop_fault: text = "frame loop fault"; sev = MavSeverity::ERROR; break;
   }
   if (!detail.empty()) {
     text += ": ";

@@ -4,7 +4,7 @@
 
 namespace skytrack::payload {
 
-bool is_integer(ParamType t) { return t != ParamType::real32; }
+bool is_integer(protocol::MavParamType t) { return t != protocol::MavParamType::REAL32; }
 
 std::string_view to_string(ParamSetStatus s) {
   switch (s) {

@@ -10,7 +10,7 @@ namespace msg = protocol::msg;
 constexpr std::size_t kSelectionMemory = 32;
 
 msg::SkytrackSelectionResult result(const ReplyTo& to, std::uint16_t request_id, std::uint32_t frame_id,
-                                    SelectionOutcome outcome) {
+                                    protocol::SkytrackSelectionStatus outcome) {
   msg::SkytrackSelectionResult r;
   r.target_system = to.system;
   r.target_component = to.component;

@@ -29,7 +29,7 @@ void PayloadStation::finish_template(const ReplyTo& from) {
   auto img = templates_.take_completed();
   if (!img) return;
   using TS = protocol::SkytrackTransferStatus;
-  const int type = img->format == transfer::PixelFormat::Bgr8 ? CV_8UC3 : CV_8UC1;
+  const int type = img->format == protocol::SkytrackPixelFormat::BGR8 ? CV_8UC3 : CV_8UC1;
   cv::Mat patch = cv::Mat(img->height, img->width, type, img->bytes.data()).clone();
   const auto snap = frames_.snapshot();
   const cv::Size frame_size = snap.have_frame ? cv::Size{snap.width, snap.height} : cv::Size{640, 480};
@@ -46,10 +46,9 @@ void PayloadStation::finish_template(const ReplyTo& from) {
     }
   }
   if (!bad) bad = check_template(patch, frame_size, settings_.selection);
-  std::uint8_t status = static_cast<std::uint8_t>(TS::COMPLETE);
+  TS status = TS::COMPLETE;
   if (bad) {
-    status = static_cast<std::uint8_t>(*bad == SelectionError::zero_variance ? TS::REJECTED_ZERO_VARIANCE
-                                                                               : TS::REJECTED_SIZE);
+    status = *bad == SelectionError::zero_variance ? TS::REJECTED_ZERO_VARIANCE : TS::REJECTED_SIZE;
     status_text(make_event(EventKind::template_rejected, to_string(*bad)));
   }
   const std::uint8_t flags = templates_.completed_flags();

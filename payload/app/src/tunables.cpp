@@ -7,6 +7,7 @@
 #include <skytrack/gimbal/params.hpp>
 
 namespace skytrack::payload {
+using protocol::MavParamType;
 namespace {
 
 using P = tracking::Params;
@@ -62,7 +63,7 @@ std::optional<std::string> add_tunables(ParamTable& table, const gimbal::Control
                                         std::function<void(const tracking::Params&)> on_tracker) {
   for (const auto& spec : gimbal::control_param_table()) {
     const double current = control.*spec.member;
-    const auto err = table.add(ParamSpec{std::string{spec.name}, ParamType::real32, spec.min, spec.max, current,
+    const auto err = table.add(ParamSpec{std::string{spec.name}, MavParamType::REAL32, spec.min, spec.max, current,
                                          std::string{spec.description}},
                                [on_control](const std::string& name, double v) {
                                  if (on_control) on_control(name, v);
@@ -75,7 +76,7 @@ std::optional<std::string> add_tunables(ParamTable& table, const gimbal::Control
   for (const auto& t : kTrackerTunables) {
     const bool integer = std::holds_alternative<int tracking::Params::*>(t.member);
     const auto err = table.add(
-        ParamSpec{std::string{t.param}, integer ? ParamType::int32 : ParamType::real32, t.min, t.max,
+        ParamSpec{std::string{t.param}, integer ? MavParamType::INT32 : MavParamType::REAL32, t.min, t.max,
                   get(tracker, t), std::string{t.description}},
         [shared, &t, on_tracker](const std::string&, double v) {
           tracking::Params next = *shared;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <utility>
 
 #include "skytrack/protocol/crc.hpp"
 
@@ -15,13 +16,8 @@ using std::chrono::nanoseconds;
 constexpr std::size_t kChunkData = sizeof(msg::SkytrackTemplateChunk{}.data);
 constexpr std::size_t kMissingBits = sizeof(msg::SkytrackTemplateAck{}.missing) * 8;
 
-constexpr std::uint8_t kInProgress = 0;     // SKYTRACK_TRANSFER_STATUS_IN_PROGRESS
-constexpr std::uint8_t kComplete = 1;       // SKYTRACK_TRANSFER_STATUS_COMPLETE
-constexpr std::uint8_t kCrcMismatch = 2;    // SKYTRACK_TRANSFER_STATUS_CRC_MISMATCH
-constexpr std::uint8_t kRejectedSize = 3;   // SKYTRACK_TRANSFER_STATUS_REJECTED_SIZE
-constexpr std::uint8_t kRejectedFormat = 5; // SKYTRACK_TRANSFER_STATUS_REJECTED_FORMAT
-constexpr std::uint8_t kAborted = 7;        // SKYTRACK_TRANSFER_STATUS_ABORTED
-constexpr std::uint8_t kUnknown = 8;        // SKYTRACK_TRANSFER_STATUS_UNKNOWN_TRANSFER
+using protocol::SkytrackPixelFormat;
+using Status = protocol::SkytrackTransferStatus;
 
 bool same_transfer(const msg::SkytrackTemplateBegin& a, const msg::SkytrackTemplateBegin& b) {
   return a.transfer_id == b.transfer_id && a.width == b.width && a.height == b.height &&
@@ -36,9 +32,9 @@ std::uint16_t chunk_count_for(std::size_t bytes, std::size_t chunk_size) {
 }  // namespace
 
 std::optional<int> bytes_per_pixel(std::uint8_t format) {
-  switch (static_cast<PixelFormat>(format)) {
-    case PixelFormat::Grey8: return 1;
-    case PixelFormat::Bgr8: return 3;
+  switch (static_cast<SkytrackPixelFormat>(format)) {
+    case SkytrackPixelFormat::GREY8: return 1;
+    case SkytrackPixelFormat::BGR8: return 3;
   }
   return std::nullopt;
 }
@@ -216,14 +212,14 @@ void TemplateSender::on_ack(const msg::SkytrackTemplateAck& ack, MonoTime now) {
   probe_interval_ = rto();
   progress_.rtt = duration_cast<milliseconds>(srtt_);
 
-  switch (ack.status) {
-    case kInProgress: break;
-    case kComplete:
+  switch (static_cast<Status>(ack.status)) {
+    case Status::IN_PROGRESS: break;
+    case Status::COMPLETE:
       for (Chunk& c : chunks_) c.acked = true;
       progress_.chunks_acked = progress_.chunks_total;
       state_ = UploadState::Complete;
       return;
-    case kUnknown:
+    case Status::UNKNOWN_TRANSFER:
       // The receiver has no such transfer (it restarted, or dropped it): start over from BEGIN.
       for (Chunk& c : chunks_) c = Chunk{};
       begin_acked_ = false;
@@ -231,7 +227,7 @@ void TemplateSender::on_ack(const msg::SkytrackTemplateAck& ack, MonoTime now) {
       progress_.chunks_acked = 0;
       return;
     default:
-      remote_status_ = ack.status;
+      remote_status_ = static_cast<Status>(ack.status);
       state_ = UploadState::Rejected;
       return;
   }
@@ -268,25 +264,25 @@ void TemplateSender::on_ack(const msg::SkytrackTemplateAck& ack, MonoTime now) {
 
 TemplateReceiver::TemplateReceiver(ReceiverConfig config) : config_{config} {}
 
-std::optional<std::uint8_t> TemplateReceiver::check_begin(const msg::SkytrackTemplateBegin& b) const {
+std::optional<Status> TemplateReceiver::check_begin(const msg::SkytrackTemplateBegin& b) const {
   const auto bpp = bytes_per_pixel(b.pixel_format);
-  if (!bpp) return kRejectedFormat;
+  if (!bpp) return Status::REJECTED_FORMAT;
   if (b.width < config_.min_side_px || b.height < config_.min_side_px || b.width > config_.max_side_px ||
       b.height > config_.max_side_px)
-    return kRejectedSize;
+    return Status::REJECTED_SIZE;
   const std::uint64_t expect = std::uint64_t{b.width} * b.height * static_cast<std::uint64_t>(*bpp);
-  if (b.byte_count != expect || b.byte_count > config_.max_bytes) return kRejectedSize;
-  if (b.chunk_size == 0 || b.chunk_size > kChunkData) return kRejectedSize;
-  if (b.chunk_count != chunk_count_for(b.byte_count, b.chunk_size)) return kRejectedSize;
+  if (b.byte_count != expect || b.byte_count > config_.max_bytes) return Status::REJECTED_SIZE;
+  if (b.chunk_size == 0 || b.chunk_size > kChunkData) return Status::REJECTED_SIZE;
+  if (b.chunk_count != chunk_count_for(b.byte_count, b.chunk_size)) return Status::REJECTED_SIZE;
   return std::nullopt;
 }
 
-msg::SkytrackTemplateAck TemplateReceiver::make_ack(const Active& a, std::uint8_t status) const {
+msg::SkytrackTemplateAck TemplateReceiver::make_ack(const Active& a, Status status) const {
   msg::SkytrackTemplateAck ack{};
   ack.target_system = a.sender_system;
   ack.target_component = a.sender_component;
   ack.transfer_id = a.begin.transfer_id;
-  ack.status = status;
+  ack.status = std::to_underlying(status);
   ack.received_count = a.received;
   const auto first_missing = std::find(a.have.begin(), a.have.end(), false);
   const std::size_t base = static_cast<std::size_t>(first_missing - a.have.begin());
@@ -302,9 +298,9 @@ msg::SkytrackTemplateAck TemplateReceiver::make_final_ack(const Finished& f) con
   ack.target_system = f.sender_system;
   ack.target_component = f.sender_component;
   ack.transfer_id = f.begin.transfer_id;
-  ack.status = f.status;
-  ack.received_count = f.status == kComplete ? f.begin.chunk_count : 0;
-  ack.base_index = f.status == kComplete ? f.begin.chunk_count : 0;
+  ack.status = std::to_underlying(f.status);
+  ack.received_count = f.status == Status::COMPLETE ? f.begin.chunk_count : 0;
+  ack.base_index = f.status == Status::COMPLETE ? f.begin.chunk_count : 0;
   return ack;
 }
 
@@ -315,7 +311,7 @@ std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_begin(const msg::Sk
   if (active_ && same_transfer(active_->begin, begin)) {
     active_->last_ack = now;
     active_->since_ack = 0;
-    return make_ack(*active_, kInProgress);  // a probe: report what we have
+    return make_ack(*active_, Status::IN_PROGRESS);  // a probe: report what we have
   }
   if (auto reject = check_begin(begin)) {
     ++stats_.transfers_rejected;
@@ -334,7 +330,7 @@ std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_begin(const msg::Sk
   a.last_ack = now;
   active_ = std::move(a);
   completed_.reset();
-  return make_ack(*active_, kInProgress);
+  return make_ack(*active_, Status::IN_PROGRESS);
 }
 
 std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_chunk(const msg::SkytrackTemplateChunk& chunk,
@@ -349,7 +345,7 @@ std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_chunk(const msg::Sk
     // Tell the sender we hold no such transfer, so it starts over with BEGIN (e.g. after our restart).
     msg::SkytrackTemplateAck ack{};
     ack.transfer_id = chunk.transfer_id;
-    ack.status = kUnknown;
+    ack.status = std::to_underlying(Status::UNKNOWN_TRANSFER);
     return ack;
   }
   Active& a = *active_;
@@ -372,14 +368,15 @@ std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_chunk(const msg::Sk
   if (a.received == a.have.size()) {
     if (protocol::crc32(a.bytes) != a.begin.crc32) {
       ++stats_.crc_mismatches;
-      finished_ = Finished{a.begin, kCrcMismatch, a.sender_system, a.sender_component};
+      finished_ = Finished{a.begin, Status::CRC_MISMATCH, a.sender_system, a.sender_component};
       active_.reset();
       return make_final_ack(*finished_);
     }
     a.assembled = true;
     flags_ = a.begin.flags;
     completed_begin_ = a.begin;
-    completed_ = TemplateImage{a.begin.width, a.begin.height, static_cast<PixelFormat>(a.begin.pixel_format), a.bytes};
+    completed_ = TemplateImage{a.begin.width, a.begin.height, static_cast<SkytrackPixelFormat>(a.begin.pixel_format),
+                               a.bytes};
     return std::nullopt;  // the caller's verdict (finish) is the ACK
   }
   // A chunk beyond the next expected one opens a hole: report it now (at most once per hole_ack_interval)
@@ -390,7 +387,7 @@ std::optional<msg::SkytrackTemplateAck> TemplateReceiver::on_chunk(const msg::Sk
   if (a.since_ack >= config_.ack_every || index + 1 == a.have.size() || new_hole) {
     a.since_ack = 0;
     a.last_ack = now;
-    return make_ack(a, kInProgress);
+    return make_ack(a, Status::IN_PROGRESS);
   }
   return std::nullopt;
 }
@@ -399,14 +396,14 @@ std::optional<msg::SkytrackTemplateAck> TemplateReceiver::poll(MonoTime now) {
   if (!active_ || active_->assembled) return std::nullopt;
   Active& a = *active_;
   if (now - a.last_chunk >= config_.abandon_after) {
-    finished_ = Finished{a.begin, kAborted, a.sender_system, a.sender_component};
+    finished_ = Finished{a.begin, Status::ABORTED, a.sender_system, a.sender_component};
     active_.reset();
     return std::nullopt;
   }
   if (a.since_ack > 0 && now - a.last_chunk >= config_.gap_ack_after) {
     a.since_ack = 0;
     a.last_ack = now;
-    return make_ack(a, kInProgress);
+    return make_ack(a, Status::IN_PROGRESS);
   }
   return std::nullopt;
 }
@@ -417,15 +414,15 @@ std::optional<TemplateImage> TemplateReceiver::take_completed() {
   return out;
 }
 
-msg::SkytrackTemplateAck TemplateReceiver::finish(std::uint8_t final_status) {
+msg::SkytrackTemplateAck TemplateReceiver::finish(Status final_status) {
   if (!active_ || !active_->assembled) {
     msg::SkytrackTemplateAck ack{};
-    ack.status = kAborted;
+    ack.status = std::to_underlying(Status::ABORTED);
     return ack;
   }
   const Active& a = *active_;
   finished_ = Finished{a.begin, final_status, a.sender_system, a.sender_component};
-  if (final_status == kComplete) {
+  if (final_status == Status::COMPLETE) {
     ++stats_.transfers_completed;
   } else {
     ++stats_.transfers_rejected;

@@ -52,7 +52,7 @@ std::vector<int> int_list(const char* text) {
 }
 
 transfer::TemplateImage noise_patch(std::uint16_t w, std::uint16_t h, std::uint32_t seed) {
-  transfer::TemplateImage t{w, h, transfer::PixelFormat::Grey8, std::vector<std::uint8_t>(std::size_t{w} * h)};
+  transfer::TemplateImage t{w, h, protocol::SkytrackPixelFormat::GREY8, std::vector<std::uint8_t>(std::size_t{w} * h)};
   std::mt19937 rng{seed};
   for (auto& b : t.bytes) b = static_cast<std::uint8_t>(rng() & 0xFF);
   return t;

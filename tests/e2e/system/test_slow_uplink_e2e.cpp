@@ -23,7 +23,7 @@ constexpr int kLinkLatencyMs = 60;
 
 // A 32x32 grey patch with texture (the payload checks its variance); 12 chunks of 88 bytes at 2400 bit/s.
 transfer::TemplateImage noise_patch(std::uint32_t seed) {
-  transfer::TemplateImage t{32, 32, transfer::PixelFormat::Grey8, std::vector<std::uint8_t>(32 * 32)};
+  transfer::TemplateImage t{32, 32, protocol::SkytrackPixelFormat::GREY8, std::vector<std::uint8_t>(32 * 32)};
   std::mt19937 rng{seed};
   for (auto& b : t.bytes) b = static_cast<std::uint8_t>(rng() & 0xFF);
   return t;

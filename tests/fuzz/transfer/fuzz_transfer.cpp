@@ -36,7 +36,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (!bpp || done->bytes.size() != std::size_t{done->width} * done->height * static_cast<std::size_t>(*bpp)) {
           __builtin_trap();  // the receiver must never hand out an inconsistent image
         }
-        (void)templates.finish(done->bytes.front() % 2 == 0 ? 1 : 4);
+        using Status = skytrack::protocol::SkytrackTransferStatus;
+        (void)templates.finish(done->bytes.front() % 2 == 0 ? Status::COMPLETE
+                                                            : Status::REJECTED_ZERO_VARIANCE);
       }
     }
     (void)templates.poll(now);

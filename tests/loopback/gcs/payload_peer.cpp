@@ -187,7 +187,7 @@ void Peer::on_frame(const skytrack::protocol::Frame& f) {
     if (auto img = templates_.take_completed()) {
       note("TEMPLATE " + std::to_string(img->width) + "x" + std::to_string(img->height) + " bytes=" +
            std::to_string(img->bytes.size()));
-      reply(templates_.finish(1), cam_up_);  // COMPLETE
+      reply(templates_.finish(skytrack::protocol::SkytrackTransferStatus::COMPLETE), cam_up_);
       state_ = 1;
       acquire_until_ = now + 300ms;
     }

@@ -72,7 +72,8 @@ struct PayloadRun {
 
 // Uploads a template to the payload with the real sender; checks how it ended.
 inline void upload(MavPeer& peer, const transfer::TemplateImage& image, std::uint16_t id, transfer::UploadState want,
-                   std::uint8_t want_status = 0, const transfer::SenderConfig& config = {}) {
+                   protocol::SkytrackTransferStatus want_status = protocol::SkytrackTransferStatus::IN_PROGRESS,
+                   const transfer::SenderConfig& config = {}) {
   using namespace std::chrono_literals;
   namespace msg = protocol::msg;
   SystemClock clock;

@@ -111,7 +111,7 @@ TEST(FrameLoopCameraFaults, VanishedFramesAreReportedOnceRetriedWithBackoffAndTh
   ASSERT_EQ(rig.count(EventKind::camera_failed), 1) << "one report per outage, not one per retry";
   const auto failed = std::find_if(rig.events.begin(), rig.events.end(),
                                    [](const StatusEvent& e) { return e.kind == EventKind::camera_failed; });
-  EXPECT_EQ(failed->severity, Severity::error);
+  EXPECT_EQ(failed->severity, protocol::MavSeverity::ERROR);
   EXPECT_NE(failed->text.find("camera failed"), std::string::npos) << failed->text;
   const auto snap = rig.loop->snapshot();
   EXPECT_FALSE(snap.camera_ok);
@@ -189,7 +189,7 @@ TEST(FrameLoopFaults, AnExceptionStopsTrackingAndIsReportedOnceThenTheLoopGoesOn
                                   [](const StatusEvent& e) { return e.kind == EventKind::loop_fault; });
   ASSERT_NE(fault, events.end());
   EXPECT_EQ(fault->text, "frame loop fault: driver bug");
-  EXPECT_EQ(fault->severity, Severity::error);
+  EXPECT_EQ(fault->severity, protocol::MavSeverity::ERROR);
   EXPECT_EQ(std::count_if(events.begin(), events.end(),
                           [](const StatusEvent& e) { return e.kind == EventKind::tracking_stopped; }),
             1);

@@ -222,7 +222,7 @@ TEST(PayloadClosedLoop, CropOverCarChase2KeepsTheCarInView) {
   }
   const bool selected = std::any_of(rig.events.begin(), rig.events.end(), [](const LoopEvent& e) {
     const auto* d = std::get_if<SelectionDone>(&e);
-    return d && d->outcome == SelectionOutcome::accepted;
+    return d && d->outcome == protocol::SkytrackSelectionStatus::ACCEPTED;
   });
   std::cout << "closed loop crop:CarChase2: " << scored << " scored frames, car inside the 640x480 view in " << kept
             << ", centring error median " << percentile(error_px, 0.5) << " px, p95 " << percentile(error_px, 0.95)

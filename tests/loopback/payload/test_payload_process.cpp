@@ -214,7 +214,7 @@ TEST(PayloadProcess, TemplateUploadStartsTrackingAndAFlatOneIsRejected) {
   const cv::Mat patch = sim::snapshot_template(sim::default_sim_config(), 0.0, 4);
   ASSERT_FALSE(patch.empty());
   transfer::TemplateImage img{static_cast<std::uint16_t>(patch.cols), static_cast<std::uint16_t>(patch.rows),
-                              transfer::PixelFormat::Bgr8,
+                              protocol::SkytrackPixelFormat::BGR8,
                               std::vector<std::uint8_t>(patch.data, patch.data + patch.total() * patch.elemSize())};
   auto m = peer.mark();
   upload(peer, img, 1, transfer::UploadState::Complete);
@@ -227,10 +227,11 @@ TEST(PayloadProcess, TemplateUploadStartsTrackingAndAFlatOneIsRejected) {
       m))
       << "never TRACKING the uploaded template";
 
-  transfer::TemplateImage flat{32, 32, transfer::PixelFormat::Grey8, std::vector<std::uint8_t>(32 * 32, 77)};
+  transfer::TemplateImage flat{32, 32, protocol::SkytrackPixelFormat::GREY8,
+                               std::vector<std::uint8_t>(32 * 32, 77)};
   m = peer.mark();
   upload(peer, flat, 2, transfer::UploadState::Rejected,
-         std::to_underlying(protocol::SkytrackTransferStatus::REJECTED_ZERO_VARIANCE));
+         protocol::SkytrackTransferStatus::REJECTED_ZERO_VARIANCE);
   EXPECT_TRUE(text_containing(peer, "no contrast", m));
 }
 

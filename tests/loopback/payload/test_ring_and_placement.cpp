@@ -104,7 +104,7 @@ TEST(TemplatePlacement, APlacedHalfSizePatchIsScaledToItsBoxAndSearchedAroundIt)
   cv::cvtColor(car, grey, cv::COLOR_BGR2GRAY);
   cv::resize(grey, half, {}, 0.5, 0.5, cv::INTER_AREA);
   transfer::TemplateImage img{static_cast<std::uint16_t>(half.cols), static_cast<std::uint16_t>(half.rows),
-                              transfer::PixelFormat::Grey8, std::vector<std::uint8_t>(half.datastart, half.dataend)};
+                              protocol::SkytrackPixelFormat::GREY8, std::vector<std::uint8_t>(half.datastart, half.dataend)};
   std::this_thread::sleep_for(300ms);  // the truth file is written by the frame loop: let it catch up
   std::ifstream truth{run.dir / "truth.csv"};
   std::string line;
@@ -123,7 +123,8 @@ TEST(TemplatePlacement, APlacedHalfSizePatchIsScaledToItsBoxAndSearchedAroundIt)
   placed.placement = transfer::Placement{status->frame_id, static_cast<std::uint16_t>(box->x), static_cast<std::uint16_t>(box->y),
                                          static_cast<std::uint16_t>(box->width), static_cast<std::uint16_t>(box->height)};
   const auto from = peer.mark();
-  upload(peer, img, 31, transfer::UploadState::Complete, 0, placed);
+  upload(peer, img, 31, transfer::UploadState::Complete, protocol::SkytrackTransferStatus::IN_PROGRESS,
+         placed);
   const auto first = peer.wait_message<protocol::msg::SkytrackTrackerStatus>(
       10s, [](const auto& s) { return s.template_source == 2; }, from);
   ASSERT_TRUE(first) << "the placed template was not taken";

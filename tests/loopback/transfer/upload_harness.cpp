@@ -153,7 +153,7 @@ std::optional<msg::SkytrackTemplateAck> receive(transfer::TemplateReceiver& rece
   if (auto c = f.as<msg::SkytrackTemplateChunk>()) ack = receiver.on_chunk(*c, now);
   if (auto done = receiver.take_completed()) {
     out.byte_identical = done->bytes == sent.bytes && done->width == sent.width;
-    ack = receiver.finish(1 /* SKYTRACK_TRANSFER_STATUS_COMPLETE */);
+    ack = receiver.finish(protocol::SkytrackTransferStatus::COMPLETE);
   }
   return ack;
 }
@@ -161,7 +161,7 @@ std::optional<msg::SkytrackTemplateAck> receive(transfer::TemplateReceiver& rece
 }  // namespace
 
 transfer::TemplateImage textured_patch(std::uint16_t width, std::uint16_t height, std::uint32_t seed) {
-  transfer::TemplateImage img{width, height, transfer::PixelFormat::Grey8,
+  transfer::TemplateImage img{width, height, protocol::SkytrackPixelFormat::GREY8,
                               std::vector<std::uint8_t>(std::size_t{width} * height)};
   std::mt19937 rng{seed};
   for (auto& b : img.bytes) b = static_cast<std::uint8_t>(rng());

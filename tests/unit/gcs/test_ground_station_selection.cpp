@@ -132,7 +132,7 @@ TEST_F(Station, UnknownFrameFallsBackToUploadingTheGroundsOwnPatchWithItsPlace) 
   const cv::Mat expected = decoded(cv::Rect(100, 50, 11, 18)).clone();
   EXPECT_EQ(std::vector<std::uint8_t>(expected.datastart, expected.dataend), received->bytes);
 
-  gs.on_message(payload.finish(static_cast<std::uint8_t>(protocol::SkytrackTransferStatus::COMPLETE)), 1, 100);
+  gs.on_message(payload.finish(protocol::SkytrackTransferStatus::COMPLETE), 1, 100);
   run_for(20ms);
   const auto o = gs.selection_outcome(id);
   ASSERT_TRUE(o.has_value());

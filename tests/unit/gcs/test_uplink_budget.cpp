@@ -163,7 +163,7 @@ TEST_F(SlowStation, TimeSyncEveryFourSecondsAndTemplateChunksOneFrameOfHalfASeco
   run_for(10000ms);
   EXPECT_EQ(priorities_of<protocol::msg::Timesync>().size(), 3U);  // 0, 4, 8 s (1 Hz at 9600 and faster)
   EXPECT_GE(priorities_of<protocol::msg::Heartbeat>().size(), 10U);
-  ASSERT_TRUE(gs->upload_template(transfer::TemplateImage{32, 32, transfer::PixelFormat::Grey8,
+  ASSERT_TRUE(gs->upload_template(transfer::TemplateImage{32, 32, protocol::SkytrackPixelFormat::GREY8,
                                                           std::vector<std::uint8_t>(1024, 7)}));
   std::optional<protocol::msg::SkytrackTemplateChunk> chunk;
   for (int i = 0; i < 3 && !chunk; ++i) {

@@ -30,7 +30,7 @@ TEST(ModeLogic, LockLostReacquiredEventsOnce) {
   e = m.on_phase(TrackPhase::lost);
   ASSERT_TRUE(e);
   EXPECT_EQ(e->kind, EventKind::target_lost);
-  EXPECT_EQ(e->severity, Severity::warning);
+  EXPECT_EQ(e->severity, protocol::MavSeverity::WARNING);
   EXPECT_EQ(m.control_source(false), ControlSource::hold);
   e = m.on_phase(TrackPhase::tracking);
   ASSERT_TRUE(e);
@@ -63,7 +63,7 @@ TEST(ModeLogic, ANewTargetStartsOver) {
 TEST(StatusEvents, TextsAreAtMost50BytesAndCarryTheReason) {
   const auto e = make_event(EventKind::template_rejected, "template has no contrast");
   EXPECT_EQ(e.text, "template rejected: template has no contrast");
-  EXPECT_EQ(e.severity, Severity::warning);
+  EXPECT_EQ(e.severity, protocol::MavSeverity::WARNING);
   const auto long_one = make_event(EventKind::camera_failed, std::string(200, 'x'));
   EXPECT_EQ(long_one.text.size(), 50U);
   EXPECT_EQ(make_event(EventKind::link_lost).text, "link lost");

@@ -6,6 +6,7 @@
 
 namespace skytrack::payload {
 namespace {
+using protocol::MavParamType;
 
 ParamTable make_table(std::vector<std::pair<std::string, double>>* applied = nullptr) {
   ParamTable t;
@@ -13,9 +14,9 @@ ParamTable make_table(std::vector<std::pair<std::string, double>>* applied = nul
     if (applied) applied->emplace_back(n, v);
     return true;
   };
-  EXPECT_FALSE(t.add({"TRK_THRESH", ParamType::real32, 0.5, 1.0, 0.9, "ZNCC threshold"}, record));
-  EXPECT_FALSE(t.add({"TRK_ANGLES", ParamType::int32, 1, 72, 36, "rotated templates"}, record));
-  EXPECT_FALSE(t.add({"GMB_DEADBAND", ParamType::real32, 0, 50, 2, "px"},
+  EXPECT_FALSE(t.add({"TRK_THRESH", MavParamType::REAL32, 0.5, 1.0, 0.9, "ZNCC threshold"}, record));
+  EXPECT_FALSE(t.add({"TRK_ANGLES", MavParamType::INT32, 1, 72, 36, "rotated templates"}, record));
+  EXPECT_FALSE(t.add({"GMB_DEADBAND", MavParamType::REAL32, 0, 50, 2, "px"},
                      [](const std::string&, double v) { return v != 13.0; }));  // a component's own rule
   return t;
 }
@@ -26,7 +27,7 @@ TEST(ParamTable, ListsByIndexWithCount) {
   const auto p1 = t.by_index(1);
   ASSERT_TRUE(p1);
   EXPECT_EQ(p1->name, "TRK_ANGLES");
-  EXPECT_EQ(p1->type, ParamType::int32);
+  EXPECT_EQ(p1->type, MavParamType::INT32);
   EXPECT_FLOAT_EQ(p1->value, 36.0F);
   EXPECT_EQ(p1->index, 1);
   EXPECT_EQ(p1->count, 3);
@@ -35,7 +36,7 @@ TEST(ParamTable, ListsByIndexWithCount) {
 
 TEST(ParamTable, ReadsByWireNameNulPaddedOrExactly16) {
   ParamTable t = make_table();
-  ASSERT_FALSE(t.add({"ABCDEFGHIJKLMNOP", ParamType::uint8, 0, 1, 0, "16 chars"}));
+  ASSERT_FALSE(t.add({"ABCDEFGHIJKLMNOP", MavParamType::UINT8, 0, 1, 0, "16 chars"}));
   const char padded[16] = {'T', 'R', 'K', '_', 'T', 'H', 'R', 'E', 'S', 'H', 0, 0, 0, 0, 0, 0};
   ASSERT_TRUE(t.by_name(std::string_view{padded, 16}));
   EXPECT_FLOAT_EQ(t.by_name(std::string_view{padded, 16})->value, 0.9F);
@@ -77,11 +78,11 @@ TEST(ParamTable, RefusedSetsKeepAndReturnTheOldValue) {
 
 TEST(ParamTable, AddRejectsBadSpecs) {
   ParamTable t;
-  EXPECT_EQ(t.add({"ABCDEFGHIJKLMNOPQ", ParamType::real32, 0, 1, 0, ""}), ParamAddError::name_too_long);
-  EXPECT_EQ(t.add({"", ParamType::real32, 0, 1, 0, ""}), ParamAddError::name_empty);
-  EXPECT_EQ(t.add({"X", ParamType::real32, 0, 1, 2, ""}), ParamAddError::bad_range);
-  EXPECT_FALSE(t.add({"X", ParamType::real32, 0, 1, 1, ""}));
-  EXPECT_EQ(t.add({"X", ParamType::real32, 0, 1, 1, ""}), ParamAddError::duplicate);
+  EXPECT_EQ(t.add({"ABCDEFGHIJKLMNOPQ", MavParamType::REAL32, 0, 1, 0, ""}), ParamAddError::name_too_long);
+  EXPECT_EQ(t.add({"", MavParamType::REAL32, 0, 1, 0, ""}), ParamAddError::name_empty);
+  EXPECT_EQ(t.add({"X", MavParamType::REAL32, 0, 1, 2, ""}), ParamAddError::bad_range);
+  EXPECT_FALSE(t.add({"X", MavParamType::REAL32, 0, 1, 1, ""}));
+  EXPECT_EQ(t.add({"X", MavParamType::REAL32, 0, 1, 1, ""}), ParamAddError::duplicate);
 }
 
 }  // namespace

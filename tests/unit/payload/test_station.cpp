@@ -266,7 +266,7 @@ TEST_F(Station, AnUploadedTemplateIsCompletedAndTracked) {
   transfer::TemplateImage img;
   img.width = 24;
   img.height = 16;
-  img.format = transfer::PixelFormat::Grey8;
+  img.format = protocol::SkytrackPixelFormat::GREY8;
   for (int i = 0; i < img.width * img.height; ++i) img.bytes.push_back(static_cast<std::uint8_t>((i * 37) % 251));
   transfer::TemplateSender sender{img, 42, transfer::SenderConfig{}, clock.now()};
   for (int i = 0; i < 200 && sender.state() == transfer::UploadState::InProgress; ++i) {

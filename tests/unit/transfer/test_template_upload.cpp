@@ -12,11 +12,12 @@
 using namespace std::chrono_literals;
 using namespace skytrack;
 using namespace skytrack::transfer;
+using protocol::SkytrackPixelFormat;
 
 namespace {
 
 TemplateImage textured(std::uint16_t w, std::uint16_t h, std::uint32_t seed) {
-  TemplateImage img{w, h, PixelFormat::Grey8, std::vector<std::uint8_t>(std::size_t{w} * h)};
+  TemplateImage img{w, h, SkytrackPixelFormat::GREY8, std::vector<std::uint8_t>(std::size_t{w} * h)};
   std::mt19937 rng{seed};
   for (auto& b : img.bytes) b = static_cast<std::uint8_t>(rng() & 0xFF);
   // Zero runs at the end of some chunks: data_len, not truncation, must carry their length.
@@ -91,7 +92,8 @@ std::size_t wire_size(const SenderMessage& m) {
 }
 
 Outcome upload(const TemplateImage& image, Faults up, Faults down, std::uint32_t seed,
-               std::chrono::seconds limit = 300s, std::uint8_t verdict = 1 /* COMPLETE */) {
+               std::chrono::seconds limit = 300s,
+               protocol::SkytrackTransferStatus verdict = protocol::SkytrackTransferStatus::COMPLETE) {
   std::cout << "seed=" << seed << "\n";
   MonoTime now{std::chrono::hours{1}};
   if (up.outage_to != MonoTime{}) {
@@ -176,7 +178,7 @@ TEST(TemplateReceiver, ABeginWithAFinishedIdButOtherContentStartsANewTransfer) {
       if (const auto* c = std::get_if<msg::SkytrackTemplateChunk>(&*m)) ack = receiver.on_chunk(*c, now);
       if (auto done = receiver.take_completed()) {
         got = done;
-        ack = receiver.finish(1 /* COMPLETE */);
+        ack = receiver.finish(protocol::SkytrackTransferStatus::COMPLETE);
       }
       if (ack) sender->on_ack(*ack, now);
     }
@@ -220,7 +222,7 @@ TEST(TemplateUpload, ResumesAfterAnOutageInTheMiddle) {
 
 TEST(TemplateUpload, ReportsTheReceiversRejection) {
   const auto image = textured(16, 16, 4);
-  const auto r = upload(image, {}, {}, 41, 60s, /*REJECTED_ZERO_VARIANCE*/ 4);
+  const auto r = upload(image, {}, {}, 41, 60s, protocol::SkytrackTransferStatus::REJECTED_ZERO_VARIANCE);
   EXPECT_EQ(r.state, UploadState::Rejected);
 }
 
@@ -238,7 +240,7 @@ TEST(TemplateSenderFactory, RefusesInconsistentImages) {
   const MonoTime now{};
   TemplateImage empty{};
   EXPECT_EQ(make_sender(empty, 1, {}, now).error(), SenderError::EmptyImage);
-  TemplateImage wrong{4, 4, PixelFormat::Bgr8, std::vector<std::uint8_t>(16)};
+  TemplateImage wrong{4, 4, SkytrackPixelFormat::BGR8, std::vector<std::uint8_t>(16)};
   EXPECT_EQ(make_sender(wrong, 1, {}, now).error(), SenderError::SizeMismatch);
   SenderConfig bad_chunk{};
   bad_chunk.chunk_size = 0;

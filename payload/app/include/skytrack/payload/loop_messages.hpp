@@ -17,6 +17,7 @@
 #include <skytrack/payload/frame_ring.hpp>
 #include <skytrack/payload/mode_logic.hpp>
 #include <skytrack/payload/watchdogs.hpp>
+#include <skytrack/protocol/messages.hpp>
 #include <skytrack/shared/clock.hpp>
 #include <skytrack/tracking/tracker.hpp>
 
@@ -71,17 +72,13 @@ using LoopRequest = std::variant<SelectRequest, TrackCommandRequest, StopRequest
                                  LinkStateRequest, ControlParamRequest, TrackerParamsRequest>;
 
 // --- frame loop → main ---
-enum class SelectionOutcome : std::uint8_t {  // SKYTRACK_SELECTION_STATUS values
-  accepted = 0, unknown_frame = 1, out_of_frame = 2, too_small = 3, zero_variance = 4, rejected = 5,
-  too_large = 6,
-};
-[[nodiscard]] SelectionOutcome to_outcome(SelectionError e);
+[[nodiscard]] protocol::SkytrackSelectionStatus to_outcome(SelectionError e);
 
 struct SelectionDone {
   ReplyTo reply;
   std::uint16_t request_id = 0;
   std::uint32_t frame_id = 0;
-  SelectionOutcome outcome = SelectionOutcome::rejected;
+  protocol::SkytrackSelectionStatus outcome = protocol::SkytrackSelectionStatus::REJECTED;
 };
 struct CommandDone {
   ReplyTo reply;

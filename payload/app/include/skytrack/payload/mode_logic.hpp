@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include <skytrack/protocol/messages.hpp>
 #include <skytrack/shared/clock.hpp>
 
 namespace skytrack::payload {
@@ -28,11 +29,6 @@ enum class ControlSource : std::uint8_t { hold, manual, tracker };
 enum class TemplateSource : std::uint8_t { stored, selection, upload, track_command };
 [[nodiscard]] std::string_view to_string(TemplateSource s);
 
-// MAV_SEVERITY (common.xml).
-enum class Severity : std::uint8_t {
-  emergency = 0, alert = 1, critical = 2, error = 3, warning = 4, notice = 5, info = 6, debug = 7,
-};
-
 enum class EventKind : std::uint8_t {
   template_accepted, template_rejected, target_locked, target_lost, target_reacquired,
   link_connected, link_lost, link_back, camera_failed, camera_back, gimbal_unhealthy, gimbal_healthy,
@@ -41,7 +37,7 @@ enum class EventKind : std::uint8_t {
 
 struct StatusEvent {
   EventKind kind;
-  Severity severity;
+  protocol::MavSeverity severity;
   std::string text;   // ≤ 50 bytes: one STATUSTEXT without chunking
 };
 // The event's text, with an optional detail (a reason, a size), cut to 50 bytes.

@@ -11,17 +11,15 @@
 #include <string_view>
 #include <vector>
 
+#include <skytrack/protocol/messages.hpp>
+
 namespace skytrack::payload {
 
-// MAV_PARAM_TYPE (common.xml).
-enum class ParamType : std::uint8_t {
-  uint8 = 1, int8 = 2, uint16 = 3, int16 = 4, uint32 = 5, int32 = 6, real32 = 9,
-};
-[[nodiscard]] bool is_integer(ParamType t);
+[[nodiscard]] bool is_integer(protocol::MavParamType t);
 
 struct ParamSpec {
   std::string name;          // ≤ 16 characters, the wire's param_id
-  ParamType type = ParamType::real32;
+  protocol::MavParamType type = protocol::MavParamType::REAL32;
   double min = 0.0;
   double max = 0.0;
   double default_value = 0.0;
@@ -31,7 +29,7 @@ struct ParamSpec {
 struct ParamValue {
   std::string name;
   float value = 0.0F;
-  ParamType type = ParamType::real32;
+  protocol::MavParamType type = protocol::MavParamType::REAL32;
   std::uint16_t index = 0;
   std::uint16_t count = 0;
 };

@@ -144,7 +144,7 @@ class PayloadStation {
   struct AnsweredSelection {
     std::uint8_t system;
     std::uint16_t request_id;
-    std::optional<SelectionOutcome> outcome;  // unset while the frame loop works on it
+    std::optional<protocol::SkytrackSelectionStatus> outcome;  // unset while the frame loop works on it
   };
   std::deque<AnsweredSelection> selections_;
   MonoTime next_uplink_status_;

@@ -33,14 +33,13 @@ namespace skytrack::transfer {
 
 namespace msg = skytrack::protocol::msg;
 
-enum class PixelFormat : std::uint8_t { Grey8 = 0, Bgr8 = 1 };
 [[nodiscard]] std::optional<int> bytes_per_pixel(std::uint8_t format);
 
 // A template patch as it crosses the link: row-major, no padding.
 struct TemplateImage {
   std::uint16_t width = 0;
   std::uint16_t height = 0;
-  PixelFormat format = PixelFormat::Grey8;
+  protocol::SkytrackPixelFormat format = protocol::SkytrackPixelFormat::GREY8;
   std::vector<std::uint8_t> bytes;
 };
 
@@ -95,7 +94,7 @@ class TemplateSender {
 
   [[nodiscard]] UploadState state() const { return state_; }
   // For Rejected: the receiver's SKYTRACK_TRANSFER_STATUS value.
-  [[nodiscard]] std::uint8_t remote_status() const { return remote_status_; }
+  [[nodiscard]] protocol::SkytrackTransferStatus remote_status() const { return remote_status_; }
   [[nodiscard]] const UploadProgress& progress() const { return progress_; }
   [[nodiscard]] std::uint16_t transfer_id() const { return transfer_id_; }
   // When next() may have something without new input (a retransmission timer or probe).
@@ -118,7 +117,7 @@ class TemplateSender {
   std::uint32_t crc_;
   std::vector<Chunk> chunks_;
   UploadState state_ = UploadState::InProgress;
-  std::uint8_t remote_status_ = 0;
+  protocol::SkytrackTransferStatus remote_status_ = protocol::SkytrackTransferStatus::IN_PROGRESS;
   UploadProgress progress_;
   MonoTime started_;
   MonoTime last_ack_;
@@ -173,7 +172,7 @@ class TemplateReceiver {
   [[nodiscard]] std::uint8_t completed_flags() const { return flags_; }
   // The BEGIN of the transfer take_completed() handed out (its placement fields, frame_id and box_*).
   [[nodiscard]] const msg::SkytrackTemplateBegin& completed_begin() const { return completed_begin_; }
-  [[nodiscard]] msg::SkytrackTemplateAck finish(std::uint8_t final_status);
+  [[nodiscard]] msg::SkytrackTemplateAck finish(protocol::SkytrackTransferStatus final_status);
 
   struct Stats {
     std::uint32_t transfers_started = 0;
@@ -206,13 +205,15 @@ class TemplateReceiver {
   // process that counted ids from the same start — is a new transfer, never answered from this one.
   struct Finished {
     msg::SkytrackTemplateBegin begin;
-    std::uint8_t status = 0;
+    protocol::SkytrackTransferStatus status = protocol::SkytrackTransferStatus::IN_PROGRESS;
     std::uint8_t sender_system = 0;
     std::uint8_t sender_component = 0;
   };
-  [[nodiscard]] msg::SkytrackTemplateAck make_ack(const Active& a, std::uint8_t status) const;
+  [[nodiscard]] msg::SkytrackTemplateAck make_ack(const Active& a,
+                                                  protocol::SkytrackTransferStatus status) const;
   [[nodiscard]] msg::SkytrackTemplateAck make_final_ack(const Finished& f) const;
-  [[nodiscard]] std::optional<std::uint8_t> check_begin(const msg::SkytrackTemplateBegin& b) const;
+  [[nodiscard]] std::optional<protocol::SkytrackTransferStatus> check_begin(
+      const msg::SkytrackTemplateBegin& b) const;
 
   ReceiverConfig config_;
   std::optional<Active> active_;
