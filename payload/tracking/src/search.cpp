@@ -17,8 +17,12 @@ namespace {
 
 // The whole-frame search keeps the spectra of its rotated copies while it is LOST: 36 of the coarse
 // frame's size (about 5 MiB for a 50x59 target in a 1280x720 frame: a 240x135 coarse frame). A small
-// target in a large frame makes a large coarse frame; past this the copies go one cv::matchTemplate each.
+// target in a large frame makes a large coarse frame; past this each copy's spectrum is made again
+// every frame (one slot).
 constexpr std::size_t kMaxCoarseSpectraBytes = std::size_t{32} << 20;
+// The whole-frame search's work per frame, in coarse result pixels × copies: 36 copies over 400x225 (a
+// 50 px target in 1280x720 at scale 1 is 36 over 371x209).
+constexpr double kMaxCoarseWork = 36.0 * 400.0 * 225.0;
 
 // A place the whole-frame search's coarse step found, at the angle of the copy that found it.
 struct Candidate {
@@ -249,19 +253,27 @@ Detection TrackerImpl::redetect_whole_frame(std::vector<Detection>* refined) {
   const cv::Size rsize(csize.width - tsize.width + 1, csize.height - tsize.height + 1);
   const double min_dist2 = 0.25 * (tsize.width * tsize.width + tsize.height * tsize.height);
   // One coarse frame, n templates: its spectrum and integral images once, each copy's spectrum once per
-  // bank and frame size (a LOST target is searched for frame after frame), unless that cache would be large.
-  const bool shared = BlockZncc::spectra_bytes(csize, 1, n) <= kMaxCoarseSpectraBytes;
-  if (shared) {
-    coarse_bank_.configure(csize, tsize, 1, n);
+  // bank and frame size (a LOST target is searched for frame after frame), unless that cache would be
+  // large: then one slot, each copy's spectrum again every frame.
+  const bool cached = BlockZncc::spectra_bytes(csize, 1, n) <= kMaxCoarseSpectraBytes;
+  coarse_bank_.configure(csize, tsize, 1, cached ? n : 1);
+  if (cached) {
     for (int i = 0; i < n; ++i) coarse_bank_.set_template(i, bank[static_cast<std::size_t>(i)], bank_version_);
-    coarse_bank_.set_window(coarse);
   }
-  for (int i = 0; i < n; ++i) {
+  coarse_bank_.set_window(coarse);
+  // A small target (or a scale gone small) makes the coarse frame large: past kMaxCoarseWork the copies
+  // are spread over `slices` frames, so that no frame of the gimbal loop waits seconds for this search.
+  const double work = static_cast<double>(rsize.area()) * n;
+  const int slices = std::clamp(static_cast<int>(std::ceil(work / kMaxCoarseWork)), 1, n);
+  const int slice = slices > 1 ? static_cast<int>(coarse_slice_++ % static_cast<std::uint64_t>(slices)) : 0;
+  for (int i = slice; i < n; i += slices) {
     cv::Mat result = view(coarse_result_buf_, rsize, CV_32FC1);
-    if (shared) {
+    if (cached) {
       coarse_bank_.map(i, result);
     } else {
-      zncc_map(coarse, bank[static_cast<std::size_t>(i)], result);
+      // A distinct version per copy: slot 0 holds whichever copy came last.
+      coarse_bank_.set_template(0, bank[static_cast<std::size_t>(i)], bank_version_ * 4096 + static_cast<std::uint64_t>(i) + 1);
+      coarse_bank_.map(0, result);
     }
     const Peak peak = find_peak(result, false, false);
     const Candidate c{peak.score, peak.location + cv::Point2d(0.5 * tsize.width, 0.5 * tsize.height), 360.0 * i / n};

@@ -143,6 +143,7 @@ class TrackerImpl {
   std::vector<cv::Mat> bank_;    // rotated copies (paper: zero corners; default: context)
   std::vector<std::vector<cv::Mat>> bank_pyramid_;  // bank_ halved j times, j = 1..levels
   std::uint64_t bank_version_ = 0;  // bumped by build_banks (coarse_bank_'s cache key)
+  std::uint64_t coarse_slice_ = 0;  // redetect_whole_frame: which slice of the copies, when they are spread
 
   double angle_deg_ = 0.0;
   double scale_ = 1.0;

@@ -170,14 +170,17 @@ BENCHMARK(BM_Redetect36_DefaultPreset)->Unit(benchmark::kMillisecond);
 
 // The payload while LOST: a target tracked on one ground, then frames of another ground without it; once
 // LOST, every update() is a whole-frame search (the ZNCC bank's candidates, each verified by the filter)
-// whose copies' spectra were made on the first of them. Frame sizes 640x480 and 1280x720.
+// whose copies' spectra were made on the first of them. Frame sizes 640x480 and 1280x720, a 50x59 target;
+// and a 12x14 one at 1280x720 (a far vehicle, or a scale gone small): its coarse frame is the whole frame,
+// so the 36 copies are spread over several frames (search.cpp, kMaxCoarseWork).
 void BM_UpdateWhileLost_Default(benchmark::State& state) {
   const cv::Size size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const int box = static_cast<int>(state.range(2));
   const cv::Mat seen = ground(size, 3);
   const cv::Mat empty = ground(size, 9);
   Tracker tracker(Params::defaults());
   double t = 0.0;
-  if (!tracker.init(seen, cv::Rect(400, 300, 50, 59), t)) state.SkipWithError("init failed");
+  if (!tracker.init(seen, cv::Rect(400, 300, box, box * 59 / 50), t)) state.SkipWithError("init failed");
   for (int i = 0; i < 30; ++i) (void)tracker.update(seen, t += 1.0 / 30.0);
   bool lost = false;
   for (int i = 0; i < 300 && !lost; ++i) {
@@ -187,7 +190,11 @@ void BM_UpdateWhileLost_Default(benchmark::State& state) {
   if (!lost) state.SkipWithError("never LOST");
   for (auto _ : state) benchmark::DoNotOptimize(tracker.update(empty, t += 1.0 / 30.0));
 }
-BENCHMARK(BM_UpdateWhileLost_Default)->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_UpdateWhileLost_Default)
+    ->Args({640, 480, 50})
+    ->Args({1280, 720, 50})
+    ->Args({1280, 720, 12})
+    ->Unit(benchmark::kMillisecond);
 
 // update() per frame while tracking a 40x40 object moving 1.5 px a frame over ground of `size`.
 void run_tracking(benchmark::State& state, const Params& params, cv::Size size = {640, 480}) {

@@ -254,6 +254,36 @@ TEST(TrackerStates, RedetectNextSearchesTheWholeFrameInEveryPreset) {
   }
 }
 
+// A 12 px target in a 1280x720 frame: the whole-frame search's coarse frame is the frame itself, too much
+// work for one frame with 36 copies, so each update searches a slice of them (search.cpp, kMaxCoarseWork).
+// Turned 45 degrees, the target is found only by the copies near 45, which are in a later slice than the
+// first: the slices must take turns for it to be re-detected at all.
+TEST(TrackerStates, AWholeFrameSearchSpreadOverFramesStillFindsATurnedSmallTarget) {
+  Params p = Params::defaults();
+  p.appearance = AppearanceModel::Zncc;
+  SyntheticScene scene(7, {1280, 720}, 12);
+  Tracker t(p);
+  const cv::Point2d home(200, 150);
+  ASSERT_TRUE(t.init(scene.render({home}), scene.box_at(home), 0.0).has_value());
+  double ts = 0.0;
+  TrackResult r;
+  for (int i = 0; i < 5; ++i) r = t.update(scene.render({home}), ts += kFrameS).value_or(TrackResult{});
+  ASSERT_EQ(r.state, TrackState::Tracking);
+  for (int i = 0; i < 200 && r.state != TrackState::Lost; ++i)
+    r = t.update(scene.render({home, 0.0, true}), ts += kFrameS).value_or(TrackResult{});
+  ASSERT_EQ(r.state, TrackState::Lost);
+  const cv::Point2d away(900, 500);
+  int frames = 0;
+  while (frames < 36 && r.state != TrackState::Tracking) {
+    r = t.update(scene.render({away, 45.0}), ts += kFrameS).value_or(TrackResult{});
+    ++frames;
+  }
+  ASSERT_EQ(r.state, TrackState::Tracking) << "not re-detected in " << frames << " frames";
+  EXPECT_NEAR(r.position.x, away.x, 2.0);
+  EXPECT_NEAR(r.position.y, away.y, 2.0);
+  EXPECT_NEAR(std::remainder(r.rotation_deg - 45.0, 360.0), 0.0, 10.0);
+}
+
 // A target at (200, 90) in a 320x240 frame, and a tracker's first update on that frame when it started
 // from the stored template of the target (the patch, and where it was cut when `place` is given).
 struct StoredTemplateScene {
