@@ -22,7 +22,7 @@ msg::SkytrackTrackerStatus tracker_status(std::uint32_t i) {
   msg::SkytrackTrackerStatus s;
   s.time_usec = 1767225600000000ULL + i * 100000ULL;
   s.frame_id = i;
-  s.state = 2;
+  s.state = std::to_underlying(SkytrackTrackerState::TRACKING);
   s.x = 640.0F + static_cast<float>(i % 50);
   s.y = 360.0F;
   s.box_width = 36;
@@ -33,7 +33,7 @@ msg::SkytrackTrackerStatus tracker_status(std::uint32_t i) {
   s.velocity_x = 3.0F;
   s.fps = 30;
   s.latency_ms = 35;
-  s.mode = 3;
+  s.mode = std::to_underlying(SkytrackMode::OPERATOR);
   return s;
 }
 

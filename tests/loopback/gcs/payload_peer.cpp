@@ -22,6 +22,7 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "skytrack/protocol/frame.hpp"
 #include "skytrack/protocol/parser.hpp"
@@ -31,6 +32,10 @@
 #include "skytrack/transfer/template_upload.hpp"
 
 namespace msg = skytrack::protocol::msg;
+namespace protocol = skytrack::protocol;
+using protocol::MavCmd;
+using protocol::MavResult;
+using State = protocol::SkytrackTrackerState;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
@@ -66,19 +71,19 @@ class Peer {
   void on_command(const msg::CommandLong& c);
   void periodic(Clock::time_point now);
   // Like the payload: gimbal commands are answered by the gimbal component, the rest by the camera.
-  void ack(std::uint16_t command, std::uint8_t result) {
+  void ack(std::uint16_t command, MavResult result) {
     msg::CommandAck a;
     a.command = command;
-    a.result = result;
+    a.result = std::to_underlying(result);
     a.target_system = 255;
-    a.target_component = 190;
-    reply(a, command == 1000 ? gimbal_up_ : cam_up_);
+    a.target_component = std::to_underlying(protocol::MavComponent::MISSIONPLANNER);
+    reply(a, command == std::to_underlying(MavCmd::DO_GIMBAL_MANAGER_PITCHYAW) ? gimbal_up_ : cam_up_);
   }
   void send_param(std::size_t i) {
     msg::ParamValue v;
     skytrack::protocol::wire::set_text(v.param_id, params_[i].first);
     v.param_value = params_[i].second;
-    v.param_type = 9;
+    v.param_type = std::to_underlying(protocol::MavParamType::REAL32);
     v.param_count = static_cast<std::uint16_t>(params_.size());
     v.param_index = static_cast<std::uint16_t>(i);
     reply(v, cam_up_);
@@ -93,7 +98,7 @@ class Peer {
   std::optional<skytrack::protocol::Verifier> verifier_;
   std::optional<skytrack::protocol::Signer> up_signer_, down_signer_;
   skytrack::transfer::TemplateReceiver templates_;
-  std::uint8_t state_ = 0;  // SKYTRACK_TRACKER_STATE
+  State state_ = State::IDLE;
   Clock::time_point acquire_until_{};
   std::uint32_t frame_id_ = 1000;
   std::deque<std::uint32_t> sent_frames_;
@@ -109,33 +114,35 @@ void Peer::on_command(const msg::CommandLong& c) {
   note("COMMAND " + std::to_string(c.command) + " confirmation=" + std::to_string(c.confirmation) + " target=" +
        std::to_string(c.target_component) + " p1=" + std::to_string(c.param1) + " p2=" + std::to_string(c.param2));
   if (commands_seen_++ < o_.drop_commands) return;
-  switch (c.command) {
-    case 512: {  // REQUEST_MESSAGE
-      ack(c.command, 0);
-      if (static_cast<int>(c.param1) == 259) {
+  switch (static_cast<MavCmd>(c.command)) {
+    case MavCmd::REQUEST_MESSAGE: {
+      ack(c.command, MavResult::ACCEPTED);
+      if (static_cast<std::uint32_t>(c.param1) == msg::CameraInformation::ID) {
         msg::CameraInformation ci;
-        ci.flags = 512 | 1024;  // HAS_TRACKING_POINT | HAS_TRACKING_RECTANGLE
+        ci.flags = std::to_underlying(protocol::CameraCapFlags::HAS_TRACKING_POINT) |
+                   std::to_underlying(protocol::CameraCapFlags::HAS_TRACKING_RECTANGLE);
         ci.resolution_h = 320;
         ci.resolution_v = 240;
         reply(ci, cam_up_);
       }
       break;
     }
-    case 2004: case 2005:  // CAMERA_TRACK_POINT / RECTANGLE
-      ack(c.command, 0);
-      state_ = 1;
+    case MavCmd::CAMERA_TRACK_POINT:
+    case MavCmd::CAMERA_TRACK_RECTANGLE:
+      ack(c.command, MavResult::ACCEPTED);
+      state_ = State::ACQUIRING;
       acquire_until_ = Clock::now() + 500ms;
       break;
-    case 2010:
-      ack(c.command, 0);
-      state_ = 0;
+    case MavCmd::CAMERA_STOP_TRACKING:
+      ack(c.command, MavResult::ACCEPTED);
+      state_ = State::IDLE;
       break;
-    case 1000:
-      ack(c.command, 0);
+    case MavCmd::DO_GIMBAL_MANAGER_PITCHYAW:
+      ack(c.command, MavResult::ACCEPTED);
       if (std::isfinite(c.param1)) pitch_deg_ = c.param1;
       if (std::isfinite(c.param2)) yaw_deg_ = c.param2;
       break;
-    default: ack(c.command, 3); break;  // UNSUPPORTED
+    default: ack(c.command, MavResult::UNSUPPORTED); break;
   }
 }
 
@@ -174,9 +181,10 @@ void Peer::on_frame(const skytrack::protocol::Frame& f) {
     r.request_id = s->request_id;
     r.frame_id = s->frame_id;
     const bool known = std::find(sent_frames_.begin(), sent_frames_.end(), s->frame_id) != sent_frames_.end();
-    r.result = known ? 0 : 1;  // ACCEPTED / UNKNOWN_FRAME
+    r.result = std::to_underlying(known ? protocol::SkytrackSelectionStatus::ACCEPTED
+                                        : protocol::SkytrackSelectionStatus::UNKNOWN_FRAME);
     if (known) {
-      state_ = 1;
+      state_ = State::ACQUIRING;
       acquire_until_ = now + 300ms;
     }
     reply(r, cam_up_);
@@ -187,8 +195,8 @@ void Peer::on_frame(const skytrack::protocol::Frame& f) {
     if (auto img = templates_.take_completed()) {
       note("TEMPLATE " + std::to_string(img->width) + "x" + std::to_string(img->height) + " bytes=" +
            std::to_string(img->bytes.size()));
-      reply(templates_.finish(skytrack::protocol::SkytrackTransferStatus::COMPLETE), cam_up_);
-      state_ = 1;
+      reply(templates_.finish(protocol::SkytrackTransferStatus::COMPLETE), cam_up_);
+      state_ = State::ACQUIRING;
       acquire_until_ = now + 300ms;
     }
   } else if (auto mc = f.as<msg::GimbalManagerSetManualControl>()) {
@@ -214,15 +222,15 @@ void Peer::on_frame(const skytrack::protocol::Frame& f) {
 }
 
 void Peer::periodic(Clock::time_point now) {
-  if (state_ == 1 && now >= acquire_until_) state_ = 2;
+  if (state_ == State::ACQUIRING && now >= acquire_until_) state_ = State::TRACKING;
   if (now - last_hb_ >= 1s) {
     last_hb_ = now;
     msg::Heartbeat hb;
-    hb.type = 30;  // CAMERA
-    hb.autopilot = 8;
-    hb.system_status = 4;
+    hb.type = std::to_underlying(protocol::MavType::CAMERA);
+    hb.autopilot = std::to_underlying(protocol::MavAutopilot::INVALID);
+    hb.system_status = std::to_underlying(protocol::MavState::ACTIVE);
     down(hb, cam_);
-    hb.type = 26;  // GIMBAL
+    hb.type = std::to_underlying(protocol::MavType::GIMBAL);
     down(hb, gimbal_);
   }
   if (o_.mode == "deaf") return;
@@ -232,10 +240,10 @@ void Peer::periodic(Clock::time_point now) {
     const double t = std::chrono::duration<double>(now.time_since_epoch()).count();
     msg::SkytrackTrackerStatus s;
     s.frame_id = frame_id_;
-    s.state = state_;
+    s.state = std::to_underlying(state_);
     s.frame_width = 320;
     s.frame_height = 240;
-    const bool found = state_ == 2;
+    const bool found = state_ == State::TRACKING;
     s.x = found ? static_cast<float>(160 + 4 * std::sin(t)) : std::nanf("");
     s.y = found ? static_cast<float>(120 + 3 * std::cos(t)) : std::nanf("");
     s.box_width = 36;
@@ -249,7 +257,7 @@ void Peer::periodic(Clock::time_point now) {
     s.window_height = 60;
     s.fps = 25;
     s.latency_ms = 40;
-    s.mode = found ? 3 : 0;
+    s.mode = std::to_underlying(found ? protocol::SkytrackMode::OPERATOR : protocol::SkytrackMode::IDLE);
     down(s, cam_);
   }
   if (now - last_frame_ >= 500ms) {
@@ -271,13 +279,13 @@ void Peer::periodic(Clock::time_point now) {
     const double p = pitch_deg_ * M_PI / 180 / 2, yw = yaw_deg_ * M_PI / 180 / 2;
     a.q = {static_cast<float>(std::cos(p) * std::cos(yw)), static_cast<float>(-std::sin(p) * std::sin(yw)),
            static_cast<float>(std::sin(p) * std::cos(yw)), static_cast<float>(std::cos(p) * std::sin(yw))};
-    a.gimbal_device_id = 154;
+    a.gimbal_device_id = std::to_underlying(protocol::MavComponent::GIMBAL);
     down(a, gimbal_);
   }
   if (now - last_stats_ >= 1s) {
     last_stats_ = now;
     msg::SkytrackLinkStats st;
-    st.link = 0;
+    st.link = std::to_underlying(protocol::SkytrackLinkId::UPLINK);
     st.rx_rejected = rejected_;
     down(st, cam_);
   }

@@ -3,6 +3,7 @@
 // plays an attacker on the same UDP port — frames with the wrong key, unsigned frames and replayed
 // genuine frames — and then, as the control that shows the port reaches the ground station at all, one
 // correctly signed frame.
+#include <utility>
 #include <fstream>
 #include <regex>
 #include <stdexcept>
@@ -47,10 +48,11 @@ std::unique_ptr<link::UdpTransport> socket_to(std::uint16_t port) { return skytr
 
 // A telemetry picture nothing genuine sends: LOST at 99 fps on frame 999999, the gimbal at yaw 90 deg,
 // and a warning in the event log.
-msg::SkytrackTrackerStatus forged_status(std::uint32_t frame_id, std::uint8_t state = 4 /* LOST */) {
+msg::SkytrackTrackerStatus forged_status(std::uint32_t frame_id,
+                                         protocol::SkytrackTrackerState state = protocol::SkytrackTrackerState::LOST) {
   msg::SkytrackTrackerStatus s;
   s.frame_id = frame_id;
-  s.state = state;
+  s.state = std::to_underlying(state);
   s.frame_width = 320;
   s.frame_height = 240;
   s.x = 5;
@@ -121,7 +123,8 @@ TEST_F(DownlinkSigning, ForgedTelemetryChangesNothingShownOrRecordedAndIsCounted
   // The control: the same kind of frame, signed with the real key on a fresh stream (link 9), now.
   auto good_signer = std::move(*protocol::Signer::create(key, 9, clock));
   protocol::Encoder good_cam{1, 100, &good_signer};
-  (void)attacker->write(good_cam.encode(forged_status(kControlFrameId, 3 /* COASTING */)).span());
+  const auto control = forged_status(kControlFrameId, protocol::SkytrackTrackerState::COASTING);
+  (void)attacker->write(good_cam.encode(control).span());
   std::this_thread::sleep_for(500ms);
   t.keys({"q"});
   ASSERT_TRUE(t.wait_exit(20s)) << t.screen();
@@ -215,7 +218,7 @@ TEST_F(DownlinkSigning, ARestartedGroundStationStillRefusesAReplayOfWhatItAccept
   auto signer = std::move(*protocol::Signer::create(key, 9, clock));
   protocol::Encoder cam{1, 100, &signer};
   constexpr std::uint32_t kCaptured = 777001;
-  const auto captured = cam.encode(forged_status(kCaptured, 3 /* COASTING */));
+  const auto captured = cam.encode(forged_status(kCaptured, protocol::SkytrackTrackerState::COASTING));
 
   // Runs the mission; while it holds, sends `frames`; returns the session's telemetry.csv.
   int run_no = 0;
@@ -238,7 +241,7 @@ TEST_F(DownlinkSigning, ARestartedGroundStationStillRefusesAReplayOfWhatItAccept
       << "the genuine frame was not accepted by the first run: the test cannot tell anything";
 
   constexpr std::uint32_t kFresh = 777002;  // the control of the second run: a later frame of that stream
-  const auto fresh = cam.encode(forged_status(kFresh, 3));
+  const auto fresh = cam.encode(forged_status(kFresh, protocol::SkytrackTrackerState::COASTING));
   const std::vector<std::uint8_t> fresh_bytes(fresh.span().begin(), fresh.span().end());
   const std::string second = run_with({captured_bytes, fresh_bytes});
   EXPECT_EQ(second.find("," + std::to_string(kCaptured) + ","), std::string::npos)

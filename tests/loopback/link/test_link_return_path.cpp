@@ -5,6 +5,7 @@
 // good MAVLink checksum.
 #include <gtest/gtest.h>
 
+#include <utility>
 #include <csignal>
 #include <iostream>
 #include <random>
@@ -76,8 +77,8 @@ std::vector<std::uint8_t> garbage(std::mt19937& rng) {
 
 msg::Heartbeat gcs_heartbeat() {
   msg::Heartbeat hb{};
-  hb.type = 6;
-  hb.autopilot = 8;
+  hb.type = std::to_underlying(protocol::MavType::GCS);
+  hb.autopilot = std::to_underlying(protocol::MavAutopilot::INVALID);
   return hb;
 }
 

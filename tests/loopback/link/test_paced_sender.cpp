@@ -6,6 +6,7 @@
 // random moments; seeded, seed printed).
 #include <gtest/gtest.h>
 
+#include <utility>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -30,7 +31,7 @@ namespace msg = skytrack::protocol::msg;
 namespace {
 
 constexpr std::uint8_t kSystem = 255;
-constexpr std::uint8_t kComponent = 190;
+constexpr std::uint8_t kComponent = std::to_underlying(protocol::MavComponent::MISSIONPLANNER);
 
 struct Received {
   std::uint64_t frames = 0;
@@ -78,7 +79,7 @@ Received run(FakeClock& clock, sl::EventLoop& loop, sl::UdpTransport& rx, const 
     }
     if (ms % 1000 == 0) {
       msg::Heartbeat hb{};
-      hb.type = 6;
+      hb.type = std::to_underlying(protocol::MavType::GCS);
       queue(Priority::command, protocol::Message{hb});
       queue(Priority::command, protocol::Message{msg::Timesync{}});
     }
@@ -89,7 +90,7 @@ Received run(FakeClock& clock, sl::EventLoop& loop, sl::UdpTransport& rx, const 
     }
     if (rng() % 200 == 0) {
       msg::CommandLong cmd{};
-      cmd.command = 512;
+      cmd.command = std::to_underlying(protocol::MavCmd::REQUEST_MESSAGE);
       cmd.param1 = static_cast<float>(ms);
       queue(Priority::command, protocol::Message{cmd});
     }

@@ -5,6 +5,7 @@
 // SKYTRACK_TEMPLATE_BEGIN's frame_id and box) is scaled to its box and searched for around that place.
 #include <gtest/gtest.h>
 
+#include <utility>
 #include <csignal>
 #include <fstream>
 #include <iostream>
@@ -126,7 +127,8 @@ TEST(TemplatePlacement, APlacedHalfSizePatchIsScaledToItsBoxAndSearchedAroundIt)
   upload(peer, img, 31, transfer::UploadState::Complete, protocol::SkytrackTransferStatus::IN_PROGRESS,
          placed);
   const auto first = peer.wait_message<protocol::msg::SkytrackTrackerStatus>(
-      10s, [](const auto& s) { return s.template_source == 2; }, from);
+      10s, [](const auto& s) { return s.template_source == std::to_underlying(protocol::SkytrackTemplateSource::UPLOAD); },
+      from);
   ASSERT_TRUE(first) << "the placed template was not taken";
   std::cout << "placed at " << box->x << "," << box->y << " " << box->width << "x" << box->height
             << " (patch " << img.width << "x" << img.height << "): first search window " << first->window_x << ","
@@ -135,7 +137,12 @@ TEST(TemplatePlacement, APlacedHalfSizePatchIsScaledToItsBoxAndSearchedAroundIt)
   EXPECT_LT(first->window_width * first->window_height, 640 * 480 / 2) << "the whole frame was searched";
   EXPECT_NEAR(first->box_width, box->width, 0.2 * box->width) << "the patch was not scaled to its box";
   EXPECT_TRUE(peer.wait_message<protocol::msg::SkytrackTrackerStatus>(
-      10s, [](const auto& s) { return s.state == 2 && s.template_source == 2; }, from))
+      10s,
+      [](const auto& s) {
+        return s.state == std::to_underlying(protocol::SkytrackTrackerState::TRACKING) &&
+               s.template_source == std::to_underlying(protocol::SkytrackTemplateSource::UPLOAD);
+      },
+      from))
       << "never TRACKING the placed template";
 }
 

@@ -129,7 +129,7 @@ std::vector<std::string> link_argv(const UploadRun& run, std::uint16_t link_a, s
 // One period of both sides' chatter (UploadRun::chatter_period says what and at which priority).
 void send_chatter(protocol::PacedSender& uplink, protocol::PacedSender& downlink) {
   msg::Heartbeat hb{};
-  hb.type = 6;  // MAV_TYPE_GCS
+  hb.type = std::to_underlying(protocol::MavType::GCS);
   (void)uplink.send(kGcsComponent, hb, link::Priority::command);
   msg::GimbalManagerSetManualControl sp{};
   sp.target_system = kPayloadSystem;
@@ -137,7 +137,7 @@ void send_chatter(protocol::PacedSender& uplink, protocol::PacedSender& downlink
   sp.pitch_rate = 0.1F;
   (void)uplink.send(kGcsComponent, sp, link::Priority::setpoint);
   msg::Heartbeat camera{};
-  camera.type = 30;  // MAV_TYPE_CAMERA
+  camera.type = std::to_underlying(protocol::MavType::CAMERA);
   (void)downlink.send(kCameraComponent, camera, link::Priority::setpoint);
   (void)downlink.send(kGimbalComponent, msg::Heartbeat{}, link::Priority::setpoint);
   (void)downlink.send(kCameraComponent, msg::CameraTrackingImageStatus{}, link::Priority::bulk);

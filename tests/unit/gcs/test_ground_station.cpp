@@ -236,7 +236,10 @@ TEST_F(Station, SlowLinkSummaryShowsCoastingAndSearchingWhenTheDownlinkIsOut) {
 std::vector<msg::CommandLong> video_requests(const std::vector<msg::CommandLong>& sent) {
   std::vector<msg::CommandLong> v;
   for (const auto& c : sent) {
-    if (c.command == 512 && c.param1 == 269.0f) v.push_back(c);  // REQUEST_MESSAGE(VIDEO_STREAM_INFORMATION)
+    if (c.command == std::to_underlying(protocol::MavCmd::REQUEST_MESSAGE) &&
+        c.param1 == static_cast<float>(protocol::msg::VideoStreamInformation::ID)) {
+      v.push_back(c);
+    }
   }
   return v;
 }

@@ -8,8 +8,8 @@ namespace {
 
 AnnouncedStream udp_stream(std::string uri) {
   AnnouncedStream a;
-  a.type = 1;  // VIDEO_STREAM_TYPE_RTPUDP
-  a.encoding = 1;
+  a.type = std::to_underlying(protocol::VideoStreamType::RTPUDP);
+  a.encoding = std::to_underlying(protocol::VideoStreamEncoding::H264);
   a.running = true;
   a.uri = std::move(uri);
   return a;
@@ -53,7 +53,7 @@ TEST(LiveVideoUri, WhatCannotBePlayedIsSaidAndNothingIsOpened) {
   ASSERT_FALSE(r.has_value());
   EXPECT_NE(r.error().find("not usable"), std::string::npos) << r.error();
   AnnouncedStream mpeg_ts = rtsp;
-  mpeg_ts.type = 3;
+  mpeg_ts.type = std::to_underlying(protocol::VideoStreamType::MPEG_TS);
   EXPECT_FALSE(live_video_uri(c, mpeg_ts).has_value());
 }
 

@@ -5,6 +5,7 @@ skytrack_test(NAME unit_payload
   LABELS unit)
 skytrack_test(NAME unit_payload_gimbal_roles
   SOURCES test_gimbal_roles.cpp test_command_coverage.cpp test_video_messages.cpp test_stored_template.cpp
+          test_tracker_state_wire.cpp
   LIBS skytrack::payload_app skytrack::testsupport
   LABELS unit)
 # The payload station (station.hpp) with no sockets, on a FakeClock, in front of the real frame loop.

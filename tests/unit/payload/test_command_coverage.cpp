@@ -19,6 +19,9 @@ namespace {
 
 using protocol::MavCmd;
 using protocol::MavResult;
+namespace msg = protocol::msg;
+// Message ids as the params of REQUEST_MESSAGE / SET_MESSAGE_INTERVAL carry them.
+constexpr float id_param(std::uint32_t id) { return static_cast<float>(id); }
 
 const MonoTime t0{std::chrono::seconds{50}};
 
@@ -41,8 +44,9 @@ std::map<std::uint16_t, std::string> dialect_commands() {
 // A valid parameter set for each handled command (so that "handled" is not mistaken for "refused").
 std::array<float, 7> valid_params(MavCmd c) {
   switch (c) {
-    case MavCmd::REQUEST_MESSAGE: return {259, 0, 0, 0, 5, 6, 0};  // params 5, 6 unused: they show a mix-up
-    case MavCmd::SET_MESSAGE_INTERVAL: return {285, 100000, 0, 0, 0, 0, 0};
+    case MavCmd::REQUEST_MESSAGE:  // params 5, 6 unused: they show a mix-up
+      return {id_param(msg::CameraInformation::ID), 0, 0, 0, 5, 6, 0};
+    case MavCmd::SET_MESSAGE_INTERVAL: return {id_param(msg::GimbalDeviceAttitudeStatus::ID), 100000, 0, 0, 0, 0, 0};
     case MavCmd::DO_GIMBAL_MANAGER_PITCHYAW: return {-10, 20, std::nanf(""), std::nanf(""), 16, 0, 154};
     case MavCmd::DO_GIMBAL_MANAGER_CONFIGURE: return {-2, -2, -1, -1, 0, 0, 0};
     case MavCmd::CAMERA_TRACK_POINT: return {0.3F, 0.6F, 0.05F, 0, 0, 0, 0};
@@ -59,7 +63,9 @@ std::uint8_t component_for(MavCmd c) {
 
 CommandTable table(bool manager = true) {
   return CommandTable{Identity{1, 100, 154},
-                      {.requestable = {259, 283}, .streamable = {285}, .gimbal_manager = manager}};
+                      {.requestable = {msg::CameraInformation::ID, msg::GimbalDeviceInformation::ID},
+                       .streamable = {msg::GimbalDeviceAttitudeStatus::ID},
+                       .gimbal_manager = manager}};
 }
 
 protocol::msg::CommandInt as_int(std::uint16_t command, const std::array<float, 7>& p, std::uint8_t component) {

@@ -10,12 +10,21 @@ namespace {
 
 using protocol::MavCmd;
 using protocol::MavResult;
+namespace msg = protocol::msg;
+// Message ids as the params of REQUEST_MESSAGE / SET_MESSAGE_INTERVAL carry them.
+constexpr float id_param(std::uint32_t id) { return static_cast<float>(id); }
+constexpr std::uint32_t kCameraInfo = msg::CameraInformation::ID;
+constexpr std::uint32_t kManagerInfo = msg::GimbalManagerInformation::ID;
+constexpr std::uint32_t kDeviceInfo = msg::GimbalDeviceInformation::ID;
+constexpr std::uint32_t kAttitude = msg::GimbalDeviceAttitudeStatus::ID;
+constexpr float kAutopilotVersion = 148;  // AUTOPILOT_VERSION: not in the dialect, so never requestable
 
 using namespace std::chrono_literals;
 
 CommandTable make_table() {
   return CommandTable{Identity{1, 100, 154},
-                      {.requestable = {259, 280, 283}, .streamable = {0, 285, 275, 60003}}};
+                      {.requestable = {kCameraInfo, kManagerInfo, kDeviceInfo},
+                       .streamable = {msg::Heartbeat::ID, kAttitude, msg::CameraTrackingImageStatus::ID, 60003}}};
 }
 
 CommandLong cmd(MavCmd c, std::array<float, 7> p = {}, std::uint8_t comp = 100) {
@@ -82,22 +91,22 @@ TEST(CommandTable, GimbalPitchYawInRadiansFromTheGimbalComponent) {
 
 TEST(CommandTable, RequestMessageForInformationMessages) {
   auto t = make_table();
-  for (float id : {259.0F, 280.0F, 283.0F, 285.0F}) {
+  for (float id : {id_param(kCameraInfo), id_param(kManagerInfo), id_param(kDeviceInfo), id_param(kAttitude)}) {
     const auto d = t.decide(cmd(MavCmd::REQUEST_MESSAGE, {id}, 0), t0);
     EXPECT_EQ(d.result, MavResult::ACCEPTED) << id;
     EXPECT_EQ(std::get<RequestMessage>(*d.action).message_id, static_cast<std::uint32_t>(id));
   }
-  EXPECT_EQ(t.decide(cmd(MavCmd::REQUEST_MESSAGE, {148.0F}, 0), t0).result, MavResult::UNSUPPORTED);
+  EXPECT_EQ(t.decide(cmd(MavCmd::REQUEST_MESSAGE, {kAutopilotVersion}, 0), t0).result, MavResult::UNSUPPORTED);
 }
 
 TEST(CommandTable, SetMessageIntervalOnlyForStreams) {
   auto t = make_table();
-  const auto d = t.decide(cmd(MavCmd::SET_MESSAGE_INTERVAL, {285.0F, 50000.0F}), t0);
+  const auto d = t.decide(cmd(MavCmd::SET_MESSAGE_INTERVAL, {id_param(kAttitude), 50000.0F}), t0);
   EXPECT_EQ(d.result, MavResult::ACCEPTED);
   EXPECT_DOUBLE_EQ(std::get<SetMessageInterval>(*d.action).interval_us, 50000.0);
-  EXPECT_EQ(t.decide(cmd(MavCmd::SET_MESSAGE_INTERVAL, {259.0F, 50000.0F}), t0).result,
+  EXPECT_EQ(t.decide(cmd(MavCmd::SET_MESSAGE_INTERVAL, {id_param(kCameraInfo), 50000.0F}), t0).result,
             MavResult::UNSUPPORTED);
-  EXPECT_EQ(t.decide(cmd(MavCmd::SET_MESSAGE_INTERVAL, {285.0F, -5.0F}), t0).result, MavResult::DENIED);
+  EXPECT_EQ(t.decide(cmd(MavCmd::SET_MESSAGE_INTERVAL, {id_param(kAttitude), -5.0F}), t0).result, MavResult::DENIED);
 }
 
 TEST(CommandTable, UnknownCommandsAreUnsupported) {

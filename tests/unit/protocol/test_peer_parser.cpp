@@ -3,6 +3,7 @@
 // complete — and so be credited with — the peer's frame).
 #include <gtest/gtest.h>
 
+#include <utility>
 #include <vector>
 
 #include "skytrack/protocol/frame.hpp"
@@ -15,9 +16,9 @@ namespace msg = skytrack::protocol::msg;
 
 namespace {
 std::vector<std::uint8_t> heartbeat_bytes() {
-  Encoder e{255, 190};
+  Encoder e{255, std::to_underlying(skytrack::protocol::MavComponent::MISSIONPLANNER)};
   msg::Heartbeat hb{};
-  hb.type = 6;
+  hb.type = std::to_underlying(skytrack::protocol::MavType::GCS);
   const auto f = e.encode(hb);
   return {f.bytes.begin(), f.bytes.begin() + static_cast<std::ptrdiff_t>(f.size)};
 }
