@@ -25,6 +25,35 @@ function(skytrack_warnings target)
   endif()
 endfunction()
 
+# skytrack_library(NAME name SOURCES ... [INCLUDE dir] [PRIVATE_SRC] [SYSTEM_INCLUDES dir...]
+#                  [PUBLIC lib...] [PRIVATE lib...])
+# The one way to declare a library: the static target skytrack_<name> and its alias skytrack::<name>, its
+# public headers (INCLUDE, default include/ of the calling folder), src/ as a private include folder with
+# PRIVATE_SRC, what it links, and the strict warnings. Anything more (definitions, extra sources) follows the
+# call on skytrack_<name>.
+function(skytrack_library)
+  cmake_parse_arguments(L "PRIVATE_SRC" "NAME;INCLUDE" "SOURCES;SYSTEM_INCLUDES;PUBLIC;PRIVATE" ${ARGN})
+  if(NOT L_NAME OR NOT L_SOURCES)
+    message(FATAL_ERROR "skytrack_library: give NAME and SOURCES")
+  endif()
+  if(NOT L_INCLUDE)
+    set(L_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  endif()
+  set(target skytrack_${L_NAME})
+  add_library(${target} STATIC ${L_SOURCES})
+  add_library(skytrack::${L_NAME} ALIAS ${target})
+  if(L_PRIVATE_SRC)
+    target_include_directories(${target} PUBLIC ${L_INCLUDE} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  else()
+    target_include_directories(${target} PUBLIC ${L_INCLUDE})
+  endif()
+  if(L_SYSTEM_INCLUDES)
+    target_include_directories(${target} SYSTEM PUBLIC ${L_SYSTEM_INCLUDES})
+  endif()
+  target_link_libraries(${target} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  skytrack_warnings(${target})
+endfunction()
+
 # The test executables' own sources (not the product code they test, which keeps the build type's flags):
 # GoogleTest's macros and the system-test harness are most of the build, and at -O1 without debug info a
 # test source compiles in about half the time of -O2 -g (test_restart_e2e.cpp: 11 s instead of 21 s).

@@ -5,11 +5,9 @@ find_package(fmt REQUIRED)
 pkg_check_modules(CHAFA REQUIRED IMPORTED_TARGET chafa)
 pkg_check_modules(NCURSESW REQUIRED IMPORTED_TARGET ncursesw)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs highgui)
-add_library(skytrack_gcs_console STATIC src/controller.cpp src/frame_renderer.cpp src/terminal_graphics.cpp
-            src/console_ui.cpp src/console_draw.cpp src/view_window.cpp)
-add_library(skytrack::gcs_console ALIAS skytrack_gcs_console)
-target_include_directories(skytrack_gcs_console PUBLIC include PRIVATE src)
-target_link_libraries(skytrack_gcs_console
+skytrack_library(NAME gcs_console PRIVATE_SRC
+  SOURCES src/controller.cpp src/frame_renderer.cpp src/terminal_graphics.cpp src/console_ui.cpp
+          src/console_draw.cpp src/view_window.cpp
   PUBLIC skytrack::gcs_client skytrack::gcs_joystick skytrack::gcs_session opencv_core
-  PRIVATE fmt::fmt PkgConfig::CHAFA PkgConfig::NCURSESW opencv_imgproc opencv_imgcodecs opencv_highgui skytrack::gcs_runner)
-skytrack_warnings(skytrack_gcs_console)
+  PRIVATE fmt::fmt PkgConfig::CHAFA PkgConfig::NCURSESW opencv_imgproc opencv_imgcodecs opencv_highgui
+          skytrack::gcs_runner)

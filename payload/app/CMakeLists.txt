@@ -5,15 +5,11 @@
 #   skytrack-payload       — the program (built when the libraries it wires exist)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
-add_library(skytrack_payload_core STATIC
-  src/config.cpp src/frame_ring.cpp src/param_table.cpp src/message_scheduler.cpp src/commands.cpp
-  src/watchdogs.cpp src/mode_logic.cpp src/loop_stats.cpp src/tunables.cpp src/camera_backoff.cpp)
-add_library(skytrack::payload_core ALIAS skytrack_payload_core)
-target_include_directories(skytrack_payload_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(skytrack_payload_core PUBLIC skytrack::shared skytrack::protocol skytrack::config skytrack::gimbal
-                      skytrack::tracking skytrack::video skytrack::camera opencv_core opencv_imgproc)
-skytrack_warnings(skytrack_payload_core)
+skytrack_library(NAME payload_core PRIVATE_SRC
+  SOURCES src/config.cpp src/frame_ring.cpp src/param_table.cpp src/message_scheduler.cpp src/commands.cpp
+          src/watchdogs.cpp src/mode_logic.cpp src/loop_stats.cpp src/tunables.cpp src/camera_backoff.cpp
+  PUBLIC skytrack::shared skytrack::protocol skytrack::config skytrack::gimbal skytrack::tracking skytrack::video
+         skytrack::camera opencv_core opencv_imgproc)
 
 # The wiring: built once the libraries it wires exist (they are written in parallel).
 set(_payload_deps skytrack::protocol skytrack::transfer skytrack::config skytrack::tracking skytrack::gimbal
@@ -28,15 +24,12 @@ endforeach()
 if(_payload_have_all)
   find_package(CLI11 REQUIRED)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-  add_library(skytrack_payload_app STATIC src/frame_loop.cpp src/frame_loop_output.cpp src/frame_loop_templates.cpp
-                                         src/telemetry.cpp src/ground_link.cpp src/station.cpp src/station_commands.cpp
-                                         src/station_params.cpp src/station_templates.cpp src/station_selections.cpp
-                                         src/station_telemetry.cpp src/station_gimbal.cpp src/gimbal_roles.cpp
-                                         src/video_messages.cpp src/stored_template.cpp)
-  add_library(skytrack::payload_app ALIAS skytrack_payload_app)
-  target_include_directories(skytrack_payload_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(skytrack_payload_app PUBLIC skytrack::payload_core ${_payload_deps} opencv_imgcodecs)
-  skytrack_warnings(skytrack_payload_app)
+  skytrack_library(NAME payload_app
+    SOURCES src/frame_loop.cpp src/frame_loop_output.cpp src/frame_loop_templates.cpp src/telemetry.cpp
+            src/ground_link.cpp src/station.cpp src/station_commands.cpp src/station_params.cpp
+            src/station_templates.cpp src/station_selections.cpp src/station_telemetry.cpp src/station_gimbal.cpp
+            src/gimbal_roles.cpp src/video_messages.cpp src/stored_template.cpp
+    PUBLIC skytrack::payload_core ${_payload_deps} opencv_imgcodecs)
 
   add_executable(skytrack-payload src/main.cpp src/exit_report.cpp src/options.cpp)
   target_link_libraries(skytrack-payload PRIVATE skytrack::payload_app CLI11::CLI11)

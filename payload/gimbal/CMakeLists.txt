@@ -13,19 +13,11 @@ endif()
 if(SKYTRACK_WITH_SOCKETCAN)
   list(APPEND SKYTRACK_GIMBAL_SOURCES src/socketcan_bus.cpp)
 endif()
-add_library(skytrack_gimbal STATIC ${SKYTRACK_GIMBAL_SOURCES})
-add_library(skytrack::gimbal ALIAS skytrack_gimbal)
-target_include_directories(skytrack_gimbal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(skytrack_gimbal PUBLIC skytrack::shared)
+skytrack_library(NAME gimbal PRIVATE_SRC SOURCES ${SKYTRACK_GIMBAL_SOURCES} PUBLIC skytrack::shared)
 if(SKYTRACK_WITH_SOCKETCAN)
   target_compile_definitions(skytrack_gimbal PUBLIC SKYTRACK_GIMBAL_SOCKETCAN=1)
 endif()
-skytrack_warnings(skytrack_gimbal)
 
 # Simulated devices for functional tests: a FAULHABER RS232 controller and a CiA 402 drive.
-add_library(skytrack_gimbal_testing STATIC testing/src/faulhaber_sim.cpp testing/src/cia402_sim.cpp)
-add_library(skytrack::gimbal_testing ALIAS skytrack_gimbal_testing)
-target_include_directories(skytrack_gimbal_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testing/include)
-target_link_libraries(skytrack_gimbal_testing PUBLIC skytrack::gimbal)
-skytrack_warnings(skytrack_gimbal_testing)
+skytrack_library(NAME gimbal_testing SOURCES testing/src/faulhaber_sim.cpp testing/src/cia402_sim.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/testing/include PUBLIC skytrack::gimbal)

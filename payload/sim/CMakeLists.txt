@@ -1,15 +1,11 @@
 # skytrack::sim — the simulated world (ground map, moving target, decoys, effects) and its ground truth.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
-add_library(skytrack_sim STATIC
-  src/config.cpp src/config_yaml.cpp src/path.cpp src/procedural.cpp src/effects.cpp src/simulator.cpp
-  src/truth.cpp)
-add_library(skytrack::sim ALIAS skytrack_sim)
-target_include_directories(skytrack_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_include_directories(skytrack_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(skytrack_sim PUBLIC skytrack::shared skytrack::config opencv_core opencv_imgproc
-                      PRIVATE opencv_imgcodecs)
-skytrack_warnings(skytrack_sim)
+skytrack_library(NAME sim PRIVATE_SRC
+  SOURCES src/config.cpp src/config_yaml.cpp src/path.cpp src/procedural.cpp src/effects.cpp src/simulator.cpp
+          src/truth.cpp
+  SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS}
+  PUBLIC skytrack::shared skytrack::config opencv_core opencv_imgproc
+  PRIVATE opencv_imgcodecs)
 
 find_package(CLI11 REQUIRED)
 add_executable(skytrack-sim-snapshot tools/snapshot.cpp)

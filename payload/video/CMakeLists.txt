@@ -5,10 +5,6 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GST_VIDEO REQUIRED IMPORTED_TARGET gstreamer-1.0 gstreamer-app-1.0 gstreamer-rtsp-server-1.0)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
-add_library(skytrack_video STATIC src/config.cpp src/stream.cpp src/rtsp_server.cpp)
-add_library(skytrack::video ALIAS skytrack_video)
-target_include_directories(skytrack_video PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(skytrack_video PUBLIC skytrack::camera skytrack::shared opencv_core
-                      PRIVATE skytrack::videolink PkgConfig::GST_VIDEO opencv_imgproc)
-skytrack_warnings(skytrack_video)
+skytrack_library(NAME video PRIVATE_SRC SOURCES src/config.cpp src/stream.cpp src/rtsp_server.cpp
+  PUBLIC skytrack::camera skytrack::shared opencv_core
+  PRIVATE skytrack::videolink PkgConfig::GST_VIDEO opencv_imgproc)

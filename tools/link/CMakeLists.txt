@@ -1,11 +1,9 @@
 # skytrack::linkemu — the emulator's pure parts (frame scanner, fault model, config) and the relay;
 # skytrack-link — its program. The library links skytrack::shared and skytrack::config only (never
 # protocol/); the program adds protocol/ for its return-path gate (checksums and signatures, frame_gate.cpp).
-add_library(skytrack_linkemu STATIC src/frame_scanner.cpp src/fault_model.cpp src/byte_faults.cpp src/emulator_config.cpp src/relay.cpp)
-add_library(skytrack::linkemu ALIAS skytrack_linkemu)
-target_include_directories(skytrack_linkemu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(skytrack_linkemu PUBLIC skytrack::shared skytrack::config)
-skytrack_warnings(skytrack_linkemu)
+skytrack_library(NAME linkemu
+  SOURCES src/frame_scanner.cpp src/fault_model.cpp src/byte_faults.cpp src/emulator_config.cpp src/relay.cpp
+  PUBLIC skytrack::shared skytrack::config)
 
 find_package(CLI11 REQUIRED)
 add_executable(skytrack-link src/main.cpp src/frame_gate.cpp)
