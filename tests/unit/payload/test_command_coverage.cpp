@@ -11,19 +11,14 @@
 #include <sstream>
 
 #include <skytrack/payload/command_int.hpp>
-#include <skytrack/payload/commands.hpp>
 #include <skytrack/test/paths.hpp>
+
+#include "command_fixture.hpp"
 
 namespace skytrack::payload {
 namespace {
 
-using protocol::MavCmd;
-using protocol::MavResult;
-namespace msg = protocol::msg;
-// Message ids as the params of REQUEST_MESSAGE / SET_MESSAGE_INTERVAL carry them.
-constexpr float id_param(std::uint32_t id) { return static_cast<float>(id); }
-
-const MonoTime t0{std::chrono::seconds{50}};
+using namespace command_test;
 
 // MAV_CMD entries of the dialect's XML files: value → name.
 std::map<std::uint16_t, std::string> dialect_commands() {
@@ -135,12 +130,7 @@ TEST(CommandCoverage, EveryDialectCommandIsHandledOrUnsupportedAsLongAndAsInt) {
 TEST(CommandCoverage, AGimbalDeviceLeavesTheManagerCommandsToItsManager) {
   auto t = table(false);
   for (const auto c : {MavCmd::DO_GIMBAL_MANAGER_PITCHYAW, MavCmd::DO_GIMBAL_MANAGER_CONFIGURE}) {
-    CommandLong x;
-    x.command = static_cast<std::uint16_t>(c);
-    x.param = valid_params(c);
-    x.target_system = 1;
-    x.target_component = 154;
-    EXPECT_EQ(t.decide(x, t0).result, MavResult::UNSUPPORTED) << static_cast<int>(c);
+    EXPECT_EQ(t.decide(cmd(c, valid_params(c), 154), t0).result, MavResult::UNSUPPORTED) << static_cast<int>(c);
   }
 }
 

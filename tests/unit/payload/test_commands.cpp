@@ -3,16 +3,12 @@
 #include <cmath>
 #include <numbers>
 
-#include <skytrack/payload/commands.hpp>
+#include "command_fixture.hpp"
 
 namespace skytrack::payload {
 namespace {
 
-using protocol::MavCmd;
-using protocol::MavResult;
-namespace msg = protocol::msg;
-// Message ids as the params of REQUEST_MESSAGE / SET_MESSAGE_INTERVAL carry them.
-constexpr float id_param(std::uint32_t id) { return static_cast<float>(id); }
+using namespace command_test;
 constexpr std::uint32_t kCameraInfo = msg::CameraInformation::ID;
 constexpr std::uint32_t kManagerInfo = msg::GimbalManagerInformation::ID;
 constexpr std::uint32_t kDeviceInfo = msg::GimbalDeviceInformation::ID;
@@ -27,18 +23,7 @@ CommandTable make_table() {
                        .streamable = {msg::Heartbeat::ID, kAttitude, msg::CameraTrackingImageStatus::ID, 60003}}};
 }
 
-CommandLong cmd(MavCmd c, std::array<float, 7> p = {}, std::uint8_t comp = 100) {
-  CommandLong x;
-  x.command = static_cast<std::uint16_t>(c);
-  x.param = p;
-  x.target_system = 1;
-  x.target_component = comp;
-  x.source_system = 255;
-  x.source_component = 190;
-  return x;
-}
 
-const MonoTime t0{std::chrono::seconds{50}};
 
 TEST(CommandTable, TrackRectangleAcceptedWithinTheImage) {
   auto t = make_table();
