@@ -69,7 +69,7 @@ msg::GimbalDeviceAttitudeStatus forged_attitude() {
 }
 msg::Statustext forged_text() {
   msg::Statustext t;
-  t.severity = 2;
+  t.severity = std::to_underlying(protocol::MavSeverity::CRITICAL);
   protocol::wire::set_text(t.text, "FORGED-EVENT");
   return t;
 }

@@ -66,7 +66,7 @@ TEST(Decode, AcceptsLengthZeroPayloadFromNodeMavlink) {
 TEST(Decode, ZeroFillsTruncatedExtensions) {
   msg::GimbalDeviceAttitudeStatus s;
   s.q = {1.0F, 0.0F, 0.0F, 0.0F};
-  s.flags = 16;
+  s.flags = std::to_underlying(GimbalDeviceFlags::YAW_LOCK);
   s.target_system = 0;
   const auto f = encode(s, FrameHeader{1, 154, 9});
   EXPECT_LT(f.bytes[1], msg::GimbalDeviceAttitudeStatus::MIN_LEN);
