@@ -9,6 +9,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <cstdio>
+
 namespace skytrack::payload {
 namespace {
 
@@ -114,14 +116,14 @@ void FrameLoop::apply_track_command(const TrackCommandRequest& r, const camera::
   emit(CommandDone{r.reply, r.command, ok ? protocol::MavResult::ACCEPTED : protocol::MavResult::FAILED});
 }
 
-void FrameLoop::adopt(tracking::Tracker fresh, TemplateSource source, cv::Size size) {
+void FrameLoop::adopt(tracking::Tracker fresh, TemplateSource source, cv::Size size, std::string_view detail) {
   tracker_ = std::move(fresh);
   tracker_ready_ = true;
   last_result_.reset();
   mode_.engage(source);
   manual_.release();
   law_.reset();
-  emit(StatusDone{make_event(EventKind::template_accepted, size_text(size, source))});
+  emit(StatusDone{make_event(EventKind::template_accepted, size_text(size, source) + std::string{detail})});
 }
 
 void FrameLoop::apply_template(const TemplateRequest& r, const camera::Frame* current) {
@@ -181,7 +183,13 @@ bool FrameLoop::start_placed(const cv::Mat& patch, const TemplatePlacement& at, 
     emit(StatusDone{make_event(EventKind::template_rejected, tracking::to_string(ok.error()))});
     return true;
   }
-  adopt(std::move(fresh), source, patch.size());
+  // Its first search: around the place, as far as the target can have gone (the speed bound, not the
+  // filter's covariance, which over seconds covers the frame).
+  const double margin = search_margin_for(age_s, settings_.selection);
+  fresh.limit_next_margin(margin);
+  char detail[32];  // the event is one STATUSTEXT (50 bytes): "placed ±N px" = its first search's margin
+  std::snprintf(detail, sizeof detail, " placed ±%.0fpx", margin);
+  adopt(std::move(fresh), source, patch.size(), detail);
   if (meta) last_capture_attitude_ = gimbal::Attitude{meta->pan_rad, meta->tilt_rad, 0, 0, meta->capture_time, true};
   return true;
 }

@@ -113,9 +113,13 @@ std::optional<SelectionError> check_template(const cv::Mat& patch, cv::Size fram
   return std::nullopt;
 }
 
+double search_margin_for(double age_s, const SelectionRules& rules) {
+  return rules.min_window_px + rules.max_target_speed_px_s * std::max(0.0, age_s);
+}
+
 cv::Rect search_window_for(const cv::Rect& box, double age_s, cv::Point2d image_shift_px, cv::Size current_size,
                            const SelectionRules& rules) {
-  const double grow = rules.min_window_px + rules.max_target_speed_px_s * std::max(0.0, age_s);
+  const double grow = search_margin_for(age_s, rules);
   const double cx = box.x + box.width / 2.0 + image_shift_px.x;
   const double cy = box.y + box.height / 2.0 + image_shift_px.y;
   const double half_w = box.width / 2.0 + grow;

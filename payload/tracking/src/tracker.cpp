@@ -222,7 +222,9 @@ TrackerImpl::SearchWindow TrackerImpl::search_window(bool capped) {
   const double side = std::max(target.width, target.height);
   const double sd = std::sqrt(std::max(kf_.P()(0, 0), kf_.P()(1, 1)));
   const double floor_px = std::max(params.window_min_margin_px, params.window_min_margin_rel * side);
-  const double cap_px = capped ? params.window_max_margin_rel * side : static_cast<double>(std::max(grey_.cols, grey_.rows));
+  double cap_px = capped ? params.window_max_margin_rel * side : static_cast<double>(std::max(grey_.cols, grey_.rows));
+  if (next_margin_cap_px_ > 0.0) cap_px = std::min(cap_px, next_margin_cap_px_);
+  next_margin_cap_px_ = 0.0;
   w.margin = std::clamp(params.window_sigmas * sd, floor_px, std::max(floor_px, cap_px));
   w.window = cv::Rect(static_cast<int>(std::floor(w.predicted.x - 0.5 * target.width - w.margin)),
                       static_cast<int>(std::floor(w.predicted.y - 0.5 * target.height - w.margin)),
@@ -378,6 +380,7 @@ skytrack::expected<TrackResult, TrackError> Tracker::update(const cv::Mat& frame
   return impl_->update(frame, t_s);
 }
 void Tracker::redetect_next() { impl_->redetect_next(); }
+void Tracker::limit_next_margin(double margin_px) { impl_->limit_next_margin(margin_px); }
 void Tracker::set_scale_hint(double scale) { impl_->set_scale_hint(scale); }
 void Tracker::add_image_shift(cv::Point2d shift_px) { impl_->add_image_shift(shift_px); }
 const Params& Tracker::params() const { return impl_->params; }

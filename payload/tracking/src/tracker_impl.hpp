@@ -48,6 +48,9 @@ class TrackerImpl {
   skytrack::expected<void, TrackError> init_from_template(const cv::Mat& patch, double t_s);
   skytrack::expected<void, TrackError> init_from_template(const cv::Mat& patch, double t_s, cv::Point2d centre_px);
   void redetect_next() { whole_frame_next_ = true; }
+  void limit_next_margin(double margin_px) {
+    if (std::isfinite(margin_px) && margin_px > 0.0) next_margin_cap_px_ = margin_px;
+  }
   skytrack::expected<TrackResult, TrackError> update(const cv::Mat& frame, double t_s);
   void set_scale_hint(double scale);
   void add_image_shift(cv::Point2d shift_px);
@@ -125,6 +128,7 @@ class TrackerImpl {
   KalmanFilter kf_;
   bool initialised_ = false;
   bool whole_frame_next_ = false;
+  double next_margin_cap_px_ = 0.0;  // limit_next_margin(): > 0 bounds the next update's margin
   bool first_update_ = false;  // init() was the last call: Params::fresh_init_periods decides the next one
   cv::Size frame_size_;
   int frame_type_ = -1;

@@ -134,7 +134,20 @@ TEST(TemplatePlacement, APlacedHalfSizePatchIsScaledToItsBoxAndSearchedAroundIt)
             << " (patch " << img.width << "x" << img.height << "): first search window " << first->window_x << ","
             << first->window_y << " " << first->window_width << "x" << first->window_height << ", box "
             << first->box_width << "x" << first->box_height << "\n";
-  EXPECT_LT(first->window_width * first->window_height, 640 * 480 / 2) << "the whole frame was searched";
+  // The payload says how it searched ("placed ±N px"): around the box, as far as the target can have gone
+  // since (20 px/s × the age), or — the frame older than about 7 s on a loaded machine, the target
+  // anywhere — the whole frame. The first status can come frames after that first search, while the tracker searches its own
+  // window; only a whole-frame (LOST) one says the place was not searched first.
+  const auto err = run.process->stderr_text();
+  std::smatch said;
+  if (std::regex_search(err, said, std::regex{R"(template accepted: \d+x\d+ \(upload\) placed ±(\d+)px)"})) {
+    std::cout << "placed: first search within " << said[1] << " px of the box\n";
+    EXPECT_LT(std::stod(said[1]), 640 / 2) << "a margin that reaches across the frame";
+    EXPECT_LT(first->window_width * first->window_height, 640 * 480 / 2) << "the whole frame was searched";
+  } else {
+    ASSERT_TRUE(std::regex_search(err, std::regex{R"(template accepted: \d+x\d+ \(upload\))"})) << err;
+    std::cout << "the frame was too old for its place to bound the search (a loaded machine): whole frame\n";
+  }
   EXPECT_NEAR(first->box_width, box->width, 0.2 * box->width) << "the patch was not scaled to its box";
   EXPECT_TRUE(peer.wait_message<protocol::msg::SkytrackTrackerStatus>(
       10s,

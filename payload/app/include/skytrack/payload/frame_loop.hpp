@@ -94,7 +94,8 @@ class FrameLoop {
   void apply_template(const TemplateRequest& r, const camera::Frame* current);
   bool start_placed(const cv::Mat& patch, const TemplatePlacement& at, const camera::Frame& current, TemplateSource source);
   bool start_on_frame(const cv::Mat& image, const cv::Rect& box, MonoTime capture, TemplateSource source);
-  void adopt(tracking::Tracker fresh, TemplateSource source, cv::Size size);
+  // `detail`: said after the size in the "template accepted" event (how a placed template is searched).
+  void adopt(tracking::Tracker fresh, TemplateSource source, cv::Size size, std::string_view detail = {});
   void track(const camera::Frame& frame, const gimbal::Attitude& att_at_capture);
   void command_gimbal(const camera::Frame* frame, const gimbal::Attitude& att_at_capture);
   [[nodiscard]] gimbal::ControlOutput tracker_output(const camera::Frame* frame, const gimbal::Attitude& att_at_capture,

@@ -122,6 +122,8 @@ struct SelectionCut {
 // rules.max_target_speed_px_s * age on each side, clipped; the whole frame when that left it.
 [[nodiscard]] cv::Rect search_window_for(const cv::Rect& box, double age_s, cv::Point2d image_shift_px,
                                          cv::Size current_size, const SelectionRules& rules);
+// That growth alone: how far (px) a target boxed `age_s` ago can be from where it was.
+[[nodiscard]] double search_margin_for(double age_s, const SelectionRules& rules);
 // A window that large is searched as the whole frame (re-detection: the best match anywhere).
 [[nodiscard]] bool covers_most_of(const cv::Rect& window, cv::Size frame);
 

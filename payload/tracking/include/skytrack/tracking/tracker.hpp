@@ -259,6 +259,10 @@ class Tracker {
   // be anywhere by now (a selection seconds old), where a window around the old place would hold only
   // background, whose best peak the first search (no score history yet) would take.
   void redetect_next();
+  // The next update's search margin (frame px around the target) is at most this: the caller knows how far
+  // the target can have gone (a placed template: its speed bound × the age of the frame it was cut from),
+  // where the Kalman covariance, grown over seconds from the paper's σ, would cover the frame.
+  void limit_next_margin(double margin_px);
   // Scale of the target relative to the template, e.g. from altitude (altitude_at_init / altitude_now).
   void set_scale_hint(double scale);
   // Image motion the gimbal itself causes since the last update (px, added to the next prediction).
