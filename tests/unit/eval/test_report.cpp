@@ -170,6 +170,34 @@ TEST(Runner, MaxFramesStopsEarlyAndLeavesTheRestUnscored) {
   EXPECT_EQ(run->runs[0].update_ms.size(), 3u);
 }
 
+// --occlude-frames: the target's box is painted over for that many frames, which are then unscored. The
+// default preset reports a box in every frame of the sliding target in plain view; hidden for 20 frames,
+// it coasts, then goes LOST (lost_after_misses: 10 frame periods) and reports none.
+TEST(Runner, AnOcclusionHidesTheTargetForItsFramesAndLeavesThemUnscored) {
+  skytrack::test::TempDir root;
+  const auto sequence = synthetic_slide(root, 40);
+  for (const std::size_t hidden : {std::size_t{0}, std::size_t{20}}) {
+    SCOPED_TRACE(hidden);
+    ev::RunOptions options;
+    options.occlude_frames = hidden;
+    options.occlude_at = 0.3;  // frames 12..31
+    const auto run = ev::run_sequence(sequence, {"skytrack"}, options, {});
+    ASSERT_TRUE(run) << run.error().message();
+    const auto& frames = run->runs[0].frames;
+    EXPECT_EQ(ev::score(frames).scored_frames, 40u - hidden);
+    std::size_t reported_while_hidden = 0;
+    for (std::size_t i = 12; i < 32; ++i) {
+      EXPECT_EQ(frames[i].scored, hidden == 0) << "frame " << i;
+      reported_while_hidden += frames[i].reported ? 1 : 0;
+    }
+    if (hidden == 0) {
+      EXPECT_EQ(reported_while_hidden, 20u) << "the target in plain view";
+    } else {
+      EXPECT_LT(reported_while_hidden, 15u) << "the target was not hidden";
+    }
+  }
+}
+
 TEST(Runner, UnreadableFrameIsNamed) {
   skytrack::test::TempDir root;
   ev::testing::write_synthetic_sequence(root.path(), "Slide", 3);

@@ -49,6 +49,8 @@ struct Options {
   double fps = 30.0;
   std::vector<std::string> fps_of;  // "SEQUENCE=RATE"
   std::size_t max_frames = 0;
+  std::size_t occlude_frames = 0;
+  double occlude_at = 0.5;
   bool quiet = false;
   bool tune_malloc = false;
   std::string clock = "wall";
@@ -195,6 +197,8 @@ int run(const Options& given) {
   run_options.scale = o.scale;
   run_options.fps = o.fps;
   run_options.max_frames = o.max_frames;
+  run_options.occlude_frames = o.occlude_frames;
+  run_options.occlude_at = o.occlude_at;
   run_options.snapshots = o.plots.empty() ? 0 : 4;
   run_options.thread_cpu_time = o.clock == "cpu";
   std::cerr << fmt::format("skytrack-eval: {} sequence(s), trackers {}, scale {}, {} thread(s), {} clock{}\n",
@@ -255,6 +259,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.1, 1000.0));
   app.add_option("--fps-of", o.fps_of, "SEQUENCE=RATE, comma-separated: that sequence's frame rate")->delimiter(',');
   app.add_option("--max-frames", o.max_frames, "evaluate at most this many frames per sequence (0 = all)");
+  app.add_option("--occlude-frames", o.occlude_frames,
+                 "hide the target this many frames (its box, grown by half, filled flat; unscored), to test "
+                 "losing and re-detecting it")
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--occlude-at", o.occlude_at, "where the occlusion starts, as a fraction of the frames")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--quiet", o.quiet, "no progress on stderr");
   app.add_option("--clock", o.clock,
                  "time update() by the wall clock or by the calling thread's CPU time (cpu: the load of other "

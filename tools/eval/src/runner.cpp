@@ -1,5 +1,6 @@
 #include "skytrack/eval/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -158,6 +159,14 @@ Snapshot snapshot(std::size_t i, const cv::Mat& original, const GroundTruthFrame
   return snap;
 }
 
+// RunOptions::occlude_frames: the box (original px), grown by half its size, filled with the frame's mean.
+void occlude(cv::Mat& frame, const cv::Rect2d& box, double sx, double sy) {
+  const cv::Rect2d grown(box.x - 0.25 * box.width, box.y - 0.25 * box.height, 1.5 * box.width, 1.5 * box.height);
+  const cv::Rect scaled = cv::Rect(cv::Rect2d(grown.x * sx, grown.y * sy, grown.width * sx, grown.height * sy)) &
+                          cv::Rect(0, 0, frame.cols, frame.rows);
+  if (scaled.area() > 0) frame(scaled).setTo(cv::mean(frame));
+}
+
 }  // namespace
 
 expected<SequenceRun, RunFailure> run_sequence(const Sequence& sequence, const std::vector<std::string>& trackers,
@@ -178,6 +187,7 @@ expected<SequenceRun, RunFailure> run_sequence(const Sequence& sequence, const s
   const auto keep = snapshot_frames(first, end - 1, options.snapshots);
   std::size_t next_snapshot = 0;
 
+  const std::size_t occluded_from = first + static_cast<std::size_t>(std::clamp(options.occlude_at, 0.0, 1.0) * total);
   cv::Mat frame;
   for (std::size_t i = first; i < end; ++i) {
     const auto original = read_frame(sequence.frame_paths[i], i == first, out.original_size);
@@ -186,10 +196,12 @@ expected<SequenceRun, RunFailure> run_sequence(const Sequence& sequence, const s
     const ScaledFrame f{frame, static_cast<double>(frame.cols) / original->cols,
                         static_cast<double>(frame.rows) / original->rows, static_cast<double>(i) / options.fps};
     const auto& truth = sequence.truth[i];
+    const bool occluded = i != first && i >= occluded_from && i < occluded_from + options.occlude_frames;
+    if (occluded && truth.scored) occlude(frame, truth.box, f.sx, f.sy);
     for (std::size_t k = 0; k < instances->size(); ++k) {
       TrackerRun& run = out.runs[k];
       FrameRecord& record = run.frames[i];
-      record.scored = truth.scored;
+      record.scored = truth.scored && !occluded;
       if (i == first) {
         init_tracker(*(*instances)[k], run, record, f, truth.box, options.scale);
       } else if (!run.init_failed) {

@@ -26,6 +26,11 @@ struct RunOptions {
   std::size_t max_frames = 0;    // stop after this many frames from the first scored one (0 = all)
   std::size_t snapshots = 4;     // frames kept, with every tracker's box, for annotated pictures
   bool thread_cpu_time = false;  // time update() by CLOCK_THREAD_CPUTIME_ID instead of steady_clock
+  // A synthetic occluder: from occlude_at (a fraction of the evaluated frames) on, occlude_frames frames
+  // have the truth box, grown by half its size, filled flat with the frame's mean; those frames are unscored
+  // (as UAV123 leaves its target-absent frames). It tests losing the target and finding it again.
+  std::size_t occlude_frames = 0;
+  double occlude_at = 0.5;
 };
 
 struct TrackerRun {
