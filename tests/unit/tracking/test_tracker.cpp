@@ -178,6 +178,22 @@ TEST(TrackerStates, DefaultZnccTemplate) {
   run_state_machine(p, "defaults, ZNCC template");
 }
 
+// Inits `t` on the target at `home`, tracks it there 5 frames, then hides it there until LOST (at most 200
+// frames); the last result. `ts` is the time of the last update.
+TrackResult lose_after_tracking(Tracker& t, const SyntheticScene& scene, cv::Point2d home, double& ts) {
+  TrackResult r;
+  ts = 0.0;
+  if (!t.init(scene.render({home}), scene.box_at(home), ts).has_value()) {
+    ADD_FAILURE() << "init failed";
+    return r;
+  }
+  for (int i = 0; i < 5; ++i) r = t.update(scene.render({home}), ts += kFrameS).value_or(TrackResult{});
+  EXPECT_EQ(r.state, TrackState::Tracking) << "before the target was hidden";
+  for (int i = 0; i < 200 && r.state != TrackState::Lost; ++i)
+    r = t.update(scene.render({home, 0.0, true}), ts += kFrameS).value_or(TrackResult{});
+  return r;
+}
+
 // The correlation filter's re-detection verifies the ZNCC template's whole-frame candidates: without
 // them (Params::redetect_candidates_zncc) it looks only where the target was last seen, and a target
 // that re-appears far from there stays lost.
@@ -189,14 +205,8 @@ TEST(TrackerStates, CorrelationFilterReAcquiresFarAwayOnlyThroughTheZnccCandidat
     p.redetect_candidates_zncc = candidates;
     SyntheticScene scene(2, {320, 240}, 24);
     Tracker t(p);
-    const cv::Point2d home(80, 70);
-    ASSERT_TRUE(t.init(scene.render({home}), scene.box_at(home), 0.0).has_value());
     double ts = 0.0;
-    TrackResult r;
-    for (int i = 0; i < 5; ++i) r = t.update(scene.render({home}), ts += kFrameS).value_or(TrackResult{});
-    EXPECT_EQ(r.state, TrackState::Tracking);
-    for (int i = 0; i < 200 && r.state != TrackState::Lost; ++i)
-      r = t.update(scene.render({home, 0.0, true}), ts += kFrameS).value_or(TrackResult{});
+    TrackResult r = lose_after_tracking(t, scene, {80, 70}, ts);
     ASSERT_EQ(r.state, TrackState::Lost);
     const cv::Point2d away(240, 170);
     for (int i = 0; i < 3; ++i) r = t.update(scene.render({away}), ts += kFrameS).value_or(TrackResult{});
@@ -263,14 +273,8 @@ TEST(TrackerStates, AWholeFrameSearchSpreadOverFramesStillFindsATurnedSmallTarge
   p.appearance = AppearanceModel::Zncc;
   SyntheticScene scene(7, {1280, 720}, 12);
   Tracker t(p);
-  const cv::Point2d home(200, 150);
-  ASSERT_TRUE(t.init(scene.render({home}), scene.box_at(home), 0.0).has_value());
   double ts = 0.0;
-  TrackResult r;
-  for (int i = 0; i < 5; ++i) r = t.update(scene.render({home}), ts += kFrameS).value_or(TrackResult{});
-  ASSERT_EQ(r.state, TrackState::Tracking);
-  for (int i = 0; i < 200 && r.state != TrackState::Lost; ++i)
-    r = t.update(scene.render({home, 0.0, true}), ts += kFrameS).value_or(TrackResult{});
+  TrackResult r = lose_after_tracking(t, scene, {200, 150}, ts);
   ASSERT_EQ(r.state, TrackState::Lost);
   const cv::Point2d away(900, 500);
   int frames = 0;
