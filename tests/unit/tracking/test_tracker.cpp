@@ -178,21 +178,30 @@ TEST(TrackerStates, DefaultZnccTemplate) {
   run_state_machine(p, "defaults, ZNCC template");
 }
 
-// Inits `t` on the target at `home`, tracks it there 5 frames, then hides it there until LOST (at most 200
-// frames); the last result. `ts` is the time of the last update.
-TrackResult lose_after_tracking(Tracker& t, const SyntheticScene& scene, cv::Point2d home, double& ts) {
-  TrackResult r;
-  ts = 0.0;
-  if (!t.init(scene.render({home}), scene.box_at(home), ts).has_value()) {
-    ADD_FAILURE() << "init failed";
-    return r;
+// A tracker that followed the target at `home` for 5 frames, then lost it there (hidden until LOST, at most
+// 200 frames): `r` is its last result, `ts` the time of its last update.
+struct LostTarget {
+  LostTarget(const Params& p, std::uint32_t seed, cv::Size frame, int object_px, cv::Point2d home)
+      : scene(seed, frame, object_px), t(p) {
+    if (!t.init(scene.render({home}), scene.box_at(home), ts).has_value()) {
+      ADD_FAILURE() << "init failed";
+      return;
+    }
+    for (int i = 0; i < 5; ++i) r = t.update(scene.render({home}), ts += kFrameS).value_or(TrackResult{});
+    EXPECT_EQ(r.state, TrackState::Tracking) << "before the target was hidden";
+    for (int i = 0; i < 200 && r.state != TrackState::Lost; ++i)
+      r = t.update(scene.render({home, 0.0, true}), ts += kFrameS).value_or(TrackResult{});
   }
-  for (int i = 0; i < 5; ++i) r = t.update(scene.render({home}), ts += kFrameS).value_or(TrackResult{});
-  EXPECT_EQ(r.state, TrackState::Tracking) << "before the target was hidden";
-  for (int i = 0; i < 200 && r.state != TrackState::Lost; ++i)
-    r = t.update(scene.render({home, 0.0, true}), ts += kFrameS).value_or(TrackResult{});
-  return r;
-}
+  // The next frame, the target shown at `at`.
+  TrackResult show(cv::Point2d at, double angle_deg = 0.0) {
+    return r = t.update(scene.render({at, angle_deg}), ts += kFrameS).value_or(TrackResult{});
+  }
+
+  SyntheticScene scene;
+  Tracker t;
+  double ts = 0.0;
+  TrackResult r;
+};
 
 // The correlation filter's re-detection verifies the ZNCC template's whole-frame candidates: without
 // them (Params::redetect_candidates_zncc) it looks only where the target was last seen, and a target
@@ -203,13 +212,11 @@ TEST(TrackerStates, CorrelationFilterReAcquiresFarAwayOnlyThroughTheZnccCandidat
     Params p = Params::defaults();
     ASSERT_EQ(p.appearance, AppearanceModel::CorrelationFilter);
     p.redetect_candidates_zncc = candidates;
-    SyntheticScene scene(2, {320, 240}, 24);
-    Tracker t(p);
-    double ts = 0.0;
-    TrackResult r = lose_after_tracking(t, scene, {80, 70}, ts);
-    ASSERT_EQ(r.state, TrackState::Lost);
+    LostTarget lost(p, 2, {320, 240}, 24, {80, 70});
+    ASSERT_EQ(lost.r.state, TrackState::Lost);
     const cv::Point2d away(240, 170);
-    for (int i = 0; i < 3; ++i) r = t.update(scene.render({away}), ts += kFrameS).value_or(TrackResult{});
+    TrackResult r;
+    for (int i = 0; i < 3; ++i) r = lost.show(away);
     if (candidates) {
       EXPECT_EQ(r.state, TrackState::Tracking);
       EXPECT_NEAR(r.position.x, away.x, 2.0);
@@ -271,17 +278,12 @@ TEST(TrackerStates, RedetectNextSearchesTheWholeFrameInEveryPreset) {
 TEST(TrackerStates, AWholeFrameSearchSpreadOverFramesStillFindsATurnedSmallTarget) {
   Params p = Params::defaults();
   p.appearance = AppearanceModel::Zncc;
-  SyntheticScene scene(7, {1280, 720}, 12);
-  Tracker t(p);
-  double ts = 0.0;
-  TrackResult r = lose_after_tracking(t, scene, {200, 150}, ts);
-  ASSERT_EQ(r.state, TrackState::Lost);
+  LostTarget lost(p, 7, {1280, 720}, 12, {200, 150});
+  ASSERT_EQ(lost.r.state, TrackState::Lost);
   const cv::Point2d away(900, 500);
+  TrackResult r = lost.r;
   int frames = 0;
-  while (frames < 36 && r.state != TrackState::Tracking) {
-    r = t.update(scene.render({away, 45.0}), ts += kFrameS).value_or(TrackResult{});
-    ++frames;
-  }
+  for (; frames < 36 && r.state != TrackState::Tracking; ++frames) r = lost.show(away, 45.0);
   ASSERT_EQ(r.state, TrackState::Tracking) << "not re-detected in " << frames << " frames";
   EXPECT_NEAR(r.position.x, away.x, 2.0);
   EXPECT_NEAR(r.position.y, away.y, 2.0);
